@@ -3,14 +3,25 @@
 //!
 //! `cargo run --release --bin build_fmu -- --help` lists the options.
 
+// Host-side code (an importer and the main job on it): part of the packager, not of the
+// shipped library, so that the library builds for every target.
+#[allow(dead_code)]
+#[path = "build_fmu/importer.rs"]
+mod importer;
+#[path = "build_fmu/platforms.rs"]
+mod platforms;
+#[allow(dead_code)]
+#[path = "build_fmu/startup.rs"]
+mod startup;
+
+use importer::Library;
+use platforms::{CrossTools, Platform};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use vibtable::analysis::Figures;
 use vibtable::description;
 use vibtable::fmi2::variables::{self, Causality, MODEL_IDENTIFIER};
-use vibtable::importer::Library;
-use vibtable::startup;
 
 const USAGE: &str = "\
 build_fmu: build and package the vibration-table FMU, then run its main job
@@ -24,9 +35,12 @@ OPTIONS:
     --step <SECONDS>   communication step of the main job (default: 1e-4)
     --model-identifier <NAME>
                        modelIdentifier, modelName and binary name (default: VibrationTable)
+    --platforms <LIST> binaries to include: `all` or a comma-separated subset of linux64, win64,
+                       darwin64 (default: linux64 and every platform whose cross toolchain is
+                       installed; `bash scripts/setup_cross.sh` installs them)
     -h, --help         print this help
 
-The FMU holds modelDescription.xml, binaries/linux64/<NAME>.so, documentation/index.html and the
+The FMU holds modelDescription.xml, binaries/<platform>/<NAME>.{so,dll,dylib}, documentation/index.html and the
 reference result of the default experiment in extra/org.fmi-standard.fmi-ls-ref/. A cross-check
 style folder (out/crosscheck/...) is written beside it. SOURCE_DATE_EPOCH, when set, fixes
 generationDateAndTime (reproducible builds).
@@ -37,6 +51,8 @@ struct Options {
     skip_main_job: bool,
     step: f64,
     model_identifier: String,
+    /// None: every platform whose toolchain is present.
+    platforms: Option<Vec<Platform>>,
 }
 
 fn parse_args(root: &Path) -> Result<Options, String> {
@@ -45,6 +61,7 @@ fn parse_args(root: &Path) -> Result<Options, String> {
         skip_main_job: false,
         step: 1e-4,
         model_identifier: MODEL_IDENTIFIER.to_string(),
+        platforms: None,
     };
     let mut out = None;
     let mut args = std::env::args().skip(1);
@@ -65,6 +82,20 @@ fn parse_args(root: &Path) -> Result<Options, String> {
                 opts.model_identifier = id;
             }
             "--skip-main-job" => opts.skip_main_job = true,
+            "--platforms" => {
+                let list = args.next().ok_or("--platforms needs a list (all, or linux64,win64,darwin64)")?;
+                let mut chosen = vec![];
+                for name in list.split(',').map(str::trim) {
+                    if name == "all" {
+                        chosen.extend(platforms::ALL);
+                    } else {
+                        chosen.push(Platform::parse(name).ok_or_else(|| {
+                            format!("--platforms: unknown platform {name} (known: all, linux64, win64, darwin64)")
+                        })?);
+                    }
+                }
+                opts.platforms = Some(platforms::ALL.into_iter().filter(|p| chosen.contains(p)).collect());
+            }
             "--step" => {
                 let v = args.next().ok_or("--step needs a value")?;
                 opts.step = v.parse().map_err(|_| format!("--step {v}: not a number"))?;
@@ -100,6 +131,44 @@ fn build_library(root: &Path) -> Result<PathBuf, String> {
     } else {
         Err(format!("{} was not produced", lib.display()))
     }
+}
+
+/// The platforms to package: those asked for (an error names any missing toolchain and the
+/// command that installs it), or by default linux64 and every cross platform whose toolchain is
+/// present (saying which are left out and why).
+fn choose_platforms(tools: &CrossTools, asked: Option<&[Platform]>) -> Result<Vec<Platform>, String> {
+    if let Some(asked) = asked {
+        let mut problems = vec![];
+        for &p in asked {
+            let missing = tools.missing(p);
+            if !missing.is_empty() {
+                problems.push(format!("{} needs {}", p.folder(), missing.join("; ")));
+            }
+        }
+        if !problems.is_empty() {
+            return Err(format!(
+                "missing cross toolchain:\n  {}\ninstall them with: {}",
+                problems.join("\n  "),
+                platforms::SETUP
+            ));
+        }
+        return Ok(asked.to_vec());
+    }
+    let mut chosen = vec![];
+    for p in platforms::ALL {
+        let missing = tools.missing(p);
+        if missing.is_empty() {
+            chosen.push(p);
+        } else {
+            println!(
+                "leaving out {}: missing {} (install with `{}`, or ask for it with --platforms)",
+                p.folder(),
+                missing.join("; "),
+                platforms::SETUP
+            );
+        }
+    }
+    Ok(chosen)
 }
 
 /// generationDateAndTime: SOURCE_DATE_EPOCH if set (reproducible builds), else now; UTC.
@@ -188,6 +257,8 @@ fn extract_binary(fmu: &Path, dir: &Path, id: &str) -> Result<PathBuf, String> {
 fn run() -> Result<(), String> {
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
     let opts = parse_args(&root)?;
+    let tools = CrossTools::find(&root);
+    let chosen = choose_platforms(&tools, opts.platforms.as_deref())?;
     let library = build_library(&root)?;
     let id = opts.model_identifier.as_str();
     let xml = description::render();
@@ -209,20 +280,29 @@ fn run() -> Result<(), String> {
         model_identifier: id,
         generated_at: Some(&generated_at),
     });
-    let binary = std::fs::read(&library).map_err(|e| format!("reading {}: {e}", library.display()))?;
+    let mut binaries = vec![];
+    for &platform in &chosen {
+        let path = if platform == Platform::Linux64 {
+            library.clone()
+        } else {
+            platforms::build_cross(&tools, &root, &target_dir(&root), platform, id)?
+        };
+        let bytes = std::fs::read(&path).map_err(|e| format!("reading {}: {e}", path.display()))?;
+        binaries.push((format!("binaries/{}/{}", platform.folder(), platform.binary_name(id)), bytes));
+    }
     let (ref_csv, ref_opt) = reference_results(&Library::load(&library)?)?;
     let doc = vibtable::docs::index_html(id);
     let ls = "extra/org.fmi-standard.fmi-ls-ref";
     let manifest = manifest();
-    let entries: Vec<(String, &[u8])> = vec![
-        ("modelDescription.xml".into(), packaged_xml.as_bytes()),
-        (format!("binaries/linux64/{id}.so"), &binary),
+    let mut entries: Vec<(String, &[u8])> = vec![("modelDescription.xml".into(), packaged_xml.as_bytes())];
+    entries.extend(binaries.iter().map(|(name, bytes)| (name.clone(), bytes.as_slice())));
+    entries.extend([
         ("documentation/index.html".into(), doc.as_bytes()),
         (format!("{ls}/fmi-ls-manifest.xml"), manifest.as_bytes()),
         (format!("{ls}/{id}_ref.csv"), ref_csv.as_bytes()),
         (format!("{ls}/{id}_ref.opt"), ref_opt.as_bytes()),
         (format!("{ls}/README.md"), REF_README.as_bytes()),
-    ];
+    ]);
     write_zip(&opts.out, &entries)?;
     println!("FMU written: {}", opts.out.display());
     let doc_copy = opts.out.with_file_name("documentation").join("index.html");
@@ -248,7 +328,9 @@ fn run() -> Result<(), String> {
     }
 
     let scratch = opts.out.with_extension("unpacked");
-    let binary = extract_binary(&opts.out, &scratch, id)?;
+    // The main job runs what was packaged; without linux64 in the archive, the library built here.
+    let binary =
+        if chosen.contains(&Platform::Linux64) { extract_binary(&opts.out, &scratch, id)? } else { library.clone() };
     let lib = Library::load(&binary)?;
     let start = std::time::Instant::now();
     let run = startup::simulate(&lib, opts.step, 2.0, &[], 0.0)?;

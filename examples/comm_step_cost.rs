@@ -4,10 +4,14 @@
 //!
 //! cargo build --release --lib && cargo run --release --example comm_step_cost
 
+#[allow(dead_code)]
+#[path = "../build_fmu/importer.rs"]
+mod importer;
+
+use importer::{built_library_near, Library, Slave};
 use std::time::Instant;
 use vibtable::fmi2::types::Fmi2Status;
 use vibtable::fmi2::variables::{by_name, GUID};
-use vibtable::importer::{built_library_near, Library, Slave};
 
 fn run(lib: &Library, step: f64, interpolate: bool) -> (i32, i32, f64, f64) {
     let s = Slave::instantiate(lib, "cost", GUID, false).expect("instantiate");

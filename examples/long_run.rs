@@ -4,10 +4,16 @@
 //!
 //! cargo build --release --lib && cargo run --release --example long_run [-- SECONDS]
 
+#[allow(dead_code)]
+#[path = "../build_fmu/importer.rs"]
+mod importer;
+#[allow(dead_code)]
+#[path = "../build_fmu/startup.rs"]
+mod startup;
+
+use importer::{built_library_near, Library};
 use std::time::Instant;
 use vibtable::analysis::Figures;
-use vibtable::importer::{built_library_near, Library};
-use vibtable::startup;
 
 fn main() -> Result<(), String> {
     let hours: f64 = std::env::args().nth(1).map(|s| s.parse().expect("seconds")).unwrap_or(3600.0);

@@ -22,16 +22,17 @@
 //! - [`description`]: modelDescription.xml rendered from the table of variables, with the
 //!   ModelStructure dependencies found from the model's Jacobian.
 //! - [`docs`]: the FMU's documentation page (sketch, equations, variables, start-up plot).
-//! - [`importer`]: a small dlopen importer that drives a built library through its C functions,
-//!   as a simulation tool would; [`startup`]: the main job on it; [`analysis`]: the figures of a
-//!   run (harmonic amplitudes, run-up time, pendulum period, mean powers).
+//! - [`analysis`]: the figures of a run (harmonic amplitudes, run-up time, pendulum period, mean
+//!   powers).
+//!
+//! Host-side code is not in this crate: the importer that loads a built library and drives it
+//! through its C functions, and the main job on it, live with the packager (`build_fmu/`), and
+//! the tests and examples include them from there. The shipped library is the FMU and nothing else.
 
 pub mod analysis;
 pub mod description;
 pub mod docs;
 pub mod fmi2;
-pub mod importer;
 pub mod model;
 pub mod simulation;
 pub mod solver;
-pub mod startup;

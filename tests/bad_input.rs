@@ -4,12 +4,12 @@
 
 mod common;
 
+use common::importer::{callbacks, LogSink, Slave};
 use common::*;
 use std::ffi::{c_int, CString};
 use std::ptr::{null, null_mut};
 use vibtable::fmi2::types::*;
 use vibtable::fmi2::variables::GUID;
-use vibtable::importer::{callbacks, LogSink, Slave};
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 enum Stage {
@@ -44,6 +44,12 @@ fn prepared(stage: Stage) -> Slave<'static> {
         assert_eq!(s.exit_initialization_mode(), Fmi2Status::Ok);
         assert_eq!(s.do_step(0.0, 0.01), Fmi2Status::Ok);
     }
+    if stage == Stage::Initialized {
+        // A ramp set for the next step: a refused call must not clear it (issue 10, item 3).
+        // SAFETY: live instance, one element each.
+        let status = unsafe { (fns().set_real_input_derivatives)(s.component, &vr("omega0"), 1, &1, &0.5) };
+        assert_eq!(status, Fmi2Status::Ok);
+    }
     if stage == Stage::Terminated {
         assert_eq!(s.terminate(), Fmi2Status::Ok);
     }
@@ -64,7 +70,7 @@ fn still_usable(s: &Slave, stage: Stage) -> bool {
     }
 }
 
-fn fns() -> &'static vibtable::importer::Functions {
+fn fns() -> &'static common::importer::Functions {
     &library().fns
 }
 
@@ -394,10 +400,15 @@ fn catalogue_of_bad_input() {
     let mut failures = vec![];
     for c in &cases {
         let s = prepared(c.stage);
+        // SAFETY: a live instance.
+        let before = unsafe { serialized(&s) };
         let status = (c.call)(&s);
         let message = s.last_message();
         if status != c.expect {
             failures.push(format!("{}: status {:?}, expected {:?} ({message})", c.name, status, c.expect));
+        } else if status == Fmi2Status::Error && unsafe { serialized(&s) } != before {
+            // A refused call changes nothing (the whole serialized state, bit for bit).
+            failures.push(format!("{}: the refused call changed the instance's state", c.name));
         } else if !message.contains(c.message) {
             failures.push(format!("{}: message \"{message}\" lacks \"{}\"", c.name, c.message));
         } else if !still_usable(&s, c.stage) {

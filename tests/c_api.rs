@@ -3,12 +3,12 @@
 
 mod common;
 
+use common::importer::{Slave, EXPORTED};
 use common::*;
 use std::ffi::CStr;
 use vibtable::analysis::Figures;
 use vibtable::fmi2::types::{Fmi2Status, FMI2_COSIMULATION, FMI2_MODEL_EXCHANGE};
 use vibtable::fmi2::variables::GUID;
-use vibtable::importer::{Slave, EXPORTED};
 use vibtable::model::{Inputs, Params, State, VibrationTable};
 
 #[test]
@@ -137,7 +137,7 @@ fn restoring_an_fmu_state_repeats_the_same_numbers() {
 
 #[test]
 fn start_up_meets_the_reference_figures() {
-    let run = vibtable::startup::simulate(library(), 1e-4, 2.0, &[], 0.0).unwrap();
+    let run = common::startup::simulate(library(), 1e-4, 2.0, &[], 0.0).unwrap();
     let f = Figures::of(&run.series, 9.81);
     // Model-notes section 5: steady speed within 0.1 %, amplitudes within 1 %, the pendulum
     // period within 1 % (the reference values are given to 3-4 digits).

@@ -5,13 +5,13 @@
 
 mod common;
 
+use common::importer::Slave;
 use common::*;
 use std::ffi::c_int;
 use std::ptr::{null, null_mut};
 use vibtable::fmi2::instance::{masks, state_name, states};
 use vibtable::fmi2::types::*;
 use vibtable::fmi2::variables::GUID;
-use vibtable::importer::Slave;
 
 type Call = fn(Fmi2Component) -> Fmi2Status;
 

@@ -11,7 +11,7 @@ fn help_lists_the_options() {
     let out = build_fmu(&["--help"]);
     assert!(out.status.success());
     let text = String::from_utf8_lossy(&out.stdout);
-    for option in ["--out", "--skip-main-job", "--step", "--model-identifier", "--help"] {
+    for option in ["--out", "--skip-main-job", "--step", "--model-identifier", "--platforms", "--help"] {
         assert!(text.contains(option), "{option} missing from --help");
     }
 }
@@ -24,10 +24,27 @@ fn bad_options_fail_with_a_clear_message() {
         (vec!["--step", "5"], "must be in (0, 0.1]"),
         (vec!["--model-identifier", "9lives"], "must be a C identifier"),
         (vec!["--out"], "--out needs a path"),
+        (vec!["--platforms", "linux64,beos"], "unknown platform beos"),
+        (vec!["--platforms"], "--platforms needs a list"),
     ] {
         let out = build_fmu(&args);
         assert!(!out.status.success(), "{args:?} succeeded");
         let err = String::from_utf8_lossy(&out.stderr);
         assert!(err.contains(message), "{args:?}: {err}");
     }
+}
+
+#[test]
+fn a_missing_cross_toolchain_is_named_with_the_command_that_installs_it() {
+    // Point the packager at a cross compiler that does not exist: asking for win64 must fail
+    // before anything is built, naming what is missing and scripts/setup_cross.sh.
+    let out = Command::new(env!("CARGO_BIN_EXE_build_fmu"))
+        .args(["--platforms", "linux64,win64", "--skip-main-job"])
+        .env("VIBTABLE_CROSS_RUSTC", "/nonexistent/rustc")
+        .output()
+        .expect("run build_fmu");
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("win64 needs") && err.contains("rustc-web"), "{err}");
+    assert!(err.contains("bash scripts/setup_cross.sh"), "{err}");
 }

@@ -3,13 +3,13 @@
 
 mod common;
 
+use common::importer::Slave;
 use common::*;
 use std::ffi::c_int;
 use std::ptr::null_mut;
 use vibtable::fmi2::types::*;
-use vibtable::importer::Slave;
 
-fn fns() -> &'static vibtable::importer::Functions {
+fn fns() -> &'static common::importer::Functions {
     &library().fns
 }
 
@@ -284,5 +284,87 @@ fn get_time(s: &Slave) -> f64 {
         t
     } else {
         0.0
+    }
+}
+
+/// Issue 10, item 1: a freed state's handle is refused even when the allocator would hand the
+/// same memory to the next state, and nothing reads freed memory (valgrind runs this suite).
+/// Before the fix the handle was the state's address, so a stale one restored another state.
+#[test]
+fn a_stale_or_foreign_fmu_state_handle_is_refused() {
+    let s = initialized(&[], None);
+    advance(&s, 0.0, 0.05, 1e-3);
+    let mut stale = save(&s);
+    let old = stale;
+    // SAFETY: live instance and the state made above; the slot is cleared by the free.
+    assert_eq!(unsafe { (fns().free_fmu_state)(s.component, &mut stale) }, Fmi2Status::Ok);
+    assert!(stale.is_null());
+    // A new state: with handles as addresses this one would often sit where the freed one was.
+    advance(&s, 0.05, 0.1, 1e-3);
+    let mut live = save(&s);
+    assert_ne!(live, old, "a handle is never reused");
+    let y1 = get(&s, &["y1"]);
+    let mut size = 0usize;
+    let mut slot = old;
+    // SAFETY: the stale handle is only looked up by the FMU; the slot and size are ours.
+    unsafe {
+        assert_eq!((fns().set_fmu_state)(s.component, old), Fmi2Status::Error);
+        assert!(s.last_message().contains("not a live state"), "{}", s.last_message());
+        assert_eq!((fns().serialized_fmu_state_size)(s.component, old, &mut size), Fmi2Status::Error);
+        assert_eq!((fns().free_fmu_state)(s.component, &mut slot), Fmi2Status::Error);
+        assert_eq!(slot, old, "a refused free leaves the slot alone");
+    }
+    // A foreign pointer (the address of a local) and a small integer.
+    let mut local = 0u64;
+    for foreign in [&mut local as *mut u64 as Fmi2FmuState, 8 as Fmi2FmuState] {
+        // SAFETY: the foreign values are only looked up.
+        assert_eq!(unsafe { (fns().set_fmu_state)(s.component, foreign) }, Fmi2Status::Error);
+    }
+    assert_eq!(local, 0);
+    assert_eq!(get(&s, &["y1"]), y1, "refused calls changed nothing");
+    // SAFETY: the live state made above.
+    unsafe {
+        assert_eq!((fns().set_fmu_state)(s.component, live), Fmi2Status::Ok);
+        assert_eq!((fns().free_fmu_state)(s.component, &mut live), Fmi2Status::Ok);
+    }
+    // Another instance cannot free this instance's state.
+    let other = initialized(&[], None);
+    let mut mine = save(&s);
+    // SAFETY: a live state of `s`, offered to `other`.
+    assert_eq!(unsafe { (fns().free_fmu_state)(other.component, &mut mine) }, Fmi2Status::Error);
+    // SAFETY: the same state, freed by its own instance.
+    assert_eq!(unsafe { (fns().free_fmu_state)(s.component, &mut mine) }, Fmi2Status::Ok);
+}
+
+/// Issue 10, item 2: fmi2DeSerializeFMUstate with a non-NULL `*FMUstate`. A live state of this
+/// instance is re-used (FMI 2.0.4 section 2.1.8: the importer may hand one back); anything else
+/// is never dereferenced (before the fix, garbage there crashed the host): a new state is made.
+#[test]
+fn deserializing_into_a_garbage_slot_allocates_a_new_state() {
+    let s = initialized(&[], None);
+    advance(&s, 0.0, 0.05, 1e-3);
+    let bytes = s.serialized_state().unwrap();
+    for garbage in [0xdead_beef_usize as Fmi2FmuState, usize::MAX as Fmi2FmuState, 16 as Fmi2FmuState] {
+        let mut slot = garbage;
+        // SAFETY: our bytes; the slot holds garbage, which the FMU must not follow.
+        let status =
+            unsafe { (fns().deserialize_fmu_state)(s.component, bytes.as_ptr().cast(), bytes.len(), &mut slot) };
+        assert_eq!(status, Fmi2Status::Ok, "{}", s.last_message());
+        assert_ne!(slot, garbage);
+        // SAFETY: the new state.
+        unsafe {
+            assert_eq!((fns().set_fmu_state)(s.component, slot), Fmi2Status::Ok);
+            assert_eq!((fns().free_fmu_state)(s.component, &mut slot), Fmi2Status::Ok);
+        }
+    }
+    // Re-use: the live state handed in is overwritten in place, its handle kept.
+    let mut reused = save(&s);
+    let handle = reused;
+    // SAFETY: our bytes and a live state of this instance.
+    unsafe {
+        let status = (fns().deserialize_fmu_state)(s.component, bytes.as_ptr().cast(), bytes.len(), &mut reused);
+        assert_eq!(status, Fmi2Status::Ok);
+        assert_eq!(reused, handle);
+        assert_eq!((fns().free_fmu_state)(s.component, &mut reused), Fmi2Status::Ok);
     }
 }

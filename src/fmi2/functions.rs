@@ -8,7 +8,7 @@ use super::instance::{masks, refuse, states, Answer, Instance, Refusal, Snapshot
 use super::serialize;
 use super::types::*;
 use super::variables::{self, Binding, Causality, VarType, GUID};
-use std::collections::HashSet;
+use std::collections::{HashMap, HashSet};
 use std::ffi::{c_char, c_int, CStr};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::sync::Mutex;
@@ -45,9 +45,16 @@ fn with_instance(
         instance.log_refusal(function, &refusal);
         return refusal.status;
     }
+    // A refused call changes nothing: whatever the body did to the instance's state before it
+    // found the reason to refuse is undone here, for every function at once. (Discard is not a
+    // refusal: a failed step moves to Step Failed on purpose.)
+    let before = instance.now;
     match catch_unwind(AssertUnwindSafe(|| body(&mut *instance))) {
         Ok(Ok(())) => Fmi2Status::Ok,
         Ok(Err(refusal)) => {
+            if refusal.status == Fmi2Status::Error {
+                instance.now = before;
+            }
             instance.log_refusal(function, &refusal);
             refusal.status
         }
@@ -183,6 +190,7 @@ pub extern "C" fn fmi2FreeInstance(c: Fmi2Component) {
         // SAFETY: it was in the registry, so it is our Box<Instance>, now removed: dropped once.
         let instance = unsafe { Box::from_raw(c as *mut Instance) };
         instance.log_call(|| "fmi2FreeInstance".into());
+        free_states_of(c);
         let _ = catch_unwind(AssertUnwindSafe(move || drop(instance)));
     }
 }
@@ -370,27 +378,56 @@ pub unsafe extern "C" fn fmi2SetString(
 
 // ---- FMU state ----------------------------------------------------------------------------
 
-/// What an `fmi2FMUstate` points to. The magic number tells our states from foreign pointers.
-struct FmuStateBox {
-    magic: u64,
-    snapshot: Snapshot,
+/// The live FMU states, by handle. A handle given to the importer is a number, not an address:
+/// it is never dereferenced, only looked up here, so a stale (freed) or foreign handle is simply
+/// not found and answered with fmi2Error. Handles come from a counter and are never reused in the
+/// process; they sit above 2^62, where no user-space pointer lives on the 64-bit targets, so a
+/// stray pointer cannot pass for one. Each state records the instance that made it; an
+/// instance's states are freed with it.
+struct StateRegistry {
+    next: u64,
+    live: HashMap<usize, (usize, Box<Snapshot>)>,
 }
 
-const STATE_MAGIC: u64 = 0x5654_4142_4c45_5354; // "VTABLEST"
+static STATES: Mutex<Option<StateRegistry>> = Mutex::new(None);
 
-/// # Safety
-/// `p` is null or an `fmi2FMUstate` the importer got from this FMU.
-unsafe fn state_box<'a>(p: Fmi2FmuState) -> Answer<&'a mut FmuStateBox> {
-    if p.is_null() {
+const HANDLE_BASE: u64 = 0x4000_0000_0000_0000;
+
+fn states_registry<R>(f: impl FnOnce(&mut StateRegistry) -> R) -> R {
+    let mut guard = STATES.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
+    f(guard.get_or_insert_with(|| StateRegistry { next: 0, live: HashMap::new() }))
+}
+
+/// The snapshot behind a live handle.
+fn saved(handle: Fmi2FmuState) -> Answer<Snapshot> {
+    if handle.is_null() {
         return null_argument("FMUstate");
     }
-    // SAFETY: the importer passes back a pointer we handed out; the magic guards against a
-    // pointer to something else.
-    let b = unsafe { &mut *(p as *mut FmuStateBox) };
-    if b.magic != STATE_MAGIC {
-        return refuse("FMUstate was not made by fmi2GetFMUstate of this FMU, or was freed");
-    }
-    Ok(b)
+    states_registry(|r| r.live.get(&(handle as usize)).map(|(_, snap)| **snap))
+        .map_or_else(|| refuse("FMUstate is not a live state of this FMU (freed, or not made by it)"), Ok)
+}
+
+/// Store `snapshot` for instance `owner`: in the state `*slot` when that is a live state of the
+/// same instance (the importer hands one back for re-use, FMI 2.0.4 section 2.1.8), else in a new
+/// state whose handle goes to `*slot`. Whatever else the slot held is never dereferenced.
+fn store(owner: Fmi2Component, slot: &mut Fmi2FmuState, snapshot: Snapshot) {
+    states_registry(|r| {
+        if let Some((state_owner, snap)) = r.live.get_mut(&(*slot as usize)) {
+            if *state_owner == owner as usize {
+                **snap = snapshot;
+                return;
+            }
+        }
+        r.next += 1;
+        let handle = (HANDLE_BASE + r.next) as usize;
+        r.live.insert(handle, (owner as usize, Box::new(snapshot)));
+        *slot = handle as Fmi2FmuState;
+    })
+}
+
+/// Free every state instance `owner` made (at fmi2FreeInstance).
+fn free_states_of(owner: Fmi2Component) {
+    states_registry(|r| r.live.retain(|_, (state_owner, _)| *state_owner != owner as usize));
 }
 
 /// # Safety
@@ -401,33 +438,24 @@ pub unsafe extern "C" fn fmi2GetFMUstate(c: Fmi2Component, state: *mut Fmi2FmuSt
         if state.is_null() {
             return null_argument("FMUstate");
         }
-        // SAFETY: non-null slot from the importer.
-        let slot = unsafe { &mut *state };
-        if slot.is_null() {
-            let b = Box::new(FmuStateBox { magic: STATE_MAGIC, snapshot: inst.now });
-            *slot = Box::into_raw(b) as Fmi2FmuState;
-        } else {
-            // The standard lets the importer hand back a state to overwrite.
-            // SAFETY: non-null state pointer from the importer, checked by its magic.
-            unsafe { state_box(*slot) }?.snapshot = inst.now;
-        }
+        // SAFETY: non-null slot from the importer; only its value is read, never followed.
+        store(c, unsafe { &mut *state }, inst.now);
         Ok(())
     })
 }
 
 /// # Safety
-/// `state` is null or an `fmi2FMUstate` from fmi2GetFMUstate.
+/// `state` is any value; it is looked up, never dereferenced.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SetFMUstate(c: Fmi2Component, state: Fmi2FmuState) -> Fmi2Status {
     with_instance(c, "fmi2SetFMUstate", masks::FMU_STATE, |inst| {
-        // SAFETY: state pointer from the importer, checked by its magic.
-        let b = unsafe { state_box(state) }?;
-        if b.snapshot.model_exchange != inst.now.model_exchange {
+        let snapshot = saved(state)?;
+        if snapshot.model_exchange != inst.now.model_exchange {
             return refuse(
                 "the FMU state belongs to an instance of the other interface (Model Exchange / Co-Simulation)",
             );
         }
-        inst.now = b.snapshot;
+        inst.now = snapshot;
         Ok(())
     })
 }
@@ -443,13 +471,18 @@ pub unsafe extern "C" fn fmi2FreeFMUstate(c: Fmi2Component, state: *mut Fmi2FmuS
         // SAFETY: non-null slot from the importer.
         let slot = unsafe { &mut *state };
         if slot.is_null() {
+            // FMI 2.0.4 section 2.1.8: "If a null pointer is provided, the call is ignored".
             return Ok(());
         }
-        // SAFETY: checked by its magic; cleared before the drop so a second free is refused.
-        let b = unsafe { state_box(*slot) }?;
-        b.magic = 0;
-        // SAFETY: made by Box::into_raw in fmi2GetFMUstate, freed exactly once here.
-        drop(unsafe { Box::from_raw(*slot as *mut FmuStateBox) });
+        let handle = *slot as usize;
+        states_registry(|r| match r.live.get(&handle) {
+            None => refuse("FMUstate is not a live state of this FMU (freed already, or not made by it)"),
+            Some((owner, _)) if *owner != c as usize => refuse("FMUstate belongs to another instance"),
+            Some(_) => {
+                r.live.remove(&handle);
+                Ok(())
+            }
+        })?;
         *slot = std::ptr::null_mut();
         Ok(())
     })
@@ -467,10 +500,9 @@ pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
         if size.is_null() {
             return null_argument("size");
         }
-        // SAFETY: state pointer from the importer, checked by its magic.
-        let b = unsafe { state_box(state) }?;
+        let snapshot = saved(state)?;
         // SAFETY: non-null pointer to the importer's variable.
-        unsafe { *size = serialize::serialize(&b.snapshot).len() };
+        unsafe { *size = serialize::serialize(&snapshot).len() };
         Ok(())
     })
 }
@@ -485,9 +517,7 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(
     size: usize,
 ) -> Fmi2Status {
     with_instance(c, "fmi2SerializeFMUstate", masks::FMU_STATE, |_| {
-        // SAFETY: state pointer from the importer, checked by its magic.
-        let b = unsafe { state_box(state) }?;
-        let data = serialize::serialize(&b.snapshot);
+        let data = serialize::serialize(&saved(state)?);
         if size != data.len() {
             return refuse(format!(
                 "size = {size}, but the serialized state has {} bytes (fmi2SerializedFMUstateSize)",
@@ -521,14 +551,8 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
             return null_argument("serializedState");
         };
         let snapshot = serialize::deserialize(data).or_else(|e| refuse(format!("refused: {e}")))?;
-        // SAFETY: non-null slot from the importer.
-        let slot = unsafe { &mut *state };
-        if slot.is_null() {
-            *slot = Box::into_raw(Box::new(FmuStateBox { magic: STATE_MAGIC, snapshot })) as Fmi2FmuState;
-        } else {
-            // SAFETY: a state from this FMU to overwrite, checked by its magic.
-            unsafe { state_box(*slot) }?.snapshot = snapshot;
-        }
+        // SAFETY: non-null slot from the importer; only its value is read, never followed.
+        store(c, unsafe { &mut *state }, snapshot);
         Ok(())
     })
 }

@@ -5,13 +5,19 @@
 use std::sync::OnceLock;
 use vibtable::fmi2::types::Fmi2Status;
 use vibtable::fmi2::variables::{self, GUID};
-use vibtable::importer::{built_library_near, Library, Slave};
+#[path = "../../build_fmu/importer.rs"]
+pub mod importer;
+#[path = "../../build_fmu/startup.rs"]
+pub mod startup;
+
+use importer::{built_library_near, library_file_name, Library, Slave};
 
 pub fn library() -> &'static Library {
     static LIB: OnceLock<Library> = OnceLock::new();
     LIB.get_or_init(|| {
         let exe = std::env::current_exe().unwrap();
-        let path = built_library_near(&exe).expect("libvibtable.so next to the test executable (cargo builds it)");
+        let path = built_library_near(&exe)
+            .unwrap_or_else(|| panic!("{} next to the test executable (cargo builds it)", library_file_name()));
         Library::load(&path).expect("load the FMU library")
     })
 }

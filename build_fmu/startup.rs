@@ -1,11 +1,11 @@
 //! The main job: the paper's 2 s start-up from rest, simulated through the FMU's C API as an
 //! importer would, with the figures of model-notes section 5.
 
-use crate::analysis::Series;
-use crate::fmi2::types::Fmi2Status;
-use crate::fmi2::variables::{self, GUID};
-use crate::importer::{Library, Slave};
+use super::importer::{Library, Slave};
 use std::fmt::Write as _;
+use vibtable::analysis::Series;
+use vibtable::fmi2::types::Fmi2Status;
+use vibtable::fmi2::variables::{self, GUID};
 
 /// Names of the Real variables recorded, in CSV column order after time.
 pub const RECORDED: [&str; 18] = [

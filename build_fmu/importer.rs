@@ -1,13 +1,14 @@
-//! A minimal FMI 2.0 Co-Simulation importer: loads a built FMU library with dlopen and drives it
-//! through its C functions, exactly as a simulation tool would. The packager's main job, the
-//! integration tests and the benchmarks use it; the FMU itself never does.
+//! A minimal FMI 2.0 importer: loads a built FMU library (through `libloading`: dlopen on Linux
+//! and macOS, LoadLibrary on Windows) and drives it through its C functions, exactly as a
+//! simulation tool would. Host-side code: the packager's main job, the integration tests and the
+//! examples include this module; the shipped library does not contain it.
 //!
 //! Messages from the FMU's logger are collected per instance and can be read back.
 
-use crate::fmi2::types::*;
 use std::ffi::{c_char, c_int, c_void, CStr, CString};
 use std::path::Path;
 use std::sync::Mutex;
+use vibtable::fmi2::types::*;
 
 macro_rules! functions {
     ($($field:ident : $sym:literal => fn($($arg:ty),*) $(-> $ret:ty)?;)*) => {
@@ -18,19 +19,13 @@ macro_rules! functions {
         }
 
         impl Functions {
-            /// # Safety
-            /// `handle` is a live dlopen handle.
-            unsafe fn load(handle: *mut c_void) -> Result<Self, String> {
+            fn load(lib: &libloading::Library) -> Result<Self, String> {
                 Ok(Functions {
                     $($field: {
-                        let name = CString::new($sym).unwrap();
-                        // SAFETY: handle is live; the name is a C string.
-                        let p = unsafe { libc::dlsym(handle, name.as_ptr()) };
-                        if p.is_null() {
-                            return Err(format!("symbol {} not exported", $sym));
-                        }
-                        // SAFETY: the symbol is the FMI function of this signature.
-                        unsafe { std::mem::transmute::<*mut c_void, unsafe extern "C" fn($($arg),*) $(-> $ret)?>(p) }
+                        // SAFETY: the symbol is the FMI function of this signature (FMI 2.0
+                        // fmi2FunctionTypes.h); the pointer is used only while `lib` is loaded.
+                        let symbol = unsafe { lib.get::<unsafe extern "C" fn($($arg),*) $(-> $ret)?>($sym.as_bytes()) };
+                        *symbol.map_err(|e| format!("symbol {} not exported: {e}", $sym))?
                     },)*
                 })
             }
@@ -90,40 +85,18 @@ functions! {
 
 /// A loaded FMU shared library.
 pub struct Library {
-    handle: *mut c_void,
     pub fns: Functions,
+    // Declared last: the function pointers above must not outlive the loaded library.
+    _library: libloading::Library,
 }
-
-// SAFETY: the handle and the function pointers may be used from any thread; FMI instances made
-// from them are each used from one thread at a time by the importer.
-unsafe impl Send for Library {}
-unsafe impl Sync for Library {}
 
 impl Library {
     pub fn load(path: &Path) -> Result<Library, String> {
-        let cpath = CString::new(path.to_string_lossy().as_bytes()).map_err(|e| e.to_string())?;
-        // SAFETY: a C string path; RTLD_NOW resolves every symbol up front.
-        let handle = unsafe { libc::dlopen(cpath.as_ptr(), libc::RTLD_NOW | libc::RTLD_LOCAL) };
-        if handle.is_null() {
-            // SAFETY: dlerror returns null or a C string owned by libc.
-            let err = unsafe { libc::dlerror() };
-            let msg = if err.is_null() {
-                "unknown".into()
-            } else {
-                unsafe { CStr::from_ptr(err) }.to_string_lossy().into_owned()
-            };
-            return Err(format!("dlopen {}: {msg}", path.display()));
-        }
-        // SAFETY: live handle.
-        let fns = unsafe { Functions::load(handle) }?;
-        Ok(Library { handle, fns })
-    }
-}
-
-impl Drop for Library {
-    fn drop(&mut self) {
-        // SAFETY: the handle came from dlopen and all instances borrowed from this library are gone.
-        unsafe { libc::dlclose(self.handle) };
+        // SAFETY: loading runs the library's initialisers; ours has none beyond Rust's std.
+        let library =
+            unsafe { libloading::Library::new(path) }.map_err(|e| format!("loading {}: {e}", path.display()))?;
+        let fns = Functions::load(&library)?;
+        Ok(Library { fns, _library: library })
     }
 }
 
@@ -324,6 +297,51 @@ impl<'a> Slave<'a> {
     }
 }
 
+impl Slave<'_> {
+    /// fmi2GetFMUstate, then fmi2SerializeFMUstate: the instance's state as bytes (the FMU
+    /// state is freed again).
+    pub fn serialized_state(&self) -> Result<Vec<u8>, String> {
+        let fns = &self.lib.fns;
+        let mut state: Fmi2FmuState = std::ptr::null_mut();
+        let mut size = 0usize;
+        let check = |status: Fmi2Status, what: &str| match status {
+            Fmi2Status::Ok => Ok(()),
+            other => Err(format!("{what}: {} {}", other.name(), self.last_message())),
+        };
+        // SAFETY: live instance; `state` is a slot for a new state, freed below.
+        unsafe {
+            check((fns.get_fmu_state)(self.component, &mut state), "fmi2GetFMUstate")?;
+            let result =
+                check((fns.serialized_fmu_state_size)(self.component, state, &mut size), "size").and_then(|_| {
+                    let mut bytes = vec![0u8; size];
+                    check(
+                        (fns.serialize_fmu_state)(self.component, state, bytes.as_mut_ptr().cast(), size),
+                        "serialize",
+                    )
+                    .map(|_| bytes)
+                });
+            check((fns.free_fmu_state)(self.component, &mut state), "fmi2FreeFMUstate")?;
+            result
+        }
+    }
+
+    /// fmi2DeSerializeFMUstate, then fmi2SetFMUstate: restore the instance from bytes.
+    pub fn restore_serialized(&self, bytes: &[u8]) -> Fmi2Status {
+        let fns = &self.lib.fns;
+        let mut state: Fmi2FmuState = std::ptr::null_mut();
+        // SAFETY: live instance; the bytes and their length; the new state is freed here.
+        unsafe {
+            let status = (fns.deserialize_fmu_state)(self.component, bytes.as_ptr().cast(), bytes.len(), &mut state);
+            if status != Fmi2Status::Ok {
+                return status;
+            }
+            let status = (fns.set_fmu_state)(self.component, state);
+            (fns.free_fmu_state)(self.component, &mut state);
+            status
+        }
+    }
+}
+
 impl Drop for Slave<'_> {
     fn drop(&mut self) {
         // SAFETY: the instance is live and freed exactly once, here.
@@ -331,11 +349,18 @@ impl Drop for Slave<'_> {
     }
 }
 
-/// Path of the FMU library next to a test or example executable in `target/<profile>/`.
+/// File name of the FMU library cargo builds for the platform this code runs on
+/// (`libvibtable.so`, `vibtable.dll`, `libvibtable.dylib`).
+pub fn library_file_name() -> String {
+    use std::env::consts::{DLL_PREFIX, DLL_SUFFIX};
+    format!("{DLL_PREFIX}vibtable{DLL_SUFFIX}")
+}
+
+/// Path of the FMU library next to a test or example executable in `target/[<triple>/]<profile>/`.
 pub fn built_library_near(exe: &Path) -> Option<std::path::PathBuf> {
     let mut dir = exe.parent()?;
     for _ in 0..3 {
-        let candidate = dir.join(format!("lib{}.so", env!("CARGO_CRATE_NAME")));
+        let candidate = dir.join(library_file_name());
         if candidate.exists() {
             return Some(candidate);
         }

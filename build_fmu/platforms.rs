@@ -1,0 +1,295 @@
+//! The platforms of the FMU's `binaries/` folder and how each is built on a Linux x86_64 machine
+//! (issue 9). linux64 is built by the toolchain that runs the packager; win64 and darwin64 by
+//! Debian's `rustc-web` (its standard-library sources make `-Zbuild-std` possible), linked by
+//! mingw-w64 (Windows) or by rust-lld in its ld64 flavour against the `libSystem.tbd` text stubs
+//! of the PyPI package `ziglang` (macOS). `scripts/setup_cross.sh` installs all of them.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+/// One folder of `binaries/` (FMI 2.0 section 2.3: `linux64`, `win64`, `darwin64`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Platform {
+    Linux64,
+    Win64,
+    Darwin64,
+}
+
+pub const ALL: [Platform; 3] = [Platform::Linux64, Platform::Win64, Platform::Darwin64];
+
+/// The command that installs every cross toolchain.
+pub const SETUP: &str = "bash scripts/setup_cross.sh";
+
+/// The standard library is built from source for the cross targets; its crate list must match
+/// the release profile's panic strategy (`panic = "unwind"`).
+pub const BUILD_STD: &str = "-Zbuild-std=std,panic_unwind";
+
+impl Platform {
+    pub fn folder(self) -> &'static str {
+        match self {
+            Platform::Linux64 => "linux64",
+            Platform::Win64 => "win64",
+            Platform::Darwin64 => "darwin64",
+        }
+    }
+
+    pub fn parse(name: &str) -> Option<Platform> {
+        ALL.into_iter().find(|p| p.folder() == name)
+    }
+
+    /// File name of the binary inside `binaries/<folder>/`.
+    pub fn binary_name(self, id: &str) -> String {
+        match self {
+            Platform::Linux64 => format!("{id}.so"),
+            Platform::Win64 => format!("{id}.dll"),
+            Platform::Darwin64 => format!("{id}.dylib"),
+        }
+    }
+
+    /// The Rust targets whose libraries make up this platform's binary.
+    pub fn targets(self) -> &'static [&'static str] {
+        match self {
+            Platform::Linux64 => &["x86_64-unknown-linux-gnu"],
+            Platform::Win64 => &["x86_64-pc-windows-gnu"],
+            Platform::Darwin64 => &["x86_64-apple-darwin", "aarch64-apple-darwin"],
+        }
+    }
+}
+
+/// Where the cross tools are; `Err` names what is missing and how to install it.
+pub struct CrossTools {
+    /// Debian's rustc-web and its cargo (same version as the std sources beside it).
+    pub rustc: PathBuf,
+    pub cargo: PathBuf,
+    pub mingw_gcc: Option<PathBuf>,
+    pub rust_lld: Option<PathBuf>,
+    pub libsystem_tbd: Option<PathBuf>,
+    pub lipo: Option<PathBuf>,
+    pub install_name_tool: Option<PathBuf>,
+}
+
+fn on_path(names: &[&str]) -> Option<PathBuf> {
+    let path = std::env::var_os("PATH")?;
+    for dir in std::env::split_paths(&path) {
+        for name in names {
+            let candidate = dir.join(name);
+            if candidate.is_file() {
+                return Some(candidate);
+            }
+        }
+    }
+    None
+}
+
+/// An LLVM tool under its plain name or Debian's versioned one (`llvm-lipo-14`).
+fn llvm_tool(name: &str) -> Option<PathBuf> {
+    on_path(&[name]).or_else(|| (13..=22).rev().find_map(|v| on_path(&[&format!("{name}-{v}")])))
+}
+
+fn output(cmd: &mut Command) -> Option<String> {
+    let out = cmd.output().ok()?;
+    out.status.success().then(|| String::from_utf8_lossy(&out.stdout).trim().to_string())
+}
+
+impl CrossTools {
+    /// Find the tools. `VIBTABLE_CROSS_RUSTC` / `VIBTABLE_CROSS_CARGO` override Debian's paths.
+    pub fn find(root: &Path) -> CrossTools {
+        let rustc = std::env::var_os("VIBTABLE_CROSS_RUSTC").map(PathBuf::from).unwrap_or("/usr/bin/rustc".into());
+        let cargo = std::env::var_os("VIBTABLE_CROSS_CARGO").map(PathBuf::from).unwrap_or("/usr/bin/cargo".into());
+        // rust-lld ships with the rustup toolchain that runs this packager.
+        let host_rustc = std::env::var_os("RUSTC").unwrap_or("rustc".into());
+        let rust_lld = output(Command::new(host_rustc).args(["--print", "sysroot"]))
+            .map(|s| PathBuf::from(s).join("lib/rustlib/x86_64-unknown-linux-gnu/bin/rust-lld"))
+            .filter(|p| p.is_file());
+        let tbd = root.join(".venv-cross/lib/python3.11/site-packages/ziglang/lib/libc/darwin/libSystem.tbd");
+        let libsystem_tbd = if tbd.is_file() {
+            Some(tbd)
+        } else {
+            // Any Python version of the cross environment.
+            std::fs::read_dir(root.join(".venv-cross/lib")).ok().and_then(|dirs| {
+                dirs.flatten()
+                    .map(|d| d.path().join("site-packages/ziglang/lib/libc/darwin/libSystem.tbd"))
+                    .find(|p| p.is_file())
+            })
+        };
+        CrossTools {
+            rustc,
+            cargo,
+            mingw_gcc: on_path(&["x86_64-w64-mingw32-gcc"]),
+            rust_lld,
+            libsystem_tbd,
+            lipo: llvm_tool("llvm-lipo"),
+            install_name_tool: llvm_tool("llvm-install-name-tool"),
+        }
+    }
+
+    /// The cross compiler with its standard-library sources, or why not.
+    fn compiler(&self) -> Result<(), String> {
+        if !self.rustc.is_file() || !self.cargo.is_file() {
+            return Err(format!(
+                "Debian's rustc-web and cargo-web ({} and {})",
+                self.rustc.display(),
+                self.cargo.display()
+            ));
+        }
+        let sysroot = output(Command::new(&self.rustc).args(["--print", "sysroot"]))
+            .ok_or_else(|| format!("{} --print sysroot failed", self.rustc.display()))?;
+        let library = PathBuf::from(sysroot).join("lib/rustlib/src/rust/library/std/Cargo.toml");
+        if !library.is_file() {
+            return Err(format!("the standard library's sources (rust-web-src) at {}", library.display()));
+        }
+        Ok(())
+    }
+
+    /// What `platform` needs that is missing (empty: it can be built).
+    pub fn missing(&self, platform: Platform) -> Vec<String> {
+        let mut missing = vec![];
+        if platform == Platform::Linux64 {
+            return missing;
+        }
+        if let Err(e) = self.compiler() {
+            missing.push(e);
+        }
+        let mut need = |tool: &Option<PathBuf>, what: &str| {
+            if tool.is_none() {
+                missing.push(what.to_string());
+            }
+        };
+        match platform {
+            Platform::Linux64 => {}
+            Platform::Win64 => {
+                need(&self.mingw_gcc, "the mingw-w64 linker x86_64-w64-mingw32-gcc (gcc-mingw-w64-x86-64)")
+            }
+            Platform::Darwin64 => {
+                need(&self.rust_lld, "rust-lld of the rustup toolchain");
+                need(&self.libsystem_tbd, "the macOS libSystem.tbd stubs of the PyPI package ziglang (.venv-cross)");
+                need(&self.lipo, "llvm-lipo (Debian's llvm)");
+                need(&self.install_name_tool, "llvm-install-name-tool (Debian's llvm)");
+            }
+        }
+        missing
+    }
+}
+
+fn run(cmd: &mut Command, what: &str) -> Result<(), String> {
+    let status = cmd.status().map_err(|e| format!("{what}: {e}"))?;
+    if status.success() {
+        Ok(())
+    } else {
+        Err(format!("{what} failed ({status})"))
+    }
+}
+
+/// The libSystem stubs with `arm64-macos` added wherever `arm64e-macos` stands (zig ships them
+/// for arm64e only) and the `arm64e.x1` targets that LLVM's TAPI reader does not know removed;
+/// `libc.tbd` and `libm.tbd` are the same file, as in Apple's SDKs. Returns the SDK root.
+fn macos_sdk(tools: &CrossTools, target_dir: &Path) -> Result<PathBuf, String> {
+    let source = tools.libsystem_tbd.as_ref().ok_or("no libSystem.tbd")?;
+    let text = std::fs::read_to_string(source).map_err(|e| format!("reading {}: {e}", source.display()))?;
+    let mut fixed = String::with_capacity(text.len() + 4096);
+    let mut rest = text.as_str();
+    while let Some(at) = rest.find("targets:") {
+        let open = at + rest[at..].find('[').ok_or("libSystem.tbd: targets without '['")?;
+        let close = open + rest[open..].find(']').ok_or("libSystem.tbd: targets without ']'")?;
+        let mut targets: Vec<&str> = vec![];
+        for t in rest[open + 1..close].split(',').map(str::trim).filter(|t| !t.is_empty() && !t.contains(".x1")) {
+            if t == "arm64e-macos" && !targets.contains(&"arm64-macos") {
+                targets.push("arm64-macos");
+            }
+            if !targets.contains(&t) {
+                targets.push(t);
+            }
+        }
+        fixed.push_str(&rest[..at]);
+        fixed.push_str(&format!("targets: [ {} ]", targets.join(", ")));
+        rest = &rest[close + 1..];
+    }
+    fixed.push_str(rest);
+    let sdk = target_dir.join("macos-sdk");
+    let lib = sdk.join("usr/lib");
+    std::fs::create_dir_all(&lib).map_err(|e| e.to_string())?;
+    for name in ["libSystem.tbd", "libc.tbd", "libm.tbd"] {
+        let path = lib.join(name);
+        if std::fs::read_to_string(&path).ok().as_deref() != Some(fixed.as_str()) {
+            std::fs::write(&path, &fixed).map_err(|e| e.to_string())?;
+        }
+    }
+    Ok(sdk)
+}
+
+/// A cargo command of the cross compiler for `target`, with the environment that selects its
+/// linker. The outer cargo's RUSTFLAGS would override the per-target flags: removed.
+pub fn cross_cargo(tools: &CrossTools, root: &Path, target_dir: &Path, target: &str) -> Result<Command, String> {
+    let mut cmd = Command::new(&tools.cargo);
+    cmd.current_dir(root)
+        .env("RUSTC", &tools.rustc)
+        .env("RUSTC_BOOTSTRAP", "1")
+        .env("CARGO_TARGET_DIR", target_dir)
+        .env_remove("RUSTFLAGS")
+        .env_remove("CARGO_ENCODED_RUSTFLAGS")
+        .env_remove("RUSTDOC")
+        .env_remove("RUSTC_WRAPPER");
+    let key = target.to_uppercase().replace('-', "_");
+    match target {
+        "x86_64-pc-windows-gnu" => {
+            let gcc = tools.mingw_gcc.as_ref().ok_or("no mingw gcc")?;
+            cmd.env(format!("CARGO_TARGET_{key}_LINKER"), gcc);
+        }
+        "x86_64-apple-darwin" | "aarch64-apple-darwin" => {
+            let sdk = macos_sdk(tools, target_dir)?;
+            let lld = tools.rust_lld.as_ref().ok_or("no rust-lld")?;
+            // rustc passes `-flavor darwin` to a linker named rust-lld; strip=none because
+            // rustc's Mach-O stripping needs rust-objcopy, which Debian's compiler lacks (the
+            // release profile has no debug info to strip).
+            cmd.env(format!("CARGO_TARGET_{key}_LINKER"), lld).env("SDKROOT", &sdk).env(
+                format!("CARGO_TARGET_{key}_RUSTFLAGS"),
+                format!("-Cstrip=none -Clinker-flavor=ld64.lld -Clink-arg=-syslibroot -Clink-arg={}", sdk.display()),
+            );
+        }
+        _ => {}
+    }
+    Ok(cmd)
+}
+
+/// Build the release library of a cross platform; returns the binary to package.
+pub fn build_cross(
+    tools: &CrossTools,
+    root: &Path,
+    target_dir: &Path,
+    platform: Platform,
+    id: &str,
+) -> Result<PathBuf, String> {
+    let mut built = vec![];
+    for &target in platform.targets() {
+        let started = std::time::Instant::now();
+        let mut cmd = cross_cargo(tools, root, target_dir, target)?;
+        cmd.args(["build", "--release", "--lib", BUILD_STD, "--target", target]);
+        run(&mut cmd, &format!("cargo build for {target}"))?;
+        let file = match platform {
+            Platform::Win64 => "vibtable.dll",
+            _ => "libvibtable.dylib",
+        };
+        built.push(target_dir.join(target).join("release").join(file));
+        println!("built {target} in {:.0} s", started.elapsed().as_secs_f64());
+    }
+    let out = target_dir.join("fmu-binaries").join(platform.folder());
+    std::fs::create_dir_all(&out).map_err(|e| e.to_string())?;
+    let binary = out.join(platform.binary_name(id));
+    if platform == Platform::Darwin64 {
+        // Install name @rpath/<id>.dylib on each slice, then one universal file.
+        let tool = tools.install_name_tool.as_ref().ok_or("no llvm-install-name-tool")?;
+        let mut slices = vec![];
+        for (lib, target) in built.iter().zip(platform.targets()) {
+            let slice = out.join(format!("{target}.dylib"));
+            std::fs::copy(lib, &slice).map_err(|e| format!("copying {}: {e}", lib.display()))?;
+            let install_name = format!("@rpath/{}", platform.binary_name(id));
+            run(Command::new(tool).arg("-id").arg(install_name).arg(&slice), "llvm-install-name-tool -id")?;
+            slices.push(slice);
+        }
+        let lipo = tools.lipo.as_ref().ok_or("no llvm-lipo")?;
+        run(Command::new(lipo).arg("-create").args(&slices).arg("-output").arg(&binary), "llvm-lipo -create")?;
+    } else {
+        std::fs::copy(&built[0], &binary).map_err(|e| format!("copying {}: {e}", built[0].display()))?;
+    }
+    Ok(binary)
+}

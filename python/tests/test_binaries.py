@@ -1,0 +1,115 @@
+"""Every binary in the archive (issue 9): it exports exactly the FMI 2.0 functions of its
+interfaces and nothing else (no Rust symbols), and depends only on the platform's system
+libraries. Read with LLVM's object tools (Debian's llvm, installed by scripts/setup_cross.sh), an
+implementation independent of the compiler and linker that made the binaries."""
+
+import re
+import shutil
+import subprocess
+import zipfile
+
+import pytest
+
+# FMI 2.0.4, fmi2Functions.h: the 25 functions common to both interfaces, the 10 of Model
+# Exchange and the 9 of Co-Simulation. The FMU implements both interfaces.
+COMMON = """fmi2GetTypesPlatform fmi2GetVersion fmi2SetDebugLogging fmi2Instantiate fmi2FreeInstance
+fmi2SetupExperiment fmi2EnterInitializationMode fmi2ExitInitializationMode fmi2Terminate fmi2Reset
+fmi2GetReal fmi2GetInteger fmi2GetBoolean fmi2GetString fmi2SetReal fmi2SetInteger fmi2SetBoolean
+fmi2SetString fmi2GetFMUstate fmi2SetFMUstate fmi2FreeFMUstate fmi2SerializedFMUstateSize
+fmi2SerializeFMUstate fmi2DeSerializeFMUstate fmi2GetDirectionalDerivative""".split()
+MODEL_EXCHANGE = """fmi2EnterEventMode fmi2NewDiscreteStates fmi2EnterContinuousTimeMode
+fmi2CompletedIntegratorStep fmi2SetTime fmi2SetContinuousStates fmi2GetDerivatives
+fmi2GetEventIndicators fmi2GetContinuousStates fmi2GetNominalsOfContinuousStates""".split()
+CO_SIMULATION = """fmi2SetRealInputDerivatives fmi2GetRealOutputDerivatives fmi2DoStep fmi2CancelStep
+fmi2GetStatus fmi2GetRealStatus fmi2GetIntegerStatus fmi2GetBooleanStatus
+fmi2GetStringStatus""".split()
+FMI2 = set(COMMON + MODEL_EXCHANGE + CO_SIMULATION)
+
+# System libraries each platform provides on every supported version.
+SYSTEM = {
+    # glibc (libc, libm, the dynamic loader) and the GCC runtime every Linux distribution has.
+    "linux64": re.compile(r"^(libc\.so\.6|libm\.so\.6|libgcc_s\.so\.1|ld-linux-x86-64\.so\.2|libpthread\.so\.0|libdl\.so\.2)$"),
+    # Windows system DLLs (the Win32 API sets are part of Windows 10 and later).
+    "win64": re.compile(r"^(kernel32|ntdll|msvcrt|bcryptprimitives|userenv|ws2_32|advapi32|api-ms-win-[a-z0-9-]+)\.dll$", re.I),
+    # macOS: libSystem (which re-exports libc, libm, libpthread...) and libiconv.
+    "darwin64": re.compile(r"^/usr/lib/(libSystem\.B|libiconv\.2)\.dylib$"),
+}
+
+TOOLS = {name: shutil.which(name) or shutil.which(name + "-14") for name in ("llvm-readobj", "llvm-nm", "llvm-objdump")}
+
+
+def run(*args):
+    return subprocess.run(args, check=True, capture_output=True, text=True).stdout
+
+
+@pytest.fixture(scope="module")
+def binaries(fmu_path, tmp_path_factory):
+    if not all(TOOLS.values()):
+        pytest.fail(f"LLVM object tools missing ({TOOLS}): run bash scripts/setup_cross.sh")
+    out = tmp_path_factory.mktemp("binaries")
+    found = {}
+    with zipfile.ZipFile(fmu_path) as z:
+        for name in z.namelist():
+            parts = name.split("/")
+            if parts[0] == "binaries" and len(parts) == 3 and parts[2]:
+                found[parts[1]] = z.extract(name, out)
+    return found
+
+
+def test_the_archive_carries_every_desktop_platform(binaries):
+    # scripts/test.sh packages with --platforms all.
+    assert sorted(binaries) == ["darwin64", "linux64", "win64"]
+
+
+def exports_and_dependencies(platform, path):
+    """(exported names, needed libraries) per architecture slice."""
+    if platform == "linux64":
+        names = run(TOOLS["llvm-nm"], "-D", "--defined-only", "--format=just-symbols", path).split()
+        needed = re.findall(r"NEEDED\s+Shared library: \[([^\]]+)\]", run(TOOLS["llvm-readobj"], "--dynamic-table", path))
+        return {"x86_64": (set(names), needed)}
+    if platform == "win64":
+        names = re.findall(r"^\s*Name: (\S+)$", run(TOOLS["llvm-readobj"], "--coff-exports", path), re.M)
+        needed = re.findall(r"Import \{\s*Name: (\S+)", run(TOOLS["llvm-readobj"], "--coff-imports", path))
+        return {"x86_64": (set(names), needed)}
+    slices = {}
+    for arch in ("x86_64", "arm64"):
+        names = run(TOOLS["llvm-nm"], "-gU", "--format=just-symbols", f"--arch={arch}", path).split()
+        used = run(TOOLS["llvm-objdump"], "--macho", "--dylibs-used", f"--arch={arch}", path)
+        needed = [line.split(" (")[0].strip() for line in used.splitlines()[1:] if line.strip()]
+        # Mach-O C symbols carry a leading underscore.
+        slices[arch] = ({n[1:] if n.startswith("_") else n for n in names}, needed)
+    return slices
+
+
+@pytest.mark.parametrize("platform", ["linux64", "win64", "darwin64"])
+def test_exports_exactly_the_fmi2_functions_and_needs_only_system_libraries(binaries, platform):
+    slices = exports_and_dependencies(platform, binaries[platform])
+    if platform == "darwin64":
+        assert sorted(slices) == ["arm64", "x86_64"], "universal binary with both slices"
+    for arch, (names, needed) in slices.items():
+        assert names == FMI2, f"{platform}/{arch}: extra {sorted(names - FMI2)[:10]}, missing {sorted(FMI2 - names)}"
+        assert needed, f"{platform}/{arch}: no dependencies read"
+        for lib in needed:
+            if platform == "darwin64" and lib.startswith("@rpath/"):
+                continue  # its own install name, listed first by --dylibs-used
+            assert SYSTEM[platform].match(lib), f"{platform}/{arch} depends on {lib}"
+
+
+def test_darwin_binary_names_itself_by_rpath_and_states_its_minimum_macos(binaries):
+    path = binaries["darwin64"]
+    for arch, minimum in (("x86_64", "10.12"), ("arm64", "11.0")):
+        ident = run(TOOLS["llvm-objdump"], "--macho", "--dylib-id", f"--arch={arch}", path).split()
+        assert ident[-1] == "@rpath/VibrationTable.dylib"
+        headers = run(TOOLS["llvm-objdump"], "--macho", "--private-headers", f"--arch={arch}", path)
+        # The minimum stated in README.md (rustc's defaults for the two targets): LC_BUILD_VERSION's
+        # minos, or LC_VERSION_MIN_MACOSX's version, which the linker writes for macOS < 10.14.
+        assert re.search(r"(minos|version) " + re.escape(minimum) + r"\b", headers), f"{arch}: minimum != {minimum}"
+
+
+def test_linux_binary_needs_glibc_2_34_at_most(binaries):
+    # README states glibc 2.34 as the oldest supported: built on Debian 12, the binary takes the
+    # symbol versions of glibc 2.34, where libpthread and libdl moved into libc.
+    text = run(TOOLS["llvm-objdump"], "-T", binaries["linux64"])
+    versions = {tuple(int(x) for x in v.split(".")) for v in re.findall(r"GLIBC_(\d+\.\d+(?:\.\d+)?)", text)}
+    assert versions, "no GLIBC symbol versions read"
+    assert max(versions) <= (2, 34), f"needs glibc {max(versions)}"
