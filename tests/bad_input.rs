@@ -317,7 +317,7 @@ fn cases() -> Vec<Case> {
             (fns().set_real_input_derivatives)(s.component, &vr("cx"), 1, &1, &1.0)
         }),
         // ---- FMU states
-        case("SetFMUstate foreign pointer", Initialized, Error, "not made by fmi2GetFMUstate", |s| unsafe {
+        case("SetFMUstate foreign pointer", Initialized, Error, "not a live state of this FMU", |s| unsafe {
             let mut foreign = [0u64; 512];
             (fns().set_fmu_state)(s.component, foreign.as_mut_ptr() as Fmi2FmuState)
         }),

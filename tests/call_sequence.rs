@@ -1,7 +1,9 @@
-//! Every function of the standard called in every reachable state where the standard forbids
-//! it: each answers fmi2Error with "Illegal call sequence" and leaves the instance as it was.
-//! The allowed states come from the masks of the FMI 2.0 state machine (section 4.2.4 for
-//! Co-Simulation, 3.2.3 for Model Exchange), as `fmi2::instance::masks` encodes them.
+//! Every function of the standard called in every reachable state, Co-Simulation and Model
+//! Exchange, against an oracle written from the standard's state-machine tables (FMI 2.0.4
+//! section 4.2.4 for Co-Simulation, section 3.2.3 for Model Exchange), not from the code's masks:
+//! where the table forbids a call it answers fmi2Error with "Illegal call sequence" and leaves
+//! the instance as it was (its serialized state bit for bit); where the table allows it, it is
+//! not refused for the call sequence.
 
 mod common;
 
@@ -9,121 +11,239 @@ use common::importer::Slave;
 use common::*;
 use std::ffi::c_int;
 use std::ptr::{null, null_mut};
-use vibtable::fmi2::instance::{masks, state_name, states};
+use vibtable::fmi2::instance::states;
 use vibtable::fmi2::types::*;
 use vibtable::fmi2::variables::GUID;
 
 type Call = fn(Fmi2Component) -> Fmi2Status;
 
-/// (function, allowed states, a call with harmless arguments).
-fn calls() -> Vec<(&'static str, u32, Call)> {
+/// The states of the two tables, as the standard names them.
+const STATES: [(&str, u32); 9] = [
+    ("instantiated", states::INSTANTIATED),
+    ("initializationMode", states::INITIALIZATION_MODE),
+    ("stepComplete", states::STEP_COMPLETE),
+    ("stepFailed", states::STEP_FAILED),
+    ("stepCanceled", states::STEP_CANCELED),
+    ("terminated", states::TERMINATED),
+    ("error", states::ERROR),
+    ("eventMode", states::EVENT_MODE),
+    ("continuousTimeMode", states::CONTINUOUS_TIME_MODE),
+];
+
+/// The oracle: (function, states where FMI 2.0.4 section 4.2.4's Co-Simulation table marks it,
+/// states where section 3.2.3's Model Exchange table marks it). "-" means the function is not
+/// in that interface's table at all: refused in every state. (stepInProgress and fatal are not
+/// reachable here: fmi2DoStep never returns fmi2Pending, and no test call panics.)
+const ORACLE: [(&str, &str, &str); 44 - 3] = [
+    (
+        "fmi2SetDebugLogging",
+        "instantiated initializationMode stepComplete stepFailed stepCanceled terminated error",
+        "instantiated initializationMode eventMode continuousTimeMode terminated error",
+    ),
+    ("fmi2SetupExperiment", "instantiated", "instantiated"),
+    ("fmi2EnterInitializationMode", "instantiated", "instantiated"),
+    ("fmi2ExitInitializationMode", "initializationMode", "initializationMode"),
+    ("fmi2Terminate", "stepComplete stepFailed", "eventMode continuousTimeMode"),
+    (
+        "fmi2Reset",
+        "instantiated initializationMode stepComplete stepFailed stepCanceled terminated error",
+        "instantiated initializationMode eventMode continuousTimeMode terminated error",
+    ),
+    (
+        "fmi2GetReal",
+        "initializationMode stepComplete stepFailed stepCanceled terminated error",
+        "initializationMode eventMode continuousTimeMode terminated error",
+    ),
+    (
+        "fmi2GetInteger",
+        "initializationMode stepComplete stepFailed stepCanceled terminated error",
+        "initializationMode eventMode continuousTimeMode terminated error",
+    ),
+    (
+        "fmi2GetBoolean",
+        "initializationMode stepComplete stepFailed stepCanceled terminated error",
+        "initializationMode eventMode continuousTimeMode terminated error",
+    ),
+    (
+        "fmi2GetString",
+        "initializationMode stepComplete stepFailed stepCanceled terminated error",
+        "initializationMode eventMode continuousTimeMode terminated error",
+    ),
+    (
+        "fmi2SetReal",
+        "instantiated initializationMode stepComplete",
+        "instantiated initializationMode eventMode continuousTimeMode",
+    ),
+    ("fmi2SetInteger", "instantiated initializationMode stepComplete", "instantiated initializationMode eventMode"),
+    ("fmi2SetBoolean", "instantiated initializationMode stepComplete", "instantiated initializationMode eventMode"),
+    ("fmi2SetString", "instantiated initializationMode stepComplete", "instantiated initializationMode eventMode"),
+    (
+        "fmi2GetFMUstate",
+        "instantiated initializationMode stepComplete stepFailed stepCanceled terminated error",
+        "instantiated initializationMode eventMode continuousTimeMode terminated error",
+    ),
+    (
+        "fmi2SetFMUstate",
+        "instantiated initializationMode stepComplete stepFailed stepCanceled terminated error",
+        "instantiated initializationMode eventMode continuousTimeMode terminated error",
+    ),
+    (
+        "fmi2FreeFMUstate",
+        "instantiated initializationMode stepComplete stepFailed stepCanceled terminated error",
+        "instantiated initializationMode eventMode continuousTimeMode terminated error",
+    ),
+    (
+        "fmi2SerializedFMUstateSize",
+        "instantiated initializationMode stepComplete stepFailed stepCanceled terminated error",
+        "instantiated initializationMode eventMode continuousTimeMode terminated error",
+    ),
+    (
+        "fmi2SerializeFMUstate",
+        "instantiated initializationMode stepComplete stepFailed stepCanceled terminated error",
+        "instantiated initializationMode eventMode continuousTimeMode terminated error",
+    ),
+    (
+        "fmi2DeSerializeFMUstate",
+        "instantiated initializationMode stepComplete stepFailed stepCanceled terminated error",
+        "instantiated initializationMode eventMode continuousTimeMode terminated error",
+    ),
+    (
+        "fmi2GetDirectionalDerivative",
+        "initializationMode stepComplete stepFailed stepCanceled terminated error",
+        "initializationMode eventMode continuousTimeMode terminated error",
+    ),
+    ("fmi2SetRealInputDerivatives", "instantiated initializationMode stepComplete", "-"),
+    ("fmi2GetRealOutputDerivatives", "stepComplete stepFailed stepCanceled terminated error", "-"),
+    ("fmi2DoStep", "stepComplete", "-"),
+    ("fmi2CancelStep", "stepInProgress", "-"),
+    ("fmi2GetStatus", "stepComplete stepInProgress stepFailed terminated", "-"),
+    ("fmi2GetRealStatus", "stepComplete stepInProgress stepFailed terminated", "-"),
+    ("fmi2GetIntegerStatus", "stepComplete stepInProgress stepFailed terminated", "-"),
+    ("fmi2GetBooleanStatus", "stepComplete stepInProgress stepFailed terminated", "-"),
+    ("fmi2GetStringStatus", "stepComplete stepInProgress stepFailed terminated", "-"),
+    ("fmi2EnterEventMode", "-", "eventMode continuousTimeMode"),
+    ("fmi2NewDiscreteStates", "-", "eventMode"),
+    ("fmi2EnterContinuousTimeMode", "-", "eventMode"),
+    ("fmi2CompletedIntegratorStep", "-", "continuousTimeMode"),
+    ("fmi2SetTime", "-", "eventMode continuousTimeMode"),
+    ("fmi2SetContinuousStates", "-", "continuousTimeMode"),
+    ("fmi2GetDerivatives", "-", "eventMode continuousTimeMode terminated error"),
+    ("fmi2GetEventIndicators", "-", "initializationMode eventMode continuousTimeMode terminated error"),
+    ("fmi2GetContinuousStates", "-", "initializationMode eventMode continuousTimeMode terminated error"),
+    ("fmi2GetNominalsOfContinuousStates", "-", "instantiated eventMode continuousTimeMode terminated error"),
+    // fmi2GetTypesPlatform, fmi2GetVersion, fmi2Instantiate and fmi2FreeInstance take no
+    // instance state (the first three) or end the instance (the last); tested in c_api.rs.
+    (
+        "fmi2FreeInstance",
+        "instantiated initializationMode stepComplete stepFailed stepCanceled terminated error",
+        "instantiated initializationMode eventMode continuousTimeMode terminated error",
+    ),
+];
+
+/// Is `function` allowed in `state` of interface `fmu_type`, by the oracle?
+fn allowed(function: &str, fmu_type: c_int, state: u32) -> bool {
+    let (_, cs, me) =
+        ORACLE.iter().find(|(f, _, _)| *f == function).unwrap_or_else(|| panic!("{function} not in the oracle"));
+    let row = if fmu_type == FMI2_MODEL_EXCHANGE { me } else { cs };
+    let name = STATES.iter().find(|(_, bit)| *bit == state).unwrap().0;
+    row.split_whitespace().any(|s| s == name)
+}
+
+/// (function, a call with harmless arguments).
+fn calls() -> Vec<(&'static str, Call)> {
     // SAFETY (all closures): a live instance; null arrays only with zero lengths, and every
     // pointer that is written points to a local of the right size.
     vec![
-        ("fmi2SetDebugLogging", masks::SET_DEBUG_LOGGING, |c| unsafe {
-            (library().fns.set_debug_logging)(c, 0, 0, null())
-        }),
-        ("fmi2SetupExperiment", masks::SETUP_EXPERIMENT, |c| unsafe {
-            (library().fns.setup_experiment)(c, 0, 0.0, 0.0, 0, 0.0)
-        }),
-        ("fmi2EnterInitializationMode", masks::ENTER_INITIALIZATION_MODE, |c| unsafe {
-            (library().fns.enter_initialization_mode)(c)
-        }),
-        ("fmi2ExitInitializationMode", masks::EXIT_INITIALIZATION_MODE, |c| unsafe {
-            (library().fns.exit_initialization_mode)(c)
-        }),
-        ("fmi2Terminate", masks::TERMINATE, |c| unsafe { (library().fns.terminate)(c) }),
-        ("fmi2Reset", masks::RESET, |c| unsafe { (library().fns.reset)(c) }),
-        ("fmi2GetReal", masks::GET_VALUES, |c| unsafe { (library().fns.get_real)(c, null(), 0, null_mut()) }),
-        ("fmi2GetInteger", masks::GET_VALUES, |c| unsafe { (library().fns.get_integer)(c, null(), 0, null_mut()) }),
-        ("fmi2GetBoolean", masks::GET_VALUES, |c| unsafe { (library().fns.get_boolean)(c, null(), 0, null_mut()) }),
-        ("fmi2GetString", masks::GET_VALUES, |c| unsafe { (library().fns.get_string)(c, null(), 0, null_mut()) }),
-        ("fmi2SetReal", masks::SET_REAL, |c| unsafe { (library().fns.set_real)(c, null(), 0, null()) }),
-        ("fmi2SetInteger", masks::SET_OTHER, |c| unsafe { (library().fns.set_integer)(c, null(), 0, null()) }),
-        ("fmi2SetBoolean", masks::SET_OTHER, |c| unsafe { (library().fns.set_boolean)(c, null(), 0, null()) }),
-        ("fmi2SetString", masks::SET_OTHER, |c| unsafe { (library().fns.set_string)(c, null(), 0, null()) }),
-        ("fmi2GetFMUstate", masks::FMU_STATE, |c| unsafe {
+        ("fmi2SetDebugLogging", |c| unsafe { (library().fns.set_debug_logging)(c, 0, 0, null()) }),
+        ("fmi2SetupExperiment", |c| unsafe { (library().fns.setup_experiment)(c, 0, 0.0, 0.0, 0, 0.0) }),
+        ("fmi2EnterInitializationMode", |c| unsafe { (library().fns.enter_initialization_mode)(c) }),
+        ("fmi2ExitInitializationMode", |c| unsafe { (library().fns.exit_initialization_mode)(c) }),
+        ("fmi2Terminate", |c| unsafe { (library().fns.terminate)(c) }),
+        ("fmi2Reset", |c| unsafe { (library().fns.reset)(c) }),
+        ("fmi2GetReal", |c| unsafe { (library().fns.get_real)(c, null(), 0, null_mut()) }),
+        ("fmi2GetInteger", |c| unsafe { (library().fns.get_integer)(c, null(), 0, null_mut()) }),
+        ("fmi2GetBoolean", |c| unsafe { (library().fns.get_boolean)(c, null(), 0, null_mut()) }),
+        ("fmi2GetString", |c| unsafe { (library().fns.get_string)(c, null(), 0, null_mut()) }),
+        ("fmi2SetReal", |c| unsafe { (library().fns.set_real)(c, null(), 0, null()) }),
+        ("fmi2SetInteger", |c| unsafe { (library().fns.set_integer)(c, null(), 0, null()) }),
+        ("fmi2SetBoolean", |c| unsafe { (library().fns.set_boolean)(c, null(), 0, null()) }),
+        ("fmi2SetString", |c| unsafe { (library().fns.set_string)(c, null(), 0, null()) }),
+        ("fmi2GetFMUstate", |c| unsafe {
             let mut st = null_mut();
             let status = (library().fns.get_fmu_state)(c, &mut st);
             (library().fns.free_fmu_state)(c, &mut st);
             status
         }),
-        ("fmi2SetFMUstate", masks::FMU_STATE, |c| unsafe { (library().fns.set_fmu_state)(c, null_mut()) }),
-        ("fmi2FreeFMUstate", masks::FMU_STATE, |c| unsafe {
+        ("fmi2SetFMUstate", |c| unsafe { (library().fns.set_fmu_state)(c, null_mut()) }),
+        ("fmi2FreeFMUstate", |c| unsafe {
             let mut st = null_mut();
             (library().fns.free_fmu_state)(c, &mut st)
         }),
-        ("fmi2SerializedFMUstateSize", masks::FMU_STATE, |c| unsafe {
+        ("fmi2SerializedFMUstateSize", |c| unsafe {
             let mut n = 0usize;
             (library().fns.serialized_fmu_state_size)(c, null_mut(), &mut n)
         }),
-        ("fmi2SerializeFMUstate", masks::FMU_STATE, |c| unsafe {
-            (library().fns.serialize_fmu_state)(c, null_mut(), null_mut(), 0)
-        }),
-        ("fmi2DeSerializeFMUstate", masks::FMU_STATE, |c| unsafe {
+        ("fmi2SerializeFMUstate", |c| unsafe { (library().fns.serialize_fmu_state)(c, null_mut(), null_mut(), 0) }),
+        ("fmi2DeSerializeFMUstate", |c| unsafe {
             let mut st = null_mut();
             (library().fns.deserialize_fmu_state)(c, null(), 0, &mut st)
         }),
-        ("fmi2GetDirectionalDerivative", masks::DIRECTIONAL_DERIVATIVE, |c| unsafe {
+        ("fmi2GetDirectionalDerivative", |c| unsafe {
             (library().fns.get_directional_derivative)(c, null(), 0, null(), 0, null(), null_mut())
         }),
-        ("fmi2SetRealInputDerivatives", masks::SET_REAL_INPUT_DERIVATIVES, |c| unsafe {
+        ("fmi2SetRealInputDerivatives", |c| unsafe {
             (library().fns.set_real_input_derivatives)(c, null(), 0, null(), null())
         }),
-        ("fmi2GetRealOutputDerivatives", masks::GET_REAL_OUTPUT_DERIVATIVES, |c| unsafe {
+        ("fmi2GetRealOutputDerivatives", |c| unsafe {
             (library().fns.get_real_output_derivatives)(c, null(), 0, null(), null_mut())
         }),
-        ("fmi2DoStep", masks::DO_STEP, |c| unsafe { (library().fns.do_step)(c, 0.0, 1e-3, 0) }),
-        ("fmi2CancelStep", masks::CANCEL_STEP, |c| unsafe { (library().fns.cancel_step)(c) }),
-        ("fmi2GetStatus", masks::GET_STATUS, |c| unsafe {
+        ("fmi2DoStep", |c| unsafe { (library().fns.do_step)(c, 0.0, 1e-3, 0) }),
+        ("fmi2CancelStep", |c| unsafe { (library().fns.cancel_step)(c) }),
+        ("fmi2GetStatus", |c| unsafe {
             let mut v: c_int = 0;
             (library().fns.get_status)(c, FMI2_DO_STEP_STATUS, &mut v)
         }),
-        ("fmi2GetRealStatus", masks::GET_STATUS, |c| unsafe {
+        ("fmi2GetRealStatus", |c| unsafe {
             let mut v = 0.0;
             (library().fns.get_real_status)(c, FMI2_LAST_SUCCESSFUL_TIME, &mut v)
         }),
-        ("fmi2GetIntegerStatus", masks::GET_STATUS, |c| unsafe {
+        ("fmi2GetIntegerStatus", |c| unsafe {
             let mut v: c_int = 0;
             (library().fns.get_integer_status)(c, FMI2_DO_STEP_STATUS, &mut v)
         }),
-        ("fmi2GetBooleanStatus", masks::GET_STATUS, |c| unsafe {
+        ("fmi2GetBooleanStatus", |c| unsafe {
             let mut v: c_int = 0;
             (library().fns.get_boolean_status)(c, FMI2_TERMINATED, &mut v)
         }),
-        ("fmi2GetStringStatus", masks::GET_STATUS, |c| unsafe {
+        ("fmi2GetStringStatus", |c| unsafe {
             let mut v: Fmi2String = null();
             (library().fns.get_string_status)(c, FMI2_PENDING_STATUS, &mut v)
         }),
-        ("fmi2EnterEventMode", masks::ENTER_EVENT_MODE, |c| unsafe { (library().fns.enter_event_mode)(c) }),
-        ("fmi2NewDiscreteStates", masks::NEW_DISCRETE_STATES, |c| unsafe {
+        ("fmi2EnterEventMode", |c| unsafe { (library().fns.enter_event_mode)(c) }),
+        ("fmi2NewDiscreteStates", |c| unsafe {
             let mut info = [0u64; 8];
             (library().fns.new_discrete_states)(c, info.as_mut_ptr() as *mut _)
         }),
-        ("fmi2EnterContinuousTimeMode", masks::ENTER_CONTINUOUS_TIME_MODE, |c| unsafe {
-            (library().fns.enter_continuous_time_mode)(c)
-        }),
-        ("fmi2CompletedIntegratorStep", masks::COMPLETED_INTEGRATOR_STEP, |c| unsafe {
+        ("fmi2EnterContinuousTimeMode", |c| unsafe { (library().fns.enter_continuous_time_mode)(c) }),
+        ("fmi2CompletedIntegratorStep", |c| unsafe {
             let (mut a, mut b): (c_int, c_int) = (0, 0);
             (library().fns.completed_integrator_step)(c, 1, &mut a, &mut b)
         }),
-        ("fmi2SetTime", masks::SET_TIME, |c| unsafe { (library().fns.set_time)(c, 0.0) }),
-        ("fmi2SetContinuousStates", masks::SET_CONTINUOUS_STATES, |c| unsafe {
+        ("fmi2SetTime", |c| unsafe { (library().fns.set_time)(c, 0.0) }),
+        ("fmi2SetContinuousStates", |c| unsafe {
             let x = [0.0; 12];
             (library().fns.set_continuous_states)(c, x.as_ptr(), 12)
         }),
-        ("fmi2GetDerivatives", masks::GET_DERIVATIVES, |c| unsafe {
+        ("fmi2GetDerivatives", |c| unsafe {
             let mut x = [0.0; 12];
             (library().fns.get_derivatives)(c, x.as_mut_ptr(), 12)
         }),
-        ("fmi2GetEventIndicators", masks::GET_EVENT_INDICATORS, |c| unsafe {
-            (library().fns.get_event_indicators)(c, null_mut(), 0)
-        }),
-        ("fmi2GetContinuousStates", masks::GET_CONTINUOUS_STATES, |c| unsafe {
+        ("fmi2GetEventIndicators", |c| unsafe { (library().fns.get_event_indicators)(c, null_mut(), 0) }),
+        ("fmi2GetContinuousStates", |c| unsafe {
             let mut x = [0.0; 12];
             (library().fns.get_continuous_states)(c, x.as_mut_ptr(), 12)
         }),
-        ("fmi2GetNominalsOfContinuousStates", masks::GET_NOMINALS, |c| unsafe {
+        ("fmi2GetNominalsOfContinuousStates", |c| unsafe {
             let mut x = [0.0; 12];
             (library().fns.get_nominals_of_continuous_states)(c, x.as_mut_ptr(), 12)
         }),
@@ -175,27 +295,36 @@ fn every_function_in_every_forbidden_state_is_refused() {
     let mut checked = 0;
     let mut failures = vec![];
     for (fmu_type, state) in scenarios {
-        for (name, mask, call) in calls() {
-            if mask & state != 0 {
-                continue;
-            }
+        let state_name = STATES.iter().find(|(_, bit)| *bit == state).unwrap().0;
+        for (name, call) in calls() {
             // A fresh instance per call, so that one refusal cannot hide behind another.
             let s = in_state(fmu_type, state);
+            let before = s.serialized_state().unwrap();
             let status = call(s.component);
             let message = s.last_message();
-            if status != Fmi2Status::Error || !message.contains("Illegal call sequence") {
-                failures.push(format!("{name} in {}: {status:?} \"{message}\"", state_name(state)));
+            let refused = status == Fmi2Status::Error && message.contains("Illegal call sequence");
+            let interface = if fmu_type == FMI2_MODEL_EXCHANGE { "ME" } else { "CS" };
+            if allowed(name, fmu_type, state) {
+                if refused {
+                    failures.push(format!(
+                        "{interface} {name} in {state_name}: allowed by the standard, refused: \"{message}\""
+                    ));
+                }
+            } else {
+                if !refused {
+                    failures.push(format!(
+                        "{interface} {name} in {state_name}: forbidden, answered {status:?} \"{message}\""
+                    ));
+                } else if s.serialized_state().unwrap() != before {
+                    failures.push(format!("{interface} {name} in {state_name}: the refused call changed the instance"));
+                }
+                checked += 1;
             }
-            // Unchanged: the state's own legal calls still work (a value read where allowed).
-            if masks::GET_VALUES & state != 0 && s.get_real(&[vr("phi2")], &mut [0.0]) != Fmi2Status::Ok {
-                failures.push(format!("{name} in {}: the instance changed", state_name(state)));
-            }
-            checked += 1;
         }
     }
     assert!(
         failures.is_empty(),
-        "{} of {checked} forbidden calls misbehaved:\n{}",
+        "{} (function, state) pairs disagree with the standard's tables:\n{}",
         failures.len(),
         failures.join("\n")
     );

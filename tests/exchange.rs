@@ -46,11 +46,15 @@ fn read_numbers(path: PathBuf) -> Vec<f64> {
     text.lines().map(|l| l.parse().unwrap()).collect()
 }
 
-fn close(a: &[f64], b: &[f64], scales: &[f64], what: &str) {
+/// Checks agreement to REL; returns the largest relative difference seen.
+fn close(a: &[f64], b: &[f64], scales: &[f64], what: &str) -> f64 {
     assert_eq!(a.len(), b.len(), "{what}: lengths");
+    let mut worst = 0.0f64;
     for (i, ((x, y), s)) in a.iter().zip(b).zip(scales).enumerate() {
         assert!((x - y).abs() <= REL * (y.abs() + s), "{what} [{i}]: {x:e} here, {y:e} there");
+        worst = worst.max((x - y).abs() / (y.abs() + s));
     }
+    worst
 }
 
 /// From 1 s on a state restored from `bytes`, step to 1.5 s; the outputs there.
@@ -88,9 +92,13 @@ fn figures_and_serialized_states_agree_across_platforms() {
         let state = dir.join(format!("{peer}-state.bin"));
         let bytes =
             std::fs::read(&state).unwrap_or_else(|e| panic!("{}: {e} (run the {peer} side first)", state.display()));
-        close(&continue_from(&bytes), &read_numbers(dir.join(format!("{peer}-after.txt"))), &SCALES, "restored state");
+        let after = read_numbers(dir.join(format!("{peer}-after.txt")));
+        let state_diff = close(&continue_from(&bytes), &after, &SCALES, "restored state");
         let theirs = read_numbers(dir.join(format!("{peer}-figures.txt")));
-        close(&figures, &theirs, &vec![0.0; figures.len()], "start-up figures");
-        println!("{os}: {peer}'s state restored and its figures matched ({} bytes)", bytes.len());
+        let figure_diff = close(&figures, &theirs, &vec![0.0; figures.len()], "start-up figures");
+        println!(
+            "{os}: {peer}'s state ({} bytes) restored, outputs at 1.5 s within {state_diff:.1e}; start-up figures within {figure_diff:.1e} (relative)",
+            bytes.len()
+        );
     }
 }

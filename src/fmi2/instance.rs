@@ -25,6 +25,11 @@ pub mod states {
     /// Model Exchange only.
     pub const EVENT_MODE: u32 = 1 << 10;
     pub const CONTINUOUS_TIME_MODE: u32 = 1 << 11;
+    /// Not states: marks on a mask for the functions of one interface only. A Co-Simulation
+    /// function on a Model Exchange instance (and the other way round) is refused in every state
+    /// (FMI 2.0.4 sections 3.2.3 and 4.2.4 list each interface's functions in its own table).
+    pub const CO_SIMULATION_ONLY: u32 = 1 << 30;
+    pub const MODEL_EXCHANGE_ONLY: u32 = 1 << 31;
 }
 
 /// Which states each function may be called in. Taken from the state machine of the standard
@@ -55,22 +60,24 @@ pub mod masks {
     pub const FMU_STATE: u32 = FREE_INSTANCE;
     pub const DIRECTIONAL_DERIVATIVE: u32 = GET_VALUES;
     // Co-Simulation.
-    pub const SET_REAL_INPUT_DERIVATIVES: u32 = INSTANTIATED | INITIALIZATION_MODE | STEP_COMPLETE;
-    pub const GET_REAL_OUTPUT_DERIVATIVES: u32 = STEP_COMPLETE | STEP_FAILED | STEP_CANCELED | TERMINATED | ERROR;
-    pub const DO_STEP: u32 = STEP_COMPLETE;
-    pub const CANCEL_STEP: u32 = STEP_IN_PROGRESS;
-    pub const GET_STATUS: u32 = STEP_COMPLETE | STEP_IN_PROGRESS | STEP_FAILED | TERMINATED;
+    const CS: u32 = CO_SIMULATION_ONLY;
+    pub const SET_REAL_INPUT_DERIVATIVES: u32 = CS | INSTANTIATED | INITIALIZATION_MODE | STEP_COMPLETE;
+    pub const GET_REAL_OUTPUT_DERIVATIVES: u32 = CS | STEP_COMPLETE | STEP_FAILED | STEP_CANCELED | TERMINATED | ERROR;
+    pub const DO_STEP: u32 = CS | STEP_COMPLETE;
+    pub const CANCEL_STEP: u32 = CS | STEP_IN_PROGRESS;
+    pub const GET_STATUS: u32 = CS | STEP_COMPLETE | STEP_IN_PROGRESS | STEP_FAILED | TERMINATED;
     // Model Exchange.
-    pub const ENTER_EVENT_MODE: u32 = ME;
-    pub const NEW_DISCRETE_STATES: u32 = EVENT_MODE;
-    pub const ENTER_CONTINUOUS_TIME_MODE: u32 = EVENT_MODE;
-    pub const COMPLETED_INTEGRATOR_STEP: u32 = CONTINUOUS_TIME_MODE;
-    pub const SET_TIME: u32 = ME;
-    pub const SET_CONTINUOUS_STATES: u32 = CONTINUOUS_TIME_MODE;
-    pub const GET_EVENT_INDICATORS: u32 = INITIALIZATION_MODE | ME | TERMINATED | ERROR;
+    const MEO: u32 = MODEL_EXCHANGE_ONLY;
+    pub const ENTER_EVENT_MODE: u32 = MEO | ME;
+    pub const NEW_DISCRETE_STATES: u32 = MEO | EVENT_MODE;
+    pub const ENTER_CONTINUOUS_TIME_MODE: u32 = MEO | EVENT_MODE;
+    pub const COMPLETED_INTEGRATOR_STEP: u32 = MEO | CONTINUOUS_TIME_MODE;
+    pub const SET_TIME: u32 = MEO | ME;
+    pub const SET_CONTINUOUS_STATES: u32 = MEO | CONTINUOUS_TIME_MODE;
+    pub const GET_EVENT_INDICATORS: u32 = MEO | INITIALIZATION_MODE | ME | TERMINATED | ERROR;
     pub const GET_CONTINUOUS_STATES: u32 = GET_EVENT_INDICATORS;
-    pub const GET_DERIVATIVES: u32 = ME | TERMINATED | ERROR;
-    pub const GET_NOMINALS: u32 = INSTANTIATED | ME | TERMINATED | ERROR;
+    pub const GET_DERIVATIVES: u32 = MEO | ME | TERMINATED | ERROR;
+    pub const GET_NOMINALS: u32 = MEO | INSTANTIATED | ME | TERMINATED | ERROR;
 }
 
 /// Log categories offered in the modelDescription.xml.
@@ -224,7 +231,16 @@ impl Instance {
     // ---- state machine -------------------------------------------------------------------
 
     pub fn check_state(&self, function: &str, mask: u32) -> Answer {
-        if self.now.state & mask != 0 {
+        let (wrong_interface, this) = if self.now.model_exchange {
+            (mask & states::CO_SIMULATION_ONLY, "Model Exchange")
+        } else {
+            (mask & states::MODEL_EXCHANGE_ONLY, "Co-Simulation")
+        };
+        if wrong_interface != 0 {
+            refuse(format!(
+                "Illegal call sequence: {function} is not a function of the {this} interface this instance was made for"
+            ))
+        } else if self.now.state & mask != 0 {
             Ok(())
         } else {
             refuse(format!("Illegal call sequence: {function} is not allowed in state {}", state_name(self.now.state)))
@@ -406,7 +422,18 @@ impl Instance {
     fn check_settable(&self, var: &Variable) -> Answer {
         match var.causality {
             Causality::Input => Ok(()),
-            Causality::Parameter if var.variability == Variability::Tunable => Ok(()),
+            // FMI 2.0.4 section 3.2.3: in Continuous-Time Mode only continuous inputs may be
+            // set; a tunable parameter changes in Event Mode (or Step Complete in Co-Simulation).
+            Causality::Parameter if var.variability == Variability::Tunable => {
+                if self.now.state == states::CONTINUOUS_TIME_MODE {
+                    refuse(format!(
+                        "{} is a tunable parameter: in Continuous-Time Mode only continuous inputs can be set (call fmi2EnterEventMode first)",
+                        var.name
+                    ))
+                } else {
+                    Ok(())
+                }
+            }
             _ if var.start.is_none() => refuse(format!("{} is calculated by the FMU and cannot be set", var.name)),
             _ if !self.initializing() => refuse(format!(
                 "{} is a fixed {} and can only be set before fmi2ExitInitializationMode",
@@ -686,6 +713,8 @@ pub fn state_name(state: u32) -> &'static str {
         states::TERMINATED => "Terminated",
         states::ERROR => "Error",
         states::FATAL => "Fatal",
+        states::EVENT_MODE => "EventMode",
+        states::CONTINUOUS_TIME_MODE => "ContinuousTimeMode",
         _ => "unknown",
     }
 }
