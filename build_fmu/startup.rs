@@ -5,7 +5,7 @@ use super::importer::{Library, Slave};
 use std::fmt::Write as _;
 use vibtable::analysis::Series;
 use vibtable::fmi2::types::Fmi2Status;
-use vibtable::fmi2::variables::{self, GUID};
+use vibtable::fmi2::variables::{self, guid};
 
 /// Names of the Real variables recorded, in CSV column order after time.
 pub const RECORDED: [&str; 18] = [
@@ -40,7 +40,8 @@ pub fn record(
     start_values: &[(&str, f64)],
     record_from: f64,
 ) -> Result<Vec<Vec<f64>>, String> {
-    let slave = Slave::instantiate(lib, "record", GUID, false).map_err(|m| format!("fmi2Instantiate failed: {m:?}"))?;
+    let slave =
+        Slave::instantiate(lib, "record", guid(), false).map_err(|m| format!("fmi2Instantiate failed: {m:?}"))?;
     let check = |status: Fmi2Status, what: &str| {
         if status == Fmi2Status::Ok {
             Ok(())

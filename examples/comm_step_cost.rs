@@ -11,10 +11,10 @@ mod importer;
 use importer::{built_library_near, Library, Slave};
 use std::time::Instant;
 use vibtable::fmi2::types::Fmi2Status;
-use vibtable::fmi2::variables::{by_name, GUID};
+use vibtable::fmi2::variables::{by_name, guid};
 
 fn run(lib: &Library, step: f64, interpolate: bool) -> (i32, i32, f64, f64) {
-    let s = Slave::instantiate(lib, "cost", GUID, false).expect("instantiate");
+    let s = Slave::instantiate(lib, "cost", guid(), false).expect("instantiate");
     let flag = by_name("interpolate_communication_points").unwrap().vr;
     assert_eq!(s.set_boolean(&[flag], &[interpolate]), Fmi2Status::Ok);
     assert_eq!(s.setup_experiment(None, 0.0, Some(2.0)), Fmi2Status::Ok);

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="VibrationTable" guid="{6c1f4a52-3d0e-4b7a-9a55-2f7d1e0c9b02}" description="Eccentric-pendulum vibration table (Lanets et al. 2020): 5-DOF mechanics, induction motor, built-in Rosenbrock stepper" author="vibtable-fmu developers" version="0.1.0" generationTool="vibtable-fmu 0.1.0 build_fmu" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="VibrationTable" guid="{53712d23-0fec-70d4-8f2f-dd17988c22ab}" description="Eccentric-pendulum vibration table (Lanets et al. 2020): 5-DOF mechanics, induction motor, built-in Rosenbrock stepper" author="vibtable-fmu developers" version="0.1.0" generationTool="vibtable-fmu 0.1.0 build_fmu" variableNamingConvention="flat" numberOfEventIndicators="0">
   <ModelExchange modelIdentifier="VibrationTable" needsExecutionTool="false" completedIntegratorStepNotNeeded="true" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <CoSimulation modelIdentifier="VibrationTable" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="1" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
@@ -68,34 +68,34 @@
   <DefaultExperiment startTime="0" stopTime="2" tolerance="0.000001" stepSize="0.001"/>
   <ModelVariables>
     <ScalarVariable name="x1" valueReference="0" description="Horizontal displacement of the working body" causality="output" variability="continuous" initial="exact">
-      <Real unit="m" start="0"/>
+      <Real unit="m" nominal="0.0001" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="y1" valueReference="1" description="Vertical displacement of the working body" causality="output" variability="continuous" initial="exact">
-      <Real unit="m" start="0"/>
+      <Real unit="m" nominal="0.0003" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="phi1" valueReference="2" description="Rocking angle of the working body" causality="output" variability="continuous" initial="exact">
-      <Real unit="rad" start="0"/>
+      <Real unit="rad" nominal="0.0002" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="phi2" valueReference="3" description="Absolute angle of the eccentric shaft (grows without bound)" causality="output" variability="continuous" initial="exact">
-      <Real unit="rad" start="0"/>
+      <Real unit="rad" nominal="1" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="phi3" valueReference="4" description="Swing angle of the pendulum" causality="output" variability="continuous" initial="exact">
-      <Real unit="rad" start="0"/>
+      <Real unit="rad" nominal="0.003" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="x1_dot" valueReference="5" description="Horizontal velocity of the working body" causality="output" variability="continuous" initial="exact">
-      <Real unit="m/s" derivative="1" start="0"/>
+      <Real unit="m/s" derivative="1" nominal="0.03" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="y1_dot" valueReference="6" description="Vertical velocity of the working body" causality="output" variability="continuous" initial="exact">
-      <Real unit="m/s" derivative="2" start="0"/>
+      <Real unit="m/s" derivative="2" nominal="0.1" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="phi1_dot" valueReference="7" description="Rocking rate of the working body" causality="output" variability="continuous" initial="exact">
-      <Real unit="rad/s" derivative="3" start="0"/>
+      <Real unit="rad/s" derivative="3" nominal="0.07" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="phi2_dot" valueReference="8" description="Shaft speed" causality="output" variability="continuous" initial="exact">
-      <Real unit="rad/s" derivative="4" start="0"/>
+      <Real unit="rad/s" derivative="4" nominal="1" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="phi3_dot" valueReference="9" description="Swing rate of the pendulum" causality="output" variability="continuous" initial="exact">
-      <Real unit="rad/s" derivative="5" start="0"/>
+      <Real unit="rad/s" derivative="5" nominal="0.7" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="M" valueReference="10" description="Torque on the shaft (motor&apos;s, or M_ext)" causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m"/>
@@ -151,17 +151,17 @@
     <ScalarVariable name="E_mech" valueReference="27" description="Kinetic plus potential energy (consistent gravity)" causality="local" variability="continuous" initial="calculated">
       <Real unit="J"/>
     </ScalarVariable>
-    <ScalarVariable name="der_flux_X" valueReference="28" description="Time derivative of flux_X" causality="local" variability="continuous" initial="calculated">
-      <Real unit="1/s" derivative="31"/>
-    </ScalarVariable>
-    <ScalarVariable name="der_flux_Y" valueReference="29" description="Time derivative of flux_Y" causality="local" variability="continuous" initial="calculated">
-      <Real unit="1/s" derivative="32"/>
-    </ScalarVariable>
     <ScalarVariable name="flux_X" valueReference="30" description="Motor rotor flux, real part (normalised)" causality="local" variability="continuous" initial="exact">
-      <Real unit="1" start="0"/>
+      <Real unit="1" nominal="1" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="flux_Y" valueReference="31" description="Motor rotor flux, imaginary part (normalised); M = -2 Mmax u_supply flux_Y" causality="local" variability="continuous" initial="exact">
-      <Real unit="1" start="0"/>
+      <Real unit="1" nominal="1" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="der_flux_X" valueReference="28" description="Time derivative of flux_X" causality="local" variability="continuous" initial="calculated">
+      <Real unit="1/s" derivative="29"/>
+    </ScalarVariable>
+    <ScalarVariable name="der_flux_Y" valueReference="29" description="Time derivative of flux_Y" causality="local" variability="continuous" initial="calculated">
+      <Real unit="1/s" derivative="30"/>
     </ScalarVariable>
     <ScalarVariable name="omega0" valueReference="32" description="Synchronous speed of the supply (2 pi f for the 2-pole motor); a frequency converter sets it" causality="input" variability="continuous">
       <Real unit="rad/s" start="314"/>
@@ -284,17 +284,17 @@
       <Unknown index="8" dependencies="8" dependenciesKind="dependent"/>
       <Unknown index="9" dependencies="9" dependenciesKind="dependent"/>
       <Unknown index="10" dependencies="10" dependenciesKind="dependent"/>
-      <Unknown index="11" dependencies="32 34 35" dependenciesKind="dependent dependent dependent"/>
-      <Unknown index="12" dependencies="1 2 3 4 5 6 7 8 9 10 32 34 35" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="13" dependencies="1 2 3 4 5 6 7 8 9 10 32 34 35" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="14" dependencies="1 2 3 4 5 6 7 8 9 10 32 34 35" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="15" dependencies="1 2 3 4 5 6 7 8 9 10 32 34 35" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="16" dependencies="1 2 3 4 5 6 7 8 9 10 32 34 35" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="17" dependencies="1 2 3 4 5 6 7 8 9 10 32 34 35" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="11" dependencies="30 34 35" dependenciesKind="dependent dependent dependent"/>
+      <Unknown index="12" dependencies="1 2 3 4 5 6 7 8 9 10 30 34 35" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="13" dependencies="1 2 3 4 5 6 7 8 9 10 30 34 35" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="14" dependencies="1 2 3 4 5 6 7 8 9 10 30 34 35" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="15" dependencies="1 2 3 4 5 6 7 8 9 10 30 34 35" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="16" dependencies="1 2 3 4 5 6 7 8 9 10 30 34 35" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="17" dependencies="1 2 3 4 5 6 7 8 9 10 30 34 35" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
       <Unknown index="18" dependencies="1 6" dependenciesKind="dependent dependent"/>
       <Unknown index="19" dependencies="2 7" dependenciesKind="dependent dependent"/>
       <Unknown index="20" dependencies="3 8" dependenciesKind="dependent dependent"/>
-      <Unknown index="21" dependencies="9 32 34 35" dependenciesKind="dependent dependent dependent dependent"/>
+      <Unknown index="21" dependencies="9 30 34 35" dependenciesKind="dependent dependent dependent dependent"/>
       <Unknown index="22" dependencies="6 7 8 9 10" dependenciesKind="dependent dependent dependent dependent dependent"/>
     </Outputs>
     <Derivatives>
@@ -303,29 +303,29 @@
       <Unknown index="8" dependencies="8" dependenciesKind="dependent"/>
       <Unknown index="9" dependencies="9" dependenciesKind="dependent"/>
       <Unknown index="10" dependencies="10" dependenciesKind="dependent"/>
-      <Unknown index="12" dependencies="1 2 3 4 5 6 7 8 9 10 32 34 35" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="13" dependencies="1 2 3 4 5 6 7 8 9 10 32 34 35" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="14" dependencies="1 2 3 4 5 6 7 8 9 10 32 34 35" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="15" dependencies="1 2 3 4 5 6 7 8 9 10 32 34 35" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="16" dependencies="1 2 3 4 5 6 7 8 9 10 32 34 35" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="29" dependencies="9 31 32 33 34" dependenciesKind="dependent dependent dependent dependent dependent"/>
-      <Unknown index="30" dependencies="9 31 32 33" dependenciesKind="dependent dependent dependent dependent"/>
+      <Unknown index="12" dependencies="1 2 3 4 5 6 7 8 9 10 30 34 35" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="13" dependencies="1 2 3 4 5 6 7 8 9 10 30 34 35" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="14" dependencies="1 2 3 4 5 6 7 8 9 10 30 34 35" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="15" dependencies="1 2 3 4 5 6 7 8 9 10 30 34 35" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="16" dependencies="1 2 3 4 5 6 7 8 9 10 30 34 35" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="31" dependencies="9 29 30 33 34" dependenciesKind="dependent dependent dependent dependent dependent"/>
+      <Unknown index="32" dependencies="9 29 30 33" dependenciesKind="dependent dependent dependent dependent"/>
     </Derivatives>
     <InitialUnknowns>
-      <Unknown index="11" dependencies="1 2 3 4 5 6 7 8 9 10 31 32 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 60 61 63" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="12" dependencies="1 2 3 4 5 6 7 8 9 10 31 32 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 60 61 63" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="13" dependencies="1 2 3 4 5 6 7 8 9 10 31 32 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 60 61 63" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="14" dependencies="1 2 3 4 5 6 7 8 9 10 31 32 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 60 61 63" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="15" dependencies="1 2 3 4 5 6 7 8 9 10 31 32 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 60 61 63" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="16" dependencies="1 2 3 4 5 6 7 8 9 10 31 32 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 60 61 63" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="17" dependencies="1 2 3 4 5 6 7 8 9 10 31 32 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 60 61 63" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="18" dependencies="1 2 3 4 5 6 7 8 9 10 31 32 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 60 61 63" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="19" dependencies="1 2 3 4 5 6 7 8 9 10 31 32 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 60 61 63" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="20" dependencies="1 2 3 4 5 6 7 8 9 10 31 32 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 60 61 63" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="21" dependencies="1 2 3 4 5 6 7 8 9 10 31 32 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 60 61 63" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="22" dependencies="1 2 3 4 5 6 7 8 9 10 31 32 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 60 61 63" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="29" dependencies="1 2 3 4 5 6 7 8 9 10 31 32 33 34 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 60 61 63" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="30" dependencies="1 2 3 4 5 6 7 8 9 10 31 32 33 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 60 61 63" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="11" dependencies="1 2 3 4 5 6 7 8 9 10 29 30 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 60 61 63" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="12" dependencies="1 2 3 4 5 6 7 8 9 10 29 30 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 60 61 63" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="13" dependencies="1 2 3 4 5 6 7 8 9 10 29 30 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 60 61 63" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="14" dependencies="1 2 3 4 5 6 7 8 9 10 29 30 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 60 61 63" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="15" dependencies="1 2 3 4 5 6 7 8 9 10 29 30 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 60 61 63" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="16" dependencies="1 2 3 4 5 6 7 8 9 10 29 30 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 60 61 63" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="17" dependencies="1 2 3 4 5 6 7 8 9 10 29 30 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 60 61 63" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="18" dependencies="1 2 3 4 5 6 7 8 9 10 29 30 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 60 61 63" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="19" dependencies="1 2 3 4 5 6 7 8 9 10 29 30 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 60 61 63" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="20" dependencies="1 2 3 4 5 6 7 8 9 10 29 30 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 60 61 63" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="21" dependencies="1 2 3 4 5 6 7 8 9 10 29 30 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 60 61 63" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="22" dependencies="1 2 3 4 5 6 7 8 9 10 29 30 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 60 61 63" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="31" dependencies="1 2 3 4 5 6 7 8 9 10 29 30 33 34 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 60 61 63" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="32" dependencies="1 2 3 4 5 6 7 8 9 10 29 30 33 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 60 61 63" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

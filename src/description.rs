@@ -161,7 +161,7 @@ pub fn render_with(opts: &RenderOptions) -> String {
         &[
             ("fmiVersion", "2.0".into()),
             ("modelName", opts.model_identifier.into()),
-            ("guid", variables::GUID.into()),
+            ("guid", variables::guid().into()),
             (
                 "description",
                 "Eccentric-pendulum vibration table (Lanets et al. 2020): 5-DOF mechanics, induction motor, \
@@ -252,14 +252,7 @@ pub fn render_with(opts: &RenderOptions) -> String {
             ("variability", v.variability.name().into()),
         ];
         if let Some(initial) = v.initial {
-            attrs.push((
-                "initial",
-                match initial {
-                    Initial::Exact => "exact",
-                    Initial::Calculated => "calculated",
-                }
-                .into(),
-            ));
+            attrs.push(("initial", initial.name().into()));
         }
         xml.open("ScalarVariable", &attrs);
         let mut type_attrs = vec![];
@@ -278,17 +271,14 @@ pub fn render_with(opts: &RenderOptions) -> String {
         if let Some(max) = v.max {
             type_attrs.push(("max", num(max)));
         }
+        if let Binding::State(i) = v.binding {
+            // The same nominals as fmi2GetNominalsOfContinuousStates and the stepper's weights.
+            type_attrs.push(("nominal", num(crate::simulation::NOMINALS[i])));
+        }
         if let Some(start) = v.start_text() {
             type_attrs.push(("start", start));
         }
-        xml.empty(
-            match v.ty {
-                VarType::Real => "Real",
-                VarType::Integer => "Integer",
-                VarType::Boolean => "Boolean",
-            },
-            &type_attrs,
-        );
+        xml.empty(v.ty.name(), &type_attrs);
         xml.close("ScalarVariable");
     }
     xml.close("ModelVariables");

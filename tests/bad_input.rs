@@ -9,7 +9,7 @@ use common::*;
 use std::ffi::{c_int, CString};
 use std::ptr::{null, null_mut};
 use vibtable::fmi2::types::*;
-use vibtable::fmi2::variables::GUID;
+use vibtable::fmi2::variables::guid;
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 enum Stage {
@@ -79,7 +79,7 @@ fn me_instance() -> (Fmi2Component, Box<LogSink>) {
     let sink = Box::new(LogSink { messages: Default::default(), echo: false });
     let cb = callbacks(&sink);
     let name = CString::new("me").unwrap();
-    let guid = CString::new(GUID).unwrap();
+    let guid = CString::new(guid()).unwrap();
     // SAFETY: valid strings and callbacks; the sink outlives the instance (returned with it).
     unsafe {
         let c = (fns().instantiate)(name.as_ptr(), FMI2_MODEL_EXCHANGE, guid.as_ptr(), null(), &cb, 0, 0);
@@ -446,22 +446,29 @@ fn instantiate_raw(
 
 #[test]
 fn refused_instantiations_return_null_and_say_why() {
-    // (what, instanceName, fmuType, GUID, callbacks given, expected message)
+    // (what, instanceName, fmuType, guid(), callbacks given, expected message)
     type Attempt<'a> = (&'a str, Option<&'a str>, c_int, Option<&'a str>, bool, &'a str);
     let cases: [Attempt; 6] = [
-        ("null name", None, FMI2_COSIMULATION, Some(GUID), true, "non-empty"),
-        ("empty name", Some(""), FMI2_COSIMULATION, Some(GUID), true, "non-empty"),
+        ("null name", None, FMI2_COSIMULATION, Some(guid()), true, "non-empty"),
+        ("empty name", Some(""), FMI2_COSIMULATION, Some(guid()), true, "non-empty"),
         ("null GUID", Some("a"), FMI2_COSIMULATION, None, true, "null pointer"),
         ("wrong GUID", Some("a"), FMI2_COSIMULATION, Some("{0000}"), true, "does not match"),
-        ("missing GUID braces", Some("a"), FMI2_COSIMULATION, Some(&GUID[1..GUID.len() - 1]), true, "does not match"),
-        ("fmuType out of range", Some("a"), 7, Some(GUID), true, "not an fmi2Type"),
+        (
+            "missing GUID braces",
+            Some("a"),
+            FMI2_COSIMULATION,
+            Some(&guid()[1..guid().len() - 1]),
+            true,
+            "does not match",
+        ),
+        ("fmuType out of range", Some("a"), 7, Some(guid()), true, "not an fmi2Type"),
     ];
     for (what, name, kind, guid, cb, message) in cases {
         let (c, messages) = instantiate_raw(name, kind, guid, cb);
         assert!(c.is_null(), "{what}: an instance was made");
         assert!(messages.iter().any(|m| m.contains(message)), "{what}: {messages:?}");
     }
-    let (c, _) = instantiate_raw(Some("a"), FMI2_COSIMULATION, Some(GUID), false);
+    let (c, _) = instantiate_raw(Some("a"), FMI2_COSIMULATION, Some(guid()), false);
     assert!(c.is_null(), "null callbacks: an instance was made");
 }
 

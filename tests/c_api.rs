@@ -8,7 +8,7 @@ use common::*;
 use std::ffi::CStr;
 use vibtable::analysis::Figures;
 use vibtable::fmi2::types::{Fmi2Status, FMI2_COSIMULATION, FMI2_MODEL_EXCHANGE};
-use vibtable::fmi2::variables::GUID;
+use vibtable::fmi2::variables::guid;
 use vibtable::model::{Inputs, Params, State, VibrationTable};
 
 #[test]
@@ -70,7 +70,7 @@ fn bad_values_are_refused_all_or_nothing() {
 
 #[test]
 fn debug_logging_reports_solver_work_and_refuses_unknown_categories() {
-    let s = Slave::instantiate(library(), "log", GUID, true).unwrap();
+    let s = Slave::instantiate(library(), "log", guid(), true).unwrap();
     assert_eq!(s.setup_experiment(Some(1e-5), 0.0, None), Fmi2Status::Ok);
     assert_eq!(s.enter_initialization_mode(), Fmi2Status::Ok);
     assert_eq!(s.exit_initialization_mode(), Fmi2Status::Ok);
@@ -93,7 +93,7 @@ fn debug_logging_reports_solver_work_and_refuses_unknown_categories() {
 
 #[test]
 fn tolerance_parameter_is_used_when_the_master_gives_none() {
-    let s = Slave::instantiate(library(), "tol", GUID, true).unwrap();
+    let s = Slave::instantiate(library(), "tol", guid(), true).unwrap();
     assert_eq!(s.set_real(&[vr("tolerance")], &[1e-4]), Fmi2Status::Ok);
     assert_eq!(s.setup_experiment(None, 0.0, None), Fmi2Status::Ok);
     assert_eq!(s.enter_initialization_mode(), Fmi2Status::Ok);

@@ -13,7 +13,7 @@ use std::ffi::c_int;
 use std::ptr::{null, null_mut};
 use vibtable::fmi2::instance::states;
 use vibtable::fmi2::types::*;
-use vibtable::fmi2::variables::GUID;
+use vibtable::fmi2::variables::guid;
 
 type Call = fn(Fmi2Component) -> Fmi2Status;
 
@@ -252,7 +252,7 @@ fn calls() -> Vec<(&'static str, Call)> {
 
 /// An instance of `fmu_type` brought into `state`.
 fn in_state(fmu_type: c_int, state: u32) -> Slave<'static> {
-    let s = Slave::instantiate_as(library(), "seq", GUID, false, fmu_type).unwrap();
+    let s = Slave::instantiate_as(library(), "seq", guid(), false, fmu_type).unwrap();
     let ok = |status: Fmi2Status| assert_eq!(status, Fmi2Status::Ok, "{}", s.last_message());
     if state == states::INSTANTIATED {
         return s;

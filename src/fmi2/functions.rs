@@ -7,7 +7,7 @@
 use super::instance::{masks, refuse, states, Answer, Instance, Refusal, Snapshot};
 use super::serialize;
 use super::types::*;
-use super::variables::{self, Binding, Causality, VarType, GUID};
+use super::variables::{self, Binding, Causality, VarType};
 use std::collections::{HashMap, HashSet};
 use std::ffi::{c_char, c_int, CStr};
 use std::panic::{catch_unwind, AssertUnwindSafe};
@@ -166,8 +166,8 @@ pub unsafe extern "C" fn fmi2Instantiate(
         }
         match guid.as_deref() {
             None => return fail("fmuGUID is a null pointer".into()),
-            Some(g) if g != GUID => {
-                return fail(format!("fmuGUID {g} does not match this FMU's GUID {GUID}"));
+            Some(g) if g != variables::guid() => {
+                return fail(format!("fmuGUID {g} does not match this FMU's GUID {}", variables::guid()));
             }
             _ => {}
         }

@@ -38,6 +38,27 @@ pub enum Initial {
     Calculated,
 }
 
+impl Initial {
+    /// The name in modelDescription.xml.
+    pub fn name(self) -> &'static str {
+        match self {
+            Initial::Exact => "exact",
+            Initial::Calculated => "calculated",
+        }
+    }
+}
+
+impl VarType {
+    /// The element name in modelDescription.xml.
+    pub fn name(self) -> &'static str {
+        match self {
+            VarType::Real => "Real",
+            VarType::Integer => "Integer",
+            VarType::Boolean => "Boolean",
+        }
+    }
+}
+
 impl Causality {
     /// The name in modelDescription.xml.
     pub fn name(self) -> &'static str {
@@ -136,12 +157,92 @@ pub struct Variable {
 /// torque is -2 Mmax u_supply Y, an external drive's is M_ext.
 const TORQUE_INPUTS: &[InputId] = &[InputId::USupply, InputId::MExt];
 
-pub const GUID: &str = "{6c1f4a52-3d0e-4b7a-9a55-2f7d1e0c9b02}";
 pub const MODEL_IDENTIFIER: &str = "VibrationTable";
+
+/// The value reference of every variable (numbered per type), given once and never changed
+/// after a release: importers cache them. A new variable takes the next free number of its
+/// type, appended here; the order of the variables in the XML is free and does not move them.
+/// `tests/variables_contract.rs` holds these against the released modelDescription.xml.
+const VALUE_REFERENCES: &[(&str, u32)] = &[
+    ("x1", 0),
+    ("y1", 1),
+    ("phi1", 2),
+    ("phi2", 3),
+    ("phi3", 4),
+    ("x1_dot", 5),
+    ("y1_dot", 6),
+    ("phi1_dot", 7),
+    ("phi2_dot", 8),
+    ("phi3_dot", 9),
+    ("M", 10),
+    ("x1_ddot", 11),
+    ("y1_ddot", 12),
+    ("phi1_ddot", 13),
+    ("phi2_ddot", 14),
+    ("phi3_ddot", 15),
+    ("overload", 16),
+    ("F_found_x", 17),
+    ("F_found_y", 18),
+    ("M_found", 19),
+    ("P_motor", 20),
+    ("P_dissipated", 21),
+    ("P_loss_isolators_x", 22),
+    ("P_loss_isolators_y", 23),
+    ("P_loss_rocking", 24),
+    ("P_loss_bearing_12", 25),
+    ("P_loss_bearing_23", 26),
+    ("E_mech", 27),
+    ("der_flux_X", 28),
+    ("der_flux_Y", 29),
+    ("flux_X", 30),
+    ("flux_Y", 31),
+    ("omega0", 32),
+    ("u_supply", 33),
+    ("M_ext", 34),
+    ("cx", 35),
+    ("cy", 36),
+    ("mux", 37),
+    ("muy", 38),
+    ("mu2", 39),
+    ("mu3", 40),
+    ("eps", 41),
+    ("H12", 42),
+    ("H23", 43),
+    ("Hi3", 44),
+    ("m1", 45),
+    ("m2", 46),
+    ("m3", 47),
+    ("J1", 48),
+    ("J2", 49),
+    ("J3", 50),
+    ("g", 51),
+    ("Mmax", 52),
+    ("T_D", 53),
+    ("s_k", 54),
+    ("m_load", 55),
+    ("k_load", 56),
+    ("tolerance", 57),
+    ("solver_method", 0),
+    ("gravity_as_printed", 0),
+    ("external_torque", 1),
+    ("interpolate_communication_points", 2),
+    ("exact_kinematics", 3),
+    ("solver_steps", 1),
+    ("solver_rejected_steps", 2),
+    ("solver_rhs_evaluations", 3),
+    ("solver_jacobians", 4),
+    ("solver_lu_decompositions", 5),
+];
+
+fn value_reference(name: &str) -> u32 {
+    match VALUE_REFERENCES.iter().find(|(n, _)| *n == name) {
+        Some(&(_, vr)) => vr,
+        None => panic!("variable {name} has no value reference: give it the next free one in VALUE_REFERENCES"),
+    }
+}
 
 struct Builder {
     vars: Vec<Variable>,
-    next: [u32; 3],
 }
 
 impl Builder {
@@ -158,12 +259,9 @@ impl Builder {
         description: &'static str,
         start: Option<f64>,
     ) -> &mut Variable {
-        let slot = ty as usize;
-        let vr = self.next[slot];
-        self.next[slot] += 1;
         self.vars.push(Variable {
             name,
-            vr,
+            vr: value_reference(name),
             ty,
             causality,
             variability,
@@ -226,7 +324,7 @@ impl Builder {
 
 fn build() -> Vec<Variable> {
     use Causality::*;
-    let mut b = Builder { vars: vec![], next: [0; 3] };
+    let mut b = Builder { vars: vec![] };
     // Coordinates and velocities: outputs; their start values are the initial conditions.
     b.state("x1", idx::X1, Output, "m", "Horizontal displacement of the working body");
     b.state("y1", idx::Y1, Output, "m", "Vertical displacement of the working body");
@@ -268,8 +366,6 @@ fn build() -> Vec<Variable> {
     b.derived("P_loss_bearing_12", Derived::Loss(3), Local, "W", "Friction loss of the table-shaft bearing");
     b.derived("P_loss_bearing_23", Derived::Loss(4), Local, "W", "Friction loss of the shaft-pendulum bearing");
     b.derived("E_mech", Derived::Energy, Local, "J", "Kinetic plus potential energy (consistent gravity)");
-    b.derived("der_flux_X", Derived::FluxRate(0), Local, "1/s", "Time derivative of flux_X");
-    b.derived("der_flux_Y", Derived::FluxRate(1), Local, "1/s", "Time derivative of flux_Y");
     b.state("flux_X", idx::FLUX_X, Local, "1", "Motor rotor flux, real part (normalised)");
     b.state(
         "flux_Y",
@@ -278,6 +374,8 @@ fn build() -> Vec<Variable> {
         "1",
         "Motor rotor flux, imaginary part (normalised); M = -2 Mmax u_supply flux_Y",
     );
+    b.derived("der_flux_X", Derived::FluxRate(0), Local, "1/s", "Time derivative of flux_X");
+    b.derived("der_flux_Y", Derived::FluxRate(1), Local, "1/s", "Time derivative of flux_Y");
 
     b.push(
         "omega0",
@@ -466,6 +564,7 @@ struct Table {
     vars: Vec<Variable>,
     /// Per type, the table position of each value reference (they are dense per type).
     by_vr: [Vec<usize>; 3],
+    guid: String,
 }
 
 /// The table, built once; it never changes afterwards.
@@ -475,14 +574,59 @@ fn table() -> &'static Table {
         let vars = build();
         let mut by_vr: [Vec<usize>; 3] = Default::default();
         for (i, v) in vars.iter().enumerate() {
-            by_vr[v.ty as usize].push(i);
+            let slots = &mut by_vr[v.ty as usize];
+            if slots.len() <= v.vr as usize {
+                slots.resize(v.vr as usize + 1, usize::MAX);
+            }
+            assert_eq!(slots[v.vr as usize], usize::MAX, "value reference {} of {} given twice", v.vr, v.name);
+            slots[v.vr as usize] = i;
         }
-        Table { vars, by_vr }
+        assert!(by_vr.iter().flatten().all(|&i| i != usize::MAX), "value references have a gap");
+        let guid = guid_of(&vars);
+        Table { vars, by_vr, guid }
     })
 }
 
 pub fn variables() -> &'static [Variable] {
     &table().vars
+}
+
+/// The FMU's GUID: derived from its interface, so that it changes exactly when the interface
+/// does (an importer that cached value references then refuses the new FMU instead of writing
+/// to the wrong variable).
+pub fn guid() -> &'static str {
+    &table().guid
+}
+
+/// A GUID from the interface of `vars`: for each variable the line
+/// `name|valueReference|type|causality|variability|initial|unit` (as in modelDescription.xml,
+/// empty where absent), in (type, value reference) order (the XML's order and the descriptions
+/// do not matter). 128-bit FNV-1a (parameters from the FNV reference,
+/// http://www.isthe.com/chongo/tech/comp/fnv/), written in the 8-4-4-4-12 form.
+pub fn guid_of(vars: &[Variable]) -> String {
+    const OFFSET: u128 = 0x6c62272e07bb014262b821756295c58d;
+    const PRIME: u128 = 0x0000000001000000000000000000013b;
+    let mut sorted: Vec<&Variable> = vars.iter().collect();
+    sorted.sort_by_key(|v| (v.ty as u8, v.vr));
+    let mut hash = OFFSET;
+    for v in sorted {
+        let line = format!(
+            "{}|{}|{}|{}|{}|{}|{}\n",
+            v.name,
+            v.vr,
+            v.ty.name(),
+            v.causality.name(),
+            v.variability.name(),
+            v.initial.map_or("", Initial::name),
+            v.unit
+        );
+        for byte in line.bytes() {
+            hash ^= u128::from(byte);
+            hash = hash.wrapping_mul(PRIME);
+        }
+    }
+    let h = format!("{hash:032x}");
+    format!("{{{}-{}-{}-{}-{}}}", &h[..8], &h[8..12], &h[12..16], &h[16..20], &h[20..])
 }
 
 /// Look a variable up by type and value reference.
@@ -502,7 +646,8 @@ mod tests {
     #[test]
     fn value_references_are_unique_and_dense_per_type() {
         for ty in [VarType::Real, VarType::Integer, VarType::Boolean] {
-            let vrs: Vec<u32> = variables().iter().filter(|v| v.ty == ty).map(|v| v.vr).collect();
+            let mut vrs: Vec<u32> = variables().iter().filter(|v| v.ty == ty).map(|v| v.vr).collect();
+            vrs.sort();
             assert_eq!(vrs, (0..vrs.len() as u32).collect::<Vec<_>>());
             for vr in vrs {
                 assert_eq!(find(ty, vr).unwrap().vr, vr);
@@ -526,6 +671,41 @@ mod tests {
         }
         assert_eq!(by_name("omega0").unwrap().causality, Causality::Input);
         assert_eq!(by_name("omega0").unwrap().start, Some(314.0));
+    }
+
+    #[test]
+    fn the_guid_changes_exactly_when_the_interface_does() {
+        let vars = variables().to_vec();
+        let base = guid_of(&vars);
+        assert_eq!(base, guid());
+        assert!(base.len() == 38 && base.starts_with('{') && base.ends_with('}'), "{base}");
+        // Not the interface: descriptions, start values, the order in the XML.
+        let mut v = vars.clone();
+        v[0].description = "another description";
+        v[0].start = Some(1.0);
+        v.reverse();
+        assert_eq!(guid_of(&v), base);
+        // The interface: each field of one variable.
+        let changes: [fn(&mut Variable); 6] = [
+            |x| x.name = "renamed",
+            |x| x.vr += 1000,
+            |x| x.unit = "km",
+            |x| x.causality = Causality::Local,
+            |x| x.variability = Variability::Fixed,
+            |x| x.initial = None,
+        ];
+        for (k, change) in changes.iter().enumerate() {
+            let mut v = vars.clone();
+            change(&mut v[0]);
+            assert_ne!(guid_of(&v), base, "change {k} kept the GUID");
+        }
+        // A new variable changes it too.
+        let mut v = vars.clone();
+        let mut extra = vars[0].clone();
+        extra.name = "new_output";
+        extra.vr = 999;
+        v.push(extra);
+        assert_ne!(guid_of(&v), base);
     }
 
     #[test]

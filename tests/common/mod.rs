@@ -4,7 +4,7 @@
 
 use std::sync::OnceLock;
 use vibtable::fmi2::types::Fmi2Status;
-use vibtable::fmi2::variables::{self, GUID};
+use vibtable::fmi2::variables::{self, guid};
 #[path = "../../build_fmu/importer.rs"]
 pub mod importer;
 #[path = "../../build_fmu/startup.rs"]
@@ -27,7 +27,7 @@ pub fn vr(name: &str) -> u32 {
 }
 
 pub fn slave() -> Slave<'static> {
-    Slave::instantiate(library(), "test", GUID, false).expect("instantiate")
+    Slave::instantiate(library(), "test", guid(), false).expect("instantiate")
 }
 
 /// Instantiate, set start values, initialize.

@@ -1,0 +1,114 @@
+"""The interface contract of modelDescription.xml (issue 10, items 6, 7 and 11), read with
+ElementTree, independently of the Rust code that renders it:
+
+- every value reference released in 0.1.0 (tests/released_value_references.csv, read from the
+  released artefact) keeps its variable and type;
+- the GUID is the 128-bit FNV-1a hash of the interface as the XML states it, recomputed here;
+- every state carries the nominal that fmi2GetNominalsOfContinuousStates answers;
+- every state is listed before its derivative (OMSimulator's importer assumes it).
+"""
+
+import ctypes
+import pathlib
+import xml.etree.ElementTree as ET
+import zipfile
+
+import pytest
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+
+
+def descriptions(fmu_path):
+    committed = ET.parse(ROOT / "modelDescription" / "modelDescription.xml").getroot()
+    with zipfile.ZipFile(fmu_path) as z:
+        packaged = ET.fromstring(z.read("modelDescription.xml"))
+    return {"committed": committed, "packaged": packaged}
+
+
+@pytest.fixture(scope="module", params=["committed", "packaged"])
+def md(request, fmu_path):
+    return descriptions(fmu_path)[request.param]
+
+
+def variables(md):
+    """(index from 1, name, type element, ScalarVariable element) in XML order."""
+    return [(i + 1, sv.get("name"), sv[0], sv) for i, sv in enumerate(md.find("ModelVariables"))]
+
+
+def test_released_value_references_never_move(md):
+    current = {name: (elem.tag, int(sv.get("valueReference"))) for _, name, elem, sv in variables(md)}
+    rows = [
+        line.split(",")
+        for line in (ROOT / "tests" / "released_value_references.csv").read_text().splitlines()
+        if line and not line.startswith("#") and not line.startswith("name,")
+    ]
+    assert len(rows) == 68
+    for name, ty, vr in rows:
+        assert name in current, f"released variable {name} is gone"
+        assert current[name] == (ty, int(vr)), f"{name}: released as {ty} {vr}, now {current[name]}"
+    # Value references stay unique per type (new variables take new numbers).
+    seen = [value for value in current.values()]
+    assert len(seen) == len(set(seen))
+
+
+def fnv1a_128(data: bytes) -> int:
+    # FNV-1a, 128-bit parameters from the FNV reference (http://www.isthe.com/chongo/tech/comp/fnv/).
+    h = 0x6C62272E07BB014262B821756295C58D
+    prime = 0x0000000001000000000000000000013B
+    for byte in data:
+        h ^= byte
+        h = (h * prime) % (1 << 128)
+    return h
+
+
+def test_guid_is_derived_from_the_interface(md):
+    # The rule (src/fmi2/variables.rs, guid_of): one line per variable,
+    # name|valueReference|type|causality|variability|initial|unit, sorted by (type, vr).
+    order = {"Real": 0, "Integer": 1, "Boolean": 2}
+    lines = []
+    for _, name, elem, sv in variables(md):
+        key = (order[elem.tag], int(sv.get("valueReference")))
+        fields = [name, sv.get("valueReference"), elem.tag, sv.get("causality", "local"),
+                  sv.get("variability", "continuous"), sv.get("initial", ""), elem.get("unit", "")]
+        lines.append((key, "|".join(fields) + "\n"))
+    h = f"{fnv1a_128(''.join(line for _, line in sorted(lines)).encode()):032x}"
+    expected = "{" + f"{h[:8]}-{h[8:12]}-{h[12:16]}-{h[16:20]}-{h[20:]}" + "}"
+    assert md.get("guid") == expected
+
+
+def states(md):
+    """Index of each state, from the derivative attributes, in state order of the ME interface."""
+    by_index = {i: (name, elem) for i, name, elem, _ in variables(md)}
+    derivatives = [(i, int(elem.get("derivative"))) for i, _, elem, _ in variables(md) if elem.get("derivative")]
+    return by_index, derivatives
+
+
+def test_every_state_comes_before_its_derivative(md):
+    _, derivatives = states(md)
+    assert len(derivatives) == 12
+    for index, state in derivatives:
+        assert state < index, f"derivative at {index} names state {state}, listed after it"
+
+
+def test_states_declare_the_nominals_the_fmu_answers(md, fmu_path, tmp_path):
+    from fmpy import extract, read_model_description
+    from fmpy.fmi2 import FMU2Model
+
+    by_index, derivatives = states(md)
+    declared = [float(by_index[state][1].get("nominal", "nan")) for _, state in derivatives]
+    assert all(n > 0 for n in declared), declared
+    description = read_model_description(fmu_path)
+    unzipped = extract(fmu_path, str(tmp_path / "unzipped"))
+    fmu = FMU2Model(guid=description.guid, unzipDirectory=unzipped,
+                    modelIdentifier=description.modelExchange.modelIdentifier, instanceName="nominals")
+    fmu.instantiate()
+    try:
+        answered = (ctypes.c_double * 12)()
+        fmu.getNominalsOfContinuousStates(answered, 12)
+        # The ME state vector is in the order of the derivatives in ModelStructure.
+        order = [int(u.get("index")) for u in md.find("ModelStructure").find("Derivatives")]
+        states_in_me_order = [dict(derivatives)[i] for i in order]
+        declared_in_me_order = [float(by_index[s][1].get("nominal")) for s in states_in_me_order]
+        assert list(answered) == declared_in_me_order
+    finally:
+        fmu.freeInstance()
