@@ -91,6 +91,58 @@ fn debug_logging_reports_solver_work_and_refuses_unknown_categories() {
     assert!(s.last_message().contains("noSuchCategory"));
 }
 
+/// Issue 10, item 9: category logCalls ("every call into the FMU", as the modelDescription's
+/// LogCategories says) logs each call with its arguments, and only when switched on. A Model
+/// Exchange instance does not report the Co-Simulation stepper's set-up.
+#[test]
+fn log_calls_shows_every_call_with_its_arguments() {
+    let s = Slave::instantiate(library(), "calls", guid(), true).unwrap();
+    let category = std::ffi::CString::new("logCalls").unwrap();
+    let list = [category.as_ptr()];
+    // SAFETY: a live instance and a one-element array of C strings.
+    assert_eq!(unsafe { (library().fns.set_debug_logging)(s.component, 1, 1, list.as_ptr()) }, Fmi2Status::Ok);
+    let omega0 = vr("omega0");
+    assert_eq!(s.set_real(&[omega0], &[300.5]), Fmi2Status::Ok);
+    assert_eq!(s.setup_experiment(Some(1e-5), 0.0, Some(2.0)), Fmi2Status::Ok);
+    assert_eq!(s.enter_initialization_mode(), Fmi2Status::Ok);
+    assert_eq!(s.exit_initialization_mode(), Fmi2Status::Ok);
+    assert_eq!(s.do_step(0.0, 0.00125), Fmi2Status::Ok);
+    let y1 = vr("y1");
+    assert_eq!(s.get_real(&[y1], &mut [0.0]), Fmi2Status::Ok);
+    // SAFETY: live instance, one element each.
+    assert_eq!(
+        unsafe { (library().fns.set_real_input_derivatives)(s.component, &omega0, 1, &1, &2.5) },
+        Fmi2Status::Ok
+    );
+    let calls: Vec<String> = s.messages().into_iter().filter(|m| m.category == "logCalls").map(|m| m.text).collect();
+    for expected in [
+        format!("fmi2SetReal(vr = [{omega0}], value = [300.5])"),
+        "fmi2SetupExperiment(toleranceDefined = 1, tolerance = 0.00001, startTime = 0, stopTimeDefined = 1, stopTime = 2)"
+            .to_string(),
+        "fmi2EnterInitializationMode()".to_string(),
+        "fmi2ExitInitializationMode()".to_string(),
+        "fmi2DoStep(currentCommunicationPoint = 0, communicationStepSize = 0.00125, noSetFMUStatePriorToCurrentPoint = 1)"
+            .to_string(),
+        format!("fmi2GetReal(vr = [{y1}], nvr = 1)"),
+        format!("fmi2SetRealInputDerivatives(vr = [{omega0}], order = [1], value = [2.5])"),
+    ] {
+        assert!(calls.contains(&expected), "{expected} not logged; logCalls gave {calls:#?}");
+    }
+    // Off again: no further call is logged.
+    // SAFETY: as above.
+    assert_eq!(unsafe { (library().fns.set_debug_logging)(s.component, 0, 1, list.as_ptr()) }, Fmi2Status::Ok);
+    let before = s.messages().len();
+    assert_eq!(s.get_real(&[y1], &mut [0.0]), Fmi2Status::Ok);
+    assert_eq!(s.messages().len(), before);
+
+    let me = Slave::instantiate_as(library(), "me-log", guid(), true, FMI2_MODEL_EXCHANGE).unwrap();
+    assert_eq!(me.setup_experiment(None, 0.0, None), Fmi2Status::Ok);
+    assert_eq!(me.enter_initialization_mode(), Fmi2Status::Ok);
+    assert_eq!(me.exit_initialization_mode(), Fmi2Status::Ok);
+    let solver: Vec<_> = me.messages().into_iter().filter(|m| m.category == "logSolver").collect();
+    assert!(solver.is_empty(), "a Model Exchange instance reported the stepper: {solver:?}");
+}
+
 #[test]
 fn tolerance_parameter_is_used_when_the_master_gives_none() {
     let s = Slave::instantiate(library(), "tol", guid(), true).unwrap();

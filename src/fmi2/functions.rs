@@ -27,11 +27,14 @@ fn is_live(c: Fmi2Component) -> bool {
     !c.is_null() && registry(|set| set.contains(&(c as usize)))
 }
 
-/// Run `body` on the instance behind `c` if the call is allowed in its state.
+/// Run `body` on the instance behind `c` if the call is allowed in its state. `args` describes
+/// the call's arguments for category logCalls (FMI 2.0.4 section 2.1.5): `format_args!` only
+/// records references, so a call costs nothing extra while the category is off.
 fn with_instance(
     c: Fmi2Component,
     function: &str,
     mask: u32,
+    args: std::fmt::Arguments,
     body: impl FnOnce(&mut Instance) -> Answer,
 ) -> Fmi2Status {
     if !is_live(c) {
@@ -41,6 +44,7 @@ fn with_instance(
     // SAFETY: `c` is in the registry, so it is a live `Box<Instance>` made by fmi2Instantiate;
     // the importer uses each instance from one thread at a time (FMI 2.0, section 2.1.5).
     let instance = unsafe { &mut *(c as *mut Instance) };
+    instance.log_call(|| format!("{function}({args})"));
     if let Err(refusal) = instance.check_state(function, mask) {
         instance.log_refusal(function, &refusal);
         return refusal.status;
@@ -101,6 +105,18 @@ unsafe fn slice_mut<'a, T>(ptr: *mut T, n: usize) -> Option<&'a mut [T]> {
 
 fn null_argument<T>(name: &str) -> Answer<T> {
     refuse(format!("argument {name} is a null pointer"))
+}
+
+/// An importer's array for the call log: its elements, or NULL.
+struct Shown<'a, T>(Option<&'a [T]>);
+
+impl<T: std::fmt::Debug> std::fmt::Display for Shown<'_, T> {
+    fn fmt(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+        match self.0 {
+            Some(items) => write!(f, "{items:?}"),
+            None => f.write_str("NULL"),
+        }
+    }
 }
 
 /// # Safety
@@ -206,21 +222,27 @@ pub unsafe extern "C" fn fmi2SetDebugLogging(
     n_categories: usize,
     categories: *const Fmi2String,
 ) -> Fmi2Status {
-    with_instance(c, "fmi2SetDebugLogging", masks::SET_DEBUG_LOGGING, |inst| {
-        // SAFETY: n_categories entries by the standard's contract.
-        let Some(list) = (unsafe { slice(categories, n_categories) }) else {
-            return null_argument("categories");
-        };
-        let mut names = vec![];
-        for &p in list {
-            // SAFETY: each entry null or a C string.
-            match unsafe { string(p) } {
-                Some(s) => names.push(s),
-                None => return null_argument("categories[i]"),
+    with_instance(
+        c,
+        "fmi2SetDebugLogging",
+        masks::SET_DEBUG_LOGGING,
+        format_args!("loggingOn = {logging_on}, nCategories = {n_categories}"),
+        |inst| {
+            // SAFETY: n_categories entries by the standard's contract.
+            let Some(list) = (unsafe { slice(categories, n_categories) }) else {
+                return null_argument("categories");
+            };
+            let mut names = vec![];
+            for &p in list {
+                // SAFETY: each entry null or a C string.
+                match unsafe { string(p) } {
+                    Some(s) => names.push(s),
+                    None => return null_argument("categories[i]"),
+                }
             }
-        }
-        inst.set_debug_logging(logging_on != FMI2_FALSE, &names)
-    })
+            inst.set_debug_logging(logging_on != FMI2_FALSE, &names)
+        },
+    )
 }
 
 #[no_mangle]
@@ -232,8 +254,14 @@ pub extern "C" fn fmi2SetupExperiment(
     stop_time_defined: Fmi2Boolean,
     stop_time: Fmi2Real,
 ) -> Fmi2Status {
-    with_instance(c, "fmi2SetupExperiment", masks::SETUP_EXPERIMENT, |inst| {
-        inst.log_call(|| format!("fmi2SetupExperiment: tolerance {tolerance} ({tolerance_defined}), start {start_time}, stop {stop_time} ({stop_time_defined})"));
+    with_instance(
+        c,
+        "fmi2SetupExperiment",
+        masks::SETUP_EXPERIMENT,
+        format_args!(
+            "toleranceDefined = {tolerance_defined}, tolerance = {tolerance}, startTime = {start_time}, stopTimeDefined = {stop_time_defined}, stopTime = {stop_time}"
+        ),
+        |inst| {
         inst.setup_experiment(
             (tolerance_defined != FMI2_FALSE).then_some(tolerance),
             start_time,
@@ -244,26 +272,26 @@ pub extern "C" fn fmi2SetupExperiment(
 
 #[no_mangle]
 pub extern "C" fn fmi2EnterInitializationMode(c: Fmi2Component) -> Fmi2Status {
-    with_instance(c, "fmi2EnterInitializationMode", masks::ENTER_INITIALIZATION_MODE, |inst| {
+    with_instance(c, "fmi2EnterInitializationMode", masks::ENTER_INITIALIZATION_MODE, format_args!(""), |inst| {
         inst.enter_initialization_mode()
     })
 }
 
 #[no_mangle]
 pub extern "C" fn fmi2ExitInitializationMode(c: Fmi2Component) -> Fmi2Status {
-    with_instance(c, "fmi2ExitInitializationMode", masks::EXIT_INITIALIZATION_MODE, |inst| {
+    with_instance(c, "fmi2ExitInitializationMode", masks::EXIT_INITIALIZATION_MODE, format_args!(""), |inst| {
         inst.exit_initialization_mode()
     })
 }
 
 #[no_mangle]
 pub extern "C" fn fmi2Terminate(c: Fmi2Component) -> Fmi2Status {
-    with_instance(c, "fmi2Terminate", masks::TERMINATE, |inst| inst.terminate())
+    with_instance(c, "fmi2Terminate", masks::TERMINATE, format_args!(""), |inst| inst.terminate())
 }
 
 #[no_mangle]
 pub extern "C" fn fmi2Reset(c: Fmi2Component) -> Fmi2Status {
-    with_instance(c, "fmi2Reset", masks::RESET, |inst| inst.reset())
+    with_instance(c, "fmi2Reset", masks::RESET, format_args!(""), |inst| inst.reset())
 }
 
 // ---- getting and setting values -----------------------------------------------------------
@@ -279,16 +307,22 @@ macro_rules! getter {
             nvr: usize,
             value: *mut $ty,
         ) -> Fmi2Status {
-            with_instance(c, stringify!($fname), masks::GET_VALUES, |inst| {
-                // SAFETY: nvr elements each, by the standard's contract.
-                let Some(vrs) = (unsafe { slice(vr, nvr) }) else {
-                    return null_argument("vr");
-                };
-                let Some(values) = (unsafe { slice_mut(value, nvr) }) else {
-                    return null_argument("value");
-                };
-                inst.$method(vrs, values)
-            })
+            with_instance(
+                c,
+                stringify!($fname),
+                masks::GET_VALUES,
+                format_args!("vr = {}, nvr = {nvr}", Shown(unsafe { slice(vr, nvr) })),
+                |inst| {
+                    // SAFETY: nvr elements each, by the standard's contract.
+                    let Some(vrs) = (unsafe { slice(vr, nvr) }) else {
+                        return null_argument("vr");
+                    };
+                    let Some(values) = (unsafe { slice_mut(value, nvr) }) else {
+                        return null_argument("value");
+                    };
+                    inst.$method(vrs, values)
+                },
+            )
         }
     };
 }
@@ -304,15 +338,19 @@ macro_rules! setter {
             nvr: usize,
             value: *const $ty,
         ) -> Fmi2Status {
-            with_instance(c, stringify!($fname), $mask, |inst| {
-                // SAFETY: nvr elements each, by the standard's contract.
+            // SAFETY (the log's view and the body's): nvr elements each, by the standard's contract.
+            let args = format_args!(
+                "vr = {}, value = {}",
+                Shown(unsafe { slice(vr, nvr) }),
+                Shown(unsafe { slice(value, nvr) })
+            );
+            with_instance(c, stringify!($fname), $mask, args, |inst| {
                 let Some(vrs) = (unsafe { slice(vr, nvr) }) else {
                     return null_argument("vr");
                 };
                 let Some(values) = (unsafe { slice(value, nvr) }) else {
                     return null_argument("value");
                 };
-                inst.log_call(|| format!("{}: vr {vrs:?} = {values:?}", stringify!($fname)));
                 inst.$method(vrs, values)
             })
         }
@@ -337,19 +375,25 @@ pub unsafe extern "C" fn fmi2GetString(
     nvr: usize,
     value: *mut Fmi2String,
 ) -> Fmi2Status {
-    with_instance(c, "fmi2GetString", masks::GET_VALUES, |_| {
-        // SAFETY: nvr elements each, by the standard's contract.
-        let Some(vrs) = (unsafe { slice(vr, nvr) }) else {
-            return null_argument("vr");
-        };
-        if unsafe { slice_mut(value, nvr) }.is_none() {
-            return null_argument("value");
-        }
-        match vrs.first() {
-            Some(v) => refuse(format!("unknown String value reference {v}: this FMU has no String variables")),
-            None => Ok(()),
-        }
-    })
+    with_instance(
+        c,
+        "fmi2GetString",
+        masks::GET_VALUES,
+        format_args!("vr = {}, nvr = {nvr}", Shown(unsafe { slice(vr, nvr) })),
+        |_| {
+            // SAFETY: nvr elements each, by the standard's contract.
+            let Some(vrs) = (unsafe { slice(vr, nvr) }) else {
+                return null_argument("vr");
+            };
+            if unsafe { slice_mut(value, nvr) }.is_none() {
+                return null_argument("value");
+            }
+            match vrs.first() {
+                Some(v) => refuse(format!("unknown String value reference {v}: this FMU has no String variables")),
+                None => Ok(()),
+            }
+        },
+    )
 }
 
 /// # Safety
@@ -361,19 +405,25 @@ pub unsafe extern "C" fn fmi2SetString(
     nvr: usize,
     value: *const Fmi2String,
 ) -> Fmi2Status {
-    with_instance(c, "fmi2SetString", masks::SET_OTHER, |_| {
-        // SAFETY: nvr elements each, by the standard's contract.
-        let Some(vrs) = (unsafe { slice(vr, nvr) }) else {
-            return null_argument("vr");
-        };
-        if unsafe { slice(value, nvr) }.is_none() {
-            return null_argument("value");
-        }
-        match vrs.first() {
-            Some(v) => refuse(format!("unknown String value reference {v}: this FMU has no String variables")),
-            None => Ok(()),
-        }
-    })
+    with_instance(
+        c,
+        "fmi2SetString",
+        masks::SET_OTHER,
+        format_args!("vr = {}, nvr = {nvr}", Shown(unsafe { slice(vr, nvr) })),
+        |_| {
+            // SAFETY: nvr elements each, by the standard's contract.
+            let Some(vrs) = (unsafe { slice(vr, nvr) }) else {
+                return null_argument("vr");
+            };
+            if unsafe { slice(value, nvr) }.is_none() {
+                return null_argument("value");
+            }
+            match vrs.first() {
+                Some(v) => refuse(format!("unknown String value reference {v}: this FMU has no String variables")),
+                None => Ok(()),
+            }
+        },
+    )
 }
 
 // ---- FMU state ----------------------------------------------------------------------------
@@ -434,7 +484,7 @@ fn free_states_of(owner: Fmi2Component) {
 /// `state` points to an `fmi2FMUstate` slot.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetFMUstate(c: Fmi2Component, state: *mut Fmi2FmuState) -> Fmi2Status {
-    with_instance(c, "fmi2GetFMUstate", masks::FMU_STATE, |inst| {
+    with_instance(c, "fmi2GetFMUstate", masks::FMU_STATE, format_args!("FMUstate slot = {state:?}"), |inst| {
         if state.is_null() {
             return null_argument("FMUstate");
         }
@@ -448,7 +498,7 @@ pub unsafe extern "C" fn fmi2GetFMUstate(c: Fmi2Component, state: *mut Fmi2FmuSt
 /// `state` is any value; it is looked up, never dereferenced.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SetFMUstate(c: Fmi2Component, state: Fmi2FmuState) -> Fmi2Status {
-    with_instance(c, "fmi2SetFMUstate", masks::FMU_STATE, |inst| {
+    with_instance(c, "fmi2SetFMUstate", masks::FMU_STATE, format_args!("FMUstate = {state:?}"), |inst| {
         let snapshot = saved(state)?;
         if snapshot.model_exchange != inst.now.model_exchange {
             return refuse(
@@ -464,7 +514,7 @@ pub unsafe extern "C" fn fmi2SetFMUstate(c: Fmi2Component, state: Fmi2FmuState) 
 /// `state` points to an `fmi2FMUstate` slot.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2FreeFMUstate(c: Fmi2Component, state: *mut Fmi2FmuState) -> Fmi2Status {
-    with_instance(c, "fmi2FreeFMUstate", masks::FMU_STATE, |_| {
+    with_instance(c, "fmi2FreeFMUstate", masks::FMU_STATE, format_args!("FMUstate slot = {state:?}"), |_| {
         if state.is_null() {
             return null_argument("FMUstate");
         }
@@ -496,7 +546,7 @@ pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
     state: Fmi2FmuState,
     size: *mut usize,
 ) -> Fmi2Status {
-    with_instance(c, "fmi2SerializedFMUstateSize", masks::FMU_STATE, |_| {
+    with_instance(c, "fmi2SerializedFMUstateSize", masks::FMU_STATE, format_args!("FMUstate = {state:?}"), |_| {
         if size.is_null() {
             return null_argument("size");
         }
@@ -516,21 +566,27 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(
     bytes: *mut Fmi2Byte,
     size: usize,
 ) -> Fmi2Status {
-    with_instance(c, "fmi2SerializeFMUstate", masks::FMU_STATE, |_| {
-        let data = serialize::serialize(&saved(state)?);
-        if size != data.len() {
-            return refuse(format!(
-                "size = {size}, but the serialized state has {} bytes (fmi2SerializedFMUstateSize)",
-                data.len()
-            ));
-        }
-        // SAFETY: size bytes, by the standard's contract.
-        let Some(out) = (unsafe { slice_mut(bytes as *mut u8, size) }) else {
-            return null_argument("serializedState");
-        };
-        out.copy_from_slice(&data);
-        Ok(())
-    })
+    with_instance(
+        c,
+        "fmi2SerializeFMUstate",
+        masks::FMU_STATE,
+        format_args!("FMUstate = {state:?}, size = {size}"),
+        |_| {
+            let data = serialize::serialize(&saved(state)?);
+            if size != data.len() {
+                return refuse(format!(
+                    "size = {size}, but the serialized state has {} bytes (fmi2SerializedFMUstateSize)",
+                    data.len()
+                ));
+            }
+            // SAFETY: size bytes, by the standard's contract.
+            let Some(out) = (unsafe { slice_mut(bytes as *mut u8, size) }) else {
+                return null_argument("serializedState");
+            };
+            out.copy_from_slice(&data);
+            Ok(())
+        },
+    )
 }
 
 /// # Safety
@@ -542,19 +598,25 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
     size: usize,
     state: *mut Fmi2FmuState,
 ) -> Fmi2Status {
-    with_instance(c, "fmi2DeSerializeFMUstate", masks::FMU_STATE, |_| {
-        if state.is_null() {
-            return null_argument("FMUstate");
-        }
-        // SAFETY: size bytes, by the standard's contract.
-        let Some(data) = (unsafe { slice(bytes as *const u8, size) }) else {
-            return null_argument("serializedState");
-        };
-        let snapshot = serialize::deserialize(data).or_else(|e| refuse(format!("refused: {e}")))?;
-        // SAFETY: non-null slot from the importer; only its value is read, never followed.
-        store(c, unsafe { &mut *state }, snapshot);
-        Ok(())
-    })
+    with_instance(
+        c,
+        "fmi2DeSerializeFMUstate",
+        masks::FMU_STATE,
+        format_args!("size = {size}, FMUstate slot = {state:?}"),
+        |_| {
+            if state.is_null() {
+                return null_argument("FMUstate");
+            }
+            // SAFETY: size bytes, by the standard's contract.
+            let Some(data) = (unsafe { slice(bytes as *const u8, size) }) else {
+                return null_argument("serializedState");
+            };
+            let snapshot = serialize::deserialize(data).or_else(|e| refuse(format!("refused: {e}")))?;
+            // SAFETY: non-null slot from the importer; only its value is read, never followed.
+            store(c, unsafe { &mut *state }, snapshot);
+            Ok(())
+        },
+    )
 }
 
 /// # Safety
@@ -569,7 +631,13 @@ pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
     dv_known: *const Fmi2Real,
     dv_unknown: *mut Fmi2Real,
 ) -> Fmi2Status {
-    with_instance(c, "fmi2GetDirectionalDerivative", masks::DIRECTIONAL_DERIVATIVE, |inst| {
+    let args = format_args!(
+        "vUnknown_ref = {}, vKnown_ref = {}, dvKnown = {}",
+        Shown(unsafe { slice(unknown, n_unknown) }),
+        Shown(unsafe { slice(known, n_known) }),
+        Shown(unsafe { slice(dv_known, n_known) })
+    );
+    with_instance(c, "fmi2GetDirectionalDerivative", masks::DIRECTIONAL_DERIVATIVE, args, |inst| {
         // SAFETY: the counts given, by the standard's contract.
         let Some(unknowns) = (unsafe { slice(unknown, n_unknown) }) else { return null_argument("vUnknown_ref") };
         let Some(knowns) = (unsafe { slice(known, n_known) }) else { return null_argument("vKnown_ref") };
@@ -594,7 +662,7 @@ pub struct Fmi2EventInfo {
 
 #[no_mangle]
 pub extern "C" fn fmi2EnterEventMode(c: Fmi2Component) -> Fmi2Status {
-    with_instance(c, "fmi2EnterEventMode", masks::ENTER_EVENT_MODE, |inst| {
+    with_instance(c, "fmi2EnterEventMode", masks::ENTER_EVENT_MODE, format_args!(""), |inst| {
         inst.now.state = states::EVENT_MODE;
         Ok(())
     })
@@ -606,7 +674,7 @@ pub extern "C" fn fmi2EnterEventMode(c: Fmi2Component) -> Fmi2Status {
 /// `info` points to a writable fmi2EventInfo.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2NewDiscreteStates(c: Fmi2Component, info: *mut Fmi2EventInfo) -> Fmi2Status {
-    with_instance(c, "fmi2NewDiscreteStates", masks::NEW_DISCRETE_STATES, |_| {
+    with_instance(c, "fmi2NewDiscreteStates", masks::NEW_DISCRETE_STATES, format_args!(""), |_| {
         if info.is_null() {
             return null_argument("fmi2eventInfo");
         }
@@ -627,7 +695,7 @@ pub unsafe extern "C" fn fmi2NewDiscreteStates(c: Fmi2Component, info: *mut Fmi2
 
 #[no_mangle]
 pub extern "C" fn fmi2EnterContinuousTimeMode(c: Fmi2Component) -> Fmi2Status {
-    with_instance(c, "fmi2EnterContinuousTimeMode", masks::ENTER_CONTINUOUS_TIME_MODE, |inst| {
+    with_instance(c, "fmi2EnterContinuousTimeMode", masks::ENTER_CONTINUOUS_TIME_MODE, format_args!(""), |inst| {
         inst.now.state = states::CONTINUOUS_TIME_MODE;
         Ok(())
     })
@@ -642,7 +710,8 @@ pub unsafe extern "C" fn fmi2CompletedIntegratorStep(
     enter_event_mode: *mut Fmi2Boolean,
     terminate_simulation: *mut Fmi2Boolean,
 ) -> Fmi2Status {
-    with_instance(c, "fmi2CompletedIntegratorStep", masks::COMPLETED_INTEGRATOR_STEP, |_| {
+    let args = format_args!("noSetFMUStatePriorToCurrentPoint = {_no_set_fmu_state_prior}");
+    with_instance(c, "fmi2CompletedIntegratorStep", masks::COMPLETED_INTEGRATOR_STEP, args, |_| {
         if enter_event_mode.is_null() || terminate_simulation.is_null() {
             return null_argument("enterEventMode / terminateSimulation");
         }
@@ -657,16 +726,24 @@ pub unsafe extern "C" fn fmi2CompletedIntegratorStep(
 
 #[no_mangle]
 pub extern "C" fn fmi2SetTime(c: Fmi2Component, time: Fmi2Real) -> Fmi2Status {
-    with_instance(c, "fmi2SetTime", masks::SET_TIME, |inst| inst.set_time(time))
+    with_instance(c, "fmi2SetTime", masks::SET_TIME, format_args!("time = {time}"), |inst| inst.set_time(time))
+}
+
+/// The states handed in by fmi2SetContinuousStates, for the call log (an output array holds
+/// nothing worth showing before the call).
+fn handed_in(input: bool, x: *const Fmi2Real, nx: usize) -> Shown<'static, Fmi2Real> {
+    // SAFETY: nx elements by the standard's contract; read only when the call log is formatted.
+    Shown(if input { unsafe { slice(x, nx) } } else { Some(&[]) })
 }
 
 macro_rules! state_vector {
-    ($fname:ident, $mask:expr, $ptr:ty, $slice:ident, $method:ident, $arg:literal) => {
+    ($fname:ident, $mask:expr, $ptr:ty, $slice:ident, $method:ident, $arg:literal, $input:literal) => {
         /// # Safety
         /// The array points to `nx` elements.
         #[no_mangle]
         pub unsafe extern "C" fn $fname(c: Fmi2Component, x: $ptr, nx: usize) -> Fmi2Status {
-            with_instance(c, stringify!($fname), $mask, |inst| {
+            let args = format_args!("nx = {nx}, {} = {}", $arg, handed_in($input, x as *const Fmi2Real, nx));
+            with_instance(c, stringify!($fname), $mask, args, |inst| {
                 // SAFETY: nx elements, by the standard's contract.
                 let Some(v) = (unsafe { $slice(x, nx) }) else { return null_argument($arg) };
                 inst.$method(v)
@@ -681,7 +758,8 @@ state_vector!(
     *const Fmi2Real,
     slice,
     set_continuous_states,
-    "x"
+    "x",
+    true
 );
 state_vector!(
     fmi2GetContinuousStates,
@@ -689,16 +767,26 @@ state_vector!(
     *mut Fmi2Real,
     slice_mut,
     get_continuous_states,
-    "x"
+    "x",
+    false
 );
-state_vector!(fmi2GetDerivatives, masks::GET_DERIVATIVES, *mut Fmi2Real, slice_mut, get_derivatives, "derivatives");
+state_vector!(
+    fmi2GetDerivatives,
+    masks::GET_DERIVATIVES,
+    *mut Fmi2Real,
+    slice_mut,
+    get_derivatives,
+    "derivatives",
+    false
+);
 state_vector!(
     fmi2GetNominalsOfContinuousStates,
     masks::GET_NOMINALS,
     *mut Fmi2Real,
     slice_mut,
     get_nominals,
-    "x_nominal"
+    "x_nominal",
+    false
 );
 
 /// The model has no event indicators (numberOfEventIndicators = 0).
@@ -707,7 +795,7 @@ state_vector!(
 /// `indicators` points to `ni` elements.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetEventIndicators(c: Fmi2Component, indicators: *mut Fmi2Real, ni: usize) -> Fmi2Status {
-    with_instance(c, "fmi2GetEventIndicators", masks::GET_EVENT_INDICATORS, |_| {
+    with_instance(c, "fmi2GetEventIndicators", masks::GET_EVENT_INDICATORS, format_args!("ni = {ni}"), |_| {
         let _ = indicators;
         if ni == 0 {
             Ok(())
@@ -731,7 +819,13 @@ pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
     order: *const Fmi2Integer,
     value: *const Fmi2Real,
 ) -> Fmi2Status {
-    with_instance(c, "fmi2SetRealInputDerivatives", masks::SET_REAL_INPUT_DERIVATIVES, |inst| {
+    let args = format_args!(
+        "vr = {}, order = {}, value = {}",
+        Shown(unsafe { slice(vr, nvr) }),
+        Shown(unsafe { slice(order, nvr) }),
+        Shown(unsafe { slice(value, nvr) })
+    );
+    with_instance(c, "fmi2SetRealInputDerivatives", masks::SET_REAL_INPUT_DERIVATIVES, args, |inst| {
         // SAFETY: nvr elements each, by the standard's contract.
         let Some(vrs) = (unsafe { slice(vr, nvr) }) else {
             return null_argument("vr");
@@ -777,7 +871,9 @@ pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
     order: *const Fmi2Integer,
     value: *mut Fmi2Real,
 ) -> Fmi2Status {
-    with_instance(c, "fmi2GetRealOutputDerivatives", masks::GET_REAL_OUTPUT_DERIVATIVES, |inst| {
+    let args =
+        format_args!("vr = {}, order = {}", Shown(unsafe { slice(vr, nvr) }), Shown(unsafe { slice(order, nvr) }));
+    with_instance(c, "fmi2GetRealOutputDerivatives", masks::GET_REAL_OUTPUT_DERIVATIVES, args, |inst| {
         // SAFETY: nvr elements each, by the standard's contract.
         let Some(vrs) = (unsafe { slice(vr, nvr) }) else {
             return null_argument("vr");
@@ -799,7 +895,10 @@ pub extern "C" fn fmi2DoStep(
     communication_step_size: Fmi2Real,
     _no_set_fmu_state_prior: Fmi2Boolean,
 ) -> Fmi2Status {
-    with_instance(c, "fmi2DoStep", masks::DO_STEP, |inst| {
+    let args = format_args!(
+        "currentCommunicationPoint = {current_communication_point}, communicationStepSize = {communication_step_size}, noSetFMUStatePriorToCurrentPoint = {_no_set_fmu_state_prior}"
+    );
+    with_instance(c, "fmi2DoStep", masks::DO_STEP, args, |inst| {
         let result = inst.do_step(current_communication_point, communication_step_size);
         // Input derivatives hold for one communication step; afterwards inputs are held again
         // unless the master sets new ones.
@@ -811,7 +910,9 @@ pub extern "C" fn fmi2DoStep(
 #[no_mangle]
 pub extern "C" fn fmi2CancelStep(c: Fmi2Component) -> Fmi2Status {
     // fmi2DoStep never returns fmi2Pending, so the state mask always refuses this call.
-    with_instance(c, "fmi2CancelStep", masks::CANCEL_STEP, |_| refuse("no asynchronous step is in progress"))
+    with_instance(c, "fmi2CancelStep", masks::CANCEL_STEP, format_args!(""), |_| {
+        refuse("no asynchronous step is in progress")
+    })
 }
 
 fn not_available<T>(kind: c_int) -> Answer<T> {
@@ -825,7 +926,7 @@ fn not_available<T>(kind: c_int) -> Answer<T> {
 /// `value` points to a writable status when not null.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetStatus(c: Fmi2Component, kind: c_int, value: *mut c_int) -> Fmi2Status {
-    with_instance(c, "fmi2GetStatus", masks::GET_STATUS, |_| {
+    with_instance(c, "fmi2GetStatus", masks::GET_STATUS, format_args!("s = {kind}"), |_| {
         if value.is_null() {
             return null_argument("value");
         }
@@ -837,7 +938,7 @@ pub unsafe extern "C" fn fmi2GetStatus(c: Fmi2Component, kind: c_int, value: *mu
 /// `value` points to a writable real when not null.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetRealStatus(c: Fmi2Component, kind: c_int, value: *mut Fmi2Real) -> Fmi2Status {
-    with_instance(c, "fmi2GetRealStatus", masks::GET_STATUS, |inst| {
+    with_instance(c, "fmi2GetRealStatus", masks::GET_STATUS, format_args!("s = {kind}"), |inst| {
         if value.is_null() {
             return null_argument("value");
         }
@@ -855,7 +956,7 @@ pub unsafe extern "C" fn fmi2GetRealStatus(c: Fmi2Component, kind: c_int, value:
 /// `value` points to a writable integer when not null.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetIntegerStatus(c: Fmi2Component, kind: c_int, value: *mut Fmi2Integer) -> Fmi2Status {
-    with_instance(c, "fmi2GetIntegerStatus", masks::GET_STATUS, |_| {
+    with_instance(c, "fmi2GetIntegerStatus", masks::GET_STATUS, format_args!("s = {kind}"), |_| {
         if value.is_null() {
             return null_argument("value");
         }
@@ -867,7 +968,7 @@ pub unsafe extern "C" fn fmi2GetIntegerStatus(c: Fmi2Component, kind: c_int, val
 /// `value` points to a writable boolean when not null.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetBooleanStatus(c: Fmi2Component, kind: c_int, value: *mut Fmi2Boolean) -> Fmi2Status {
-    with_instance(c, "fmi2GetBooleanStatus", masks::GET_STATUS, |inst| {
+    with_instance(c, "fmi2GetBooleanStatus", masks::GET_STATUS, format_args!("s = {kind}"), |inst| {
         if value.is_null() {
             return null_argument("value");
         }
@@ -885,7 +986,7 @@ pub unsafe extern "C" fn fmi2GetBooleanStatus(c: Fmi2Component, kind: c_int, val
 /// `value` points to a writable string pointer when not null.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetStringStatus(c: Fmi2Component, kind: c_int, value: *mut Fmi2String) -> Fmi2Status {
-    with_instance(c, "fmi2GetStringStatus", masks::GET_STATUS, |_| {
+    with_instance(c, "fmi2GetStringStatus", masks::GET_STATUS, format_args!("s = {kind}"), |_| {
         if value.is_null() {
             return null_argument("value");
         }

@@ -283,6 +283,10 @@ impl Instance {
         s.sim.interpolate = interpolate;
         s.sim.stop_time = s.experiment.stop_time.unwrap_or(f64::INFINITY);
         s.state = if s.model_exchange { states::EVENT_MODE } else { states::STEP_COMPLETE };
+        if s.model_exchange {
+            // The importer integrates; the built-in stepper is not used, so nothing to report.
+            return Ok(());
+        }
         let message = format!(
             "initialized at t = {} with {} at tolerance {tolerance:e} ({})",
             s.experiment.start_time,
