@@ -642,8 +642,7 @@ impl Instance {
     }
 
     /// Directional derivative of Real unknowns (states, derivatives, outputs) with respect to
-    /// states and inputs: exact Jacobian for state derivatives, the chain rule by central
-    /// differences (Richardson-extrapolated) for the other derived quantities.
+    /// states and inputs, exactly (`VibrationTable::outputs_directional`).
     pub fn directional_derivative(&self, unknowns: &[u32], knowns: &[u32], seed: &[f64], out: &mut [f64]) -> Answer {
         let mut dy = State::zeros();
         let mut du = [0.0; 3];
@@ -658,42 +657,15 @@ impl Instance {
                 _ => return refuse(format!("{} is not a known (a continuous state or an input)", var.name)),
             }
         }
-        let model = &self.now.sim.model;
         let (y, inputs) = (*self.now.sim.state(), self.now.sim.inputs);
-        let df = model.jacobian(&y, &inputs) * dy
-            + model.input_sensitivity(&y, &inputs) * nalgebra::SVector::<f64, 3>::from(du);
-        let mut along: Option<Outputs> = None;
-        let along_seed = || {
-            // A relative perturbation of 1e-6 of the largest seeded component.
-            let mut scale: f64 = 0.0;
-            for i in 0..crate::model::N_STATES {
-                scale = scale.max(dy[i].abs() / (y[i].abs() + crate::simulation::NOMINALS[i]));
-            }
-            let u = [inputs.supply.omega0, inputs.supply.u_supply, inputs.m_ext];
-            for k in 0..3 {
-                scale = scale.max(du[k].abs() / (u[k].abs() + 1.0));
-            }
-            let s = if scale > 0.0 { 1e-6 / scale } else { 1.0 };
-            let at = |h: f64| {
-                let mut shifted = inputs;
-                shifted.supply.omega0 += h * du[0];
-                shifted.supply.u_supply += h * du[1];
-                shifted.m_ext += h * du[2];
-                model.outputs(&(y + dy * h), &shifted)
-            };
-            let central = |h: f64| at(h).combine(0.5 / h, &at(-h), -0.5 / h);
-            central(s / 2.0).combine(4.0 / 3.0, &central(s), -1.0 / 3.0)
-        };
+        let derivative = self.now.sim.model.outputs_directional(&y, &inputs, &dy, &du);
         for (vr, value) in unknowns.iter().zip(out.iter_mut()) {
             let var = self.lookup(VarType::Real, *vr)?;
             *value = match var.binding {
                 Binding::State(i) => dy[i],
-                Binding::Derived(Derived::Accel(k)) => df[5 + k],
-                Binding::Derived(Derived::FluxRate(k)) => df[10 + k],
-                Binding::Derived(d) => {
-                    let r = *along.get_or_insert_with(along_seed);
-                    self.derived_value(d, &r)
-                }
+                // Every derived quantity is linear in the model's outputs (overload = y1''/g,
+                // the dissipated power a sum), so its derivative is the same map of theirs.
+                Binding::Derived(d) => self.derived_value(d, &derivative),
                 _ => {
                     return refuse(format!(
                         "{} is not an unknown of the model (a state, derivative or output)",

@@ -272,6 +272,18 @@ pub fn potential_energy(p: &Params, q: &Vec5) -> f64 {
         + p.m3 * p.g * p.H23 * (1.0 - q[PHI3].cos())
 }
 
+/// Gradient of [`potential_energy`] by q (its exact derivative, term by term).
+pub fn potential_gradient(p: &Params, q: &Vec5) -> Vec5 {
+    let m23 = p.m2 + p.m3;
+    Vec5::new(
+        2.0 * p.cx * q[X1],
+        2.0 * p.cy * q[Y1],
+        2.0 * p.cy * p.Hi3 * p.Hi3 * q[PHI1] + m23 * p.g * p.H12 * q[PHI1].sin(),
+        p.m3 * p.g * p.eps * q[PHI2].cos(),
+        p.m3 * p.g * p.H23 * q[PHI3].sin(),
+    )
+}
+
 /// Kinetic energy 1/2 qd^T Mass(q) qd.
 pub fn kinetic_energy(p: &Params, q: &Vec5, qd: &Vec5) -> f64 {
     0.5 * qd.dot(&(mass_matrix(p, q) * qd))
@@ -288,6 +300,19 @@ pub fn dissipation(p: &Params, qd: &Vec5) -> [f64; 5] {
         2.0 * p.muy * p.Hi3 * p.Hi3 * qd[PHI1] * qd[PHI1],
         p.mu2 * rel2 * rel2,
         p.mu3 * rel3 * rel3,
+    ]
+}
+
+/// Directional derivative of [`dissipation`] along a change `dqd` of the velocities.
+pub fn dissipation_derivative(p: &Params, qd: &Vec5, dqd: &Vec5) -> [f64; 5] {
+    let (rel2, drel2) = (qd[PHI2] - qd[PHI1], dqd[PHI2] - dqd[PHI1]);
+    let (rel3, drel3) = (qd[PHI2] - qd[PHI3], dqd[PHI2] - dqd[PHI3]);
+    [
+        4.0 * p.mux * qd[X1] * dqd[X1],
+        4.0 * p.muy * qd[Y1] * dqd[Y1],
+        4.0 * p.muy * p.Hi3 * p.Hi3 * qd[PHI1] * dqd[PHI1],
+        2.0 * p.mu2 * rel2 * drel2,
+        2.0 * p.mu3 * rel3 * drel3,
     ]
 }
 

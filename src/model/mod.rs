@@ -216,17 +216,45 @@ impl VibrationTable {
     }
 
     /// Time derivatives of the derived quantities along the solution through `y`, inputs held:
-    /// d/dt g(y(t)) by central differences along the tangent y + s f(y), Richardson-extrapolated
-    /// (error ~ (s |lambda|)^4 ~ 1e-10 relative with s = 1e-5 s and |lambda| <= 350 1/s).
+    /// d/dt g(y(t)) = g'(y) f(y), exactly.
     pub fn output_rates(&self, y: &State, inputs: &Inputs) -> Outputs {
-        let f = self.derivatives(y, inputs);
-        let central = |s: f64| {
-            let plus = self.outputs(&(y + f * s), inputs);
-            let minus = self.outputs(&(y - f * s), inputs);
-            plus.combine(0.5 / s, &minus, -0.5 / s)
+        self.outputs_directional(y, inputs, &self.derivatives(y, inputs), &[0.0; 3])
+    }
+
+    /// Exact directional derivative of every derived quantity at (y, inputs) along a change `dy`
+    /// of the state and `du` = (d omega0, d u_supply, d M_ext) of the inputs: the accelerations
+    /// and flux rates from the exact Jacobian and input sensitivity, the torque from the motor
+    /// law, the loads, losses and energy from their closed forms (the loads are linear in the
+    /// state, the losses quadratic in the velocities, the energy 1/2 qd' M(q) qd + V(q)).
+    pub fn outputs_directional(&self, y: &State, inputs: &Inputs, dy: &State, du: &[f64; 3]) -> Outputs {
+        let p = &self.params;
+        let df = self.jacobian(y, inputs) * dy + self.input_sensitivity(y, inputs) * SVector::<f64, 3>::from(*du);
+        let (q, qd) = split(y);
+        let (dq, dqd) = split(dy);
+        let torque = self.shaft_torque(y, inputs);
+        let dtorque = if p.external_torque {
+            du[2]
+        } else {
+            // M = -2 Mmax u Y.
+            motor::torque_dy(p, &inputs.supply) * dy[idx::FLUX_Y] - 2.0 * p.Mmax * y[idx::FLUX_Y] * du[1]
         };
-        let s = 1e-5;
-        central(s / 2.0).combine(4.0 / 3.0, &central(s), -1.0 / 3.0)
+        let terms = mechanics::mass_terms(p, &q);
+        let mut dmass = Mat5::zeros();
+        for (k, &angle) in mechanics::ANGLES.iter().enumerate().filter(|(k, _)| terms.active[*k]) {
+            dmass += terms.d[k] * dq[angle];
+        }
+        Outputs {
+            torque: dtorque,
+            accel: [df[5], df[6], df[7], df[8], df[9]],
+            // Linear in (q, qd) with no constant part: its derivative is itself at (dq, dqd).
+            foundation: mechanics::foundation_loads(p, &dq, &dqd),
+            drive_power: dtorque * qd[mechanics::PHI2] + torque * dqd[mechanics::PHI2],
+            dissipation: mechanics::dissipation_derivative(p, &qd, &dqd),
+            energy: qd.dot(&(terms.m * dqd))
+                + 0.5 * qd.dot(&(dmass * qd))
+                + mechanics::potential_gradient(p, &q).dot(&dq),
+            flux_rate: [df[idx::FLUX_X], df[idx::FLUX_Y]],
+        }
     }
 
     /// Derived quantities at state `y`.

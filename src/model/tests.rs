@@ -233,3 +233,62 @@ fn output_rates_follow_the_chain_rule() {
     let losses: f64 = out.dissipation.iter().sum();
     assert!((rates.energy - (out.drive_power - losses)).abs() < 1e-6 * out.drive_power.abs());
 }
+
+/// Every field of the outputs as one list (for comparisons).
+fn flat(o: &Outputs) -> Vec<f64> {
+    let mut v = vec![o.torque, o.drive_power, o.energy];
+    v.extend(o.accel);
+    v.extend(o.foundation);
+    v.extend(o.dissipation);
+    v.extend(o.flux_rate);
+    v
+}
+
+/// Issue 10, item 8: the exact directional derivative of every output along every known (each
+/// state and each input) against central differences, Richardson-extrapolated over three step
+/// sizes h, h/2, h/4 (error O(h^6)); the expected answers come from `outputs` alone. Steps are
+/// relative to each component's nominal size, h = 1e-3 of it, so the truncation error is ~1e-15
+/// and round-off ~1e-13 / 1e-3: agreement to 1e-8 of the output's scale is asked.
+#[test]
+fn output_directional_derivatives_match_extrapolated_differences() {
+    let nominal_inputs = [314.0, 1.0, 4.0];
+    for params in parameter_sets() {
+        let model = VibrationTable::new(params);
+        let y = running_state();
+        let inputs = Inputs { m_ext: 3.7, ..Inputs::default() };
+        let base = flat(&model.outputs(&y, &inputs));
+        for known in 0..N_STATES + 3 {
+            let mut dy = State::zeros();
+            let mut du = [0.0; 3];
+            let size = if known < N_STATES {
+                dy[known] = 1.0;
+                crate::simulation::NOMINALS[known].max(y[known].abs() * 1e-2)
+            } else {
+                du[known - N_STATES] = 1.0;
+                nominal_inputs[known - N_STATES]
+            };
+            let at = |h: f64| {
+                let mut shifted = inputs;
+                shifted.supply.omega0 += h * du[0];
+                shifted.supply.u_supply += h * du[1];
+                shifted.m_ext += h * du[2];
+                flat(&model.outputs(&(y + dy * h), &shifted))
+            };
+            let central = |h: f64| -> Vec<f64> { at(h).iter().zip(at(-h)).map(|(p, m)| (p - m) / (2.0 * h)).collect() };
+            let h = 1e-3 * size;
+            let (d1, d2, d4) = (central(h), central(h / 2.0), central(h / 4.0));
+            let exact = flat(&model.outputs_directional(&y, &inputs, &dy, &du));
+            for (k, &e) in exact.iter().enumerate() {
+                // Richardson table for a central difference (errors in h^2, h^4).
+                let r1 = (4.0 * d2[k] - d1[k]) / 3.0;
+                let r2 = (4.0 * d4[k] - d2[k]) / 3.0;
+                let reference = (16.0 * r2 - r1) / 15.0;
+                let scale = (base[k].abs() + reference.abs()) / size + 1e-12;
+                assert!(
+                    (e - reference).abs() <= 1e-8 * scale.max(reference.abs()),
+                    "{params:?}\noutput {k}, known {known}: exact {e:e}, differences {reference:e}"
+                );
+            }
+        }
+    }
+}
