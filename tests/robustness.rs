@@ -269,7 +269,6 @@ fn random_call_sequences_always_get_a_status() {
                 Fmi2Status::Ok
             }
         };
-        assert!((status as usize) <= Fmi2Status::Fatal as usize, "call {call}: status {status:?}");
         assert_ne!(status, Fmi2Status::Fatal, "call {call}: a panic reached the boundary");
         statuses[status as usize] += 1;
     }

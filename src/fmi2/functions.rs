@@ -993,3 +993,32 @@ pub unsafe extern "C" fn fmi2GetStringStatus(c: Fmi2Component, kind: c_int, valu
         not_available(kind)
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Issue 10, item 10: a panic inside a function's body does not cross the C boundary: the
+    /// call answers fmi2Fatal, the instance is in the Fatal state (FMI 2.0.4 section 2.1.3: only
+    /// fmi2FreeInstance is allowed then) and frees cleanly. Every exported function goes through
+    /// `with_instance`, so this is the path for all of them.
+    #[test]
+    fn a_panic_in_a_body_answers_fatal_and_leaves_only_free_instance() {
+        let callbacks = Fmi2CallbackFunctions::none();
+        let guid = std::ffi::CString::new(variables::guid()).unwrap();
+        // SAFETY: valid C strings and callbacks that outlive the call.
+        let c = unsafe {
+            fmi2Instantiate(c"panics".as_ptr(), FMI2_COSIMULATION, guid.as_ptr(), std::ptr::null(), &callbacks, 0, 0)
+        };
+        assert!(!c.is_null());
+        let status = with_instance(c, "test", masks::SET_DEBUG_LOGGING, format_args!(""), |_| panic!("boom"));
+        assert_eq!(status, Fmi2Status::Fatal);
+        // SAFETY: c is live (in the registry) and used from this thread only.
+        let state = unsafe { &*(c as *const Instance) }.now.state;
+        assert_eq!(state, states::FATAL);
+        assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), Fmi2Status::Error);
+        assert_eq!(fmi2Reset(c), Fmi2Status::Error);
+        fmi2FreeInstance(c);
+        assert!(!is_live(c));
+    }
+}

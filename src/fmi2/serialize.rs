@@ -222,6 +222,44 @@ fn read_snapshot(r: &mut Reader) -> Parse<Snapshot> {
     if !t.is_finite() || !t_comm.is_finite() || t_comm > t || !y.iter().chain(y_comm.iter()).all(|v| v.is_finite()) {
         return Err("the saved time or state is not finite".into());
     }
+    // Everything else the stepper will compute with must be in the range it could have produced.
+    // (A checksum only proves that the bytes are as written, not that a writer wrote sense.)
+    if let Some(tol) = experiment.tolerance {
+        crate::simulation::check_tolerance(tol)?;
+    }
+    let positive = |v: f64| v.is_finite() && v > 0.0;
+    let checks: [(bool, &str); 9] = [
+        (experiment.start_time.is_finite(), "the experiment's start time is not finite"),
+        (
+            experiment.stop_time.is_none_or(|s| s.is_finite() && s >= experiment.start_time),
+            "the stop time is not a finite time after the start",
+        ),
+        (rates.iter().all(|r| r.is_finite()), "an input derivative is not finite"),
+        // Relative weights may be zero (the shaft angle is weighted absolutely), absolute ones not.
+        (
+            tol.rtol.iter().all(|&v| v.is_finite() && v >= 0.0) && tol.atol.iter().all(|&v| positive(v)),
+            "a tolerance of the stepper is out of range",
+        ),
+        (h_next.is_none_or(positive), "the next step size is not positive and finite"),
+        (h_max > 0.0 && !h_max.is_nan(), "the largest step size is not positive"),
+        (
+            last_h.is_none_or(positive) && last_err.is_finite() && last_err >= 0.0,
+            "the last step's size or error is out of range",
+        ),
+        (stop_time >= t_comm && !stop_time.is_nan(), "the stop time lies before the communication time"),
+        (
+            !has_dense
+                || (positive(dense.h)
+                    && dense.t0.is_finite()
+                    && [&dense.y0, &dense.y1, &dense.k[0], &dense.k[1], &dense.k[2]]
+                        .iter()
+                        .all(|v| v.iter().all(|x| x.is_finite()))),
+            "the dense-output segment is not finite",
+        ),
+    ];
+    if let Some((_, why)) = checks.iter().find(|(ok, _)| !ok) {
+        return Err(why.to_string());
+    }
     let mut integrator = Rosenbrock::new(integ_tab, tol, t, y);
     integrator.h_next = h_next;
     integrator.h_max = h_max;
@@ -337,6 +375,32 @@ mod tests {
             let mut bad = bytes.clone();
             bad[i] ^= 0x40;
             assert!(deserialize(&bad).is_err(), "flipped byte {i}");
+        }
+    }
+
+    /// Issue 10, item 10: values the stepper computes with are range-checked, each on its own
+    /// (the bytes are re-serialized with a valid checksum, so only the range check can refuse).
+    #[test]
+    fn out_of_range_saved_values_are_refused() {
+        type Poison = fn(&mut Snapshot);
+        let poison: [(&str, Poison); 10] = [
+            ("tolerance", |s| s.experiment.tolerance = Some(-1.0)),
+            ("start time", |s| s.experiment.start_time = f64::NAN),
+            ("stop time", |s| s.experiment.stop_time = Some(-5.0)),
+            ("input derivative", |s| s.sim.rates[1] = f64::INFINITY),
+            ("tolerance of the stepper", |s| s.sim.integrator.tol.atol[3] = 0.0),
+            ("next step", |s| s.sim.integrator.h_next = Some(-1e-3)),
+            ("largest step", |s| s.sim.integrator.h_max = f64::NAN),
+            ("last step", |s| s.sim.integrator.last_accepted = Some((1e-3, f64::NAN))),
+            ("stop time lies", |s| s.sim.stop_time = -1.0),
+            ("dense-output", |s| s.sim.integrator.dense.as_mut().unwrap().k[1][4] = f64::NAN),
+        ];
+        for (what, change) in poison {
+            let mut snap = running();
+            assert!(snap.sim.integrator.dense.is_some());
+            change(&mut snap);
+            let err = deserialize(&serialize(&snap)).expect_err(what);
+            assert!(err.contains(what), "{what}: {err}");
         }
     }
 

@@ -32,6 +32,9 @@ pub struct Tableau {
     pub order: u32,
     /// Order of the embedded solution (the error estimate is O(h^(embedded_order + 1))).
     pub embedded_order: u32,
+    /// Order of the dense output (its local error inside a step is O(h^(dense_order + 1))):
+    /// 3 for Hairer and Wanner's RODAS and RODASP, 4 for Rodas5P (Steinebach 2023).
+    pub dense_order: u32,
     pub stages: usize,
     pub gamma: f64,
     pub a: [[f64; MAX_STAGES]; MAX_STAGES],
@@ -51,6 +54,7 @@ pub static RODAS4: Tableau = Tableau {
     name: "Rodas4",
     order: 4,
     embedded_order: 3,
+    dense_order: 3,
     stages: 6,
     gamma: 0.25,
     a: [
@@ -116,6 +120,7 @@ pub static RODAS4P: Tableau = Tableau {
     name: "Rodas4P",
     order: 4,
     embedded_order: 3,
+    dense_order: 3,
     stages: 6,
     gamma: 0.25,
     a: [
@@ -162,6 +167,7 @@ pub static RODAS5P: Tableau = Tableau {
     name: "Rodas5P",
     order: 5,
     embedded_order: 4,
+    dense_order: 4,
     stages: 8,
     gamma: 0.21193756319429014,
     a: [
@@ -286,3 +292,17 @@ pub static RODAS5P: Tableau = Tableau {
 
 /// Every table, in the order of the `solver_method` parameter (0, 1, 2).
 pub static ALL: [&Tableau; 3] = [&RODAS5P, &RODAS4, &RODAS4P];
+
+/// The step assumes stiffly accurate tables (the module docs: `y1` is the last stage's input
+/// plus `U_s`, and `U_s` the error estimate). Such tables in the transformed form evaluate their
+/// last two stages at the end of the step with no df/dt term: c_s = c_(s-1) = 1 and
+/// d_s = d_(s-1) = 0 (Hairer and Wanner, Solving ODE II, section VI.4, RODAS). Checked for every
+/// table when the crate is compiled.
+const fn is_stiffly_accurate(t: &Tableau) -> bool {
+    let s = t.stages;
+    s >= 2 && s <= MAX_STAGES && t.c[s - 1] == 1.0 && t.c[s - 2] == 1.0 && t.d[s - 1] == 0.0 && t.d[s - 2] == 0.0
+}
+
+const _: () = assert!(is_stiffly_accurate(&RODAS4), "Rodas4 is not stiffly accurate");
+const _: () = assert!(is_stiffly_accurate(&RODAS4P), "Rodas4P is not stiffly accurate");
+const _: () = assert!(is_stiffly_accurate(&RODAS5P), "Rodas5P is not stiffly accurate");

@@ -123,8 +123,9 @@ fn stiff_adaptive_run_needs_few_steps() {
 #[test]
 fn dense_output_is_accurate_inside_the_step() {
     for tab in tableau::ALL {
-        // Dense output order is order-1 (Rodas4: 3, Rodas5P: 4): halving h divides the error
-        // at mid-step by at least 2^3.
+        // Dense output of order q (Rodas4, Rodas4P: 3, Rodas5P: 4, the tables' dense_order, from
+        // their sources) has a local error O(h^(q+1)) inside a step and its derivative O(h^q):
+        // the observed orders at small h must be those, to 0.1.
         let mid_error = |h: f64| {
             let mut integ = Rosenbrock::new(tab, Tolerances::uniform(1e-6, 1e-6), 0.0, Vector2::new(1.0, 0.0));
             integ.fixed_step(&NonlinearRotation, h).unwrap();
@@ -134,10 +135,12 @@ fn dense_output_is_accurate_inside_the_step() {
             let deriv_err = (d.derivative(t) - Vector2::new(-t.sin(), t.cos())).amax();
             (value_err, deriv_err)
         };
-        let (e1, d1) = mid_error(0.2);
-        let (e2, d2) = mid_error(0.1);
-        assert!(e1 / e2 > 2f64.powi(3) * 0.9, "{}: dense value ratio {}", tab.name, e1 / e2);
-        assert!(d1 / d2 > 2f64.powi(2) * 0.9, "{}: dense derivative ratio {}", tab.name, d1 / d2);
+        let (e1, d1) = mid_error(0.05);
+        let (e2, d2) = mid_error(0.025);
+        let (value_order, derivative_order) = ((e1 / e2).log2(), (d1 / d2).log2());
+        let q = tab.dense_order as f64;
+        assert!((value_order - (q + 1.0)).abs() < 0.1, "{}: dense value order {value_order}", tab.name);
+        assert!((derivative_order - q).abs() < 0.1, "{}: dense derivative order {derivative_order}", tab.name);
         // The ends of the segment are the step's own points.
         let mut integ = Rosenbrock::new(tab, Tolerances::uniform(1e-6, 1e-6), 0.0, Vector2::new(1.0, 0.0));
         integ.fixed_step(&NonlinearRotation, 0.1).unwrap();
