@@ -44,6 +44,8 @@ struct Sparsity {
     derivative: Vec<(Vec<usize>, Vec<InputId>)>,
     /// Probe results for the derived outputs, per state: (perturbed outputs - base) != 0.
     outputs: Vec<Vec<(crate::model::Outputs, crate::model::Outputs)>>,
+    /// The same per model parameter (a Real one moved by 1e-3 of its size, a Boolean flipped).
+    parameters: Vec<(&'static Variable, Vec<(crate::model::Outputs, crate::model::Outputs)>)>,
 }
 
 const INPUTS: [InputId; 3] = [InputId::Omega0, InputId::USupply, InputId::MExt];
@@ -68,6 +70,8 @@ impl Sparsity {
         let inputs = Inputs { m_ext: 2.5, ..Inputs::default() };
         let mut derivative = vec![(vec![], vec![]); N_STATES];
         let mut outputs = vec![vec![]; N_STATES];
+        let mut parameters: Vec<_> =
+            variables::variables().iter().filter(|v| is_model_parameter(v)).map(|v| (v, vec![])).collect();
         for p in variants() {
             let model = VibrationTable::new(p);
             let jac = model.jacobian(&y, &inputs);
@@ -82,8 +86,32 @@ impl Sparsity {
                 shifted[j] += 1e-3 * (y[j].abs() + crate::simulation::NOMINALS[j]);
                 probes.push((base, model.outputs(&shifted, &inputs)));
             }
+            for (v, probes) in parameters.iter_mut() {
+                let mut moved = p;
+                match v.binding {
+                    Binding::Param(info) => {
+                        let value = (info.get)(&p);
+                        (info.set)(&mut moved, value + 1e-3 * (value.abs() + 1.0));
+                    }
+                    Binding::GravityAsPrinted => moved.gravity_as_printed = !p.gravity_as_printed,
+                    Binding::ExternalTorque => moved.external_torque = !p.external_torque,
+                    Binding::ExactKinematics => moved.exact_kinematics = !p.exact_kinematics,
+                    _ => unreachable!("not a model parameter"),
+                }
+                probes.push((base, VibrationTable::new(moved).outputs(&y, &inputs)));
+            }
         }
-        Sparsity { derivative, outputs }
+        Sparsity { derivative, outputs, parameters }
+    }
+
+    /// The model parameters a derived quantity depends on (for <InitialUnknowns>).
+    fn parameters_of(&self, d: Derived) -> Vec<&'static Variable> {
+        let value = |o: &crate::model::Outputs| variables::derived_value(d, o, 9.81);
+        self.parameters
+            .iter()
+            .filter(|(_, probes)| probes.iter().any(|(base, moved)| value(base) != value(moved)))
+            .map(|(v, _)| *v)
+            .collect()
     }
 
     /// (states, inputs) of a derived quantity. Inputs of outputs are their declared feedthrough.
@@ -338,17 +366,18 @@ pub fn render_with(opts: &RenderOptions) -> String {
         unknown(&mut xml, v, s.into_iter().chain(u).collect());
     }
     xml.close("Derivatives");
-    // At initialization: calculated outputs and state derivatives depend on the start state
-    // (initial="exact"), the model's parameters and the inputs they read.
-    let initial_knowns: Vec<usize> =
-        vars.iter().filter(|w| matches!(w.binding, Binding::State(_)) || is_model_parameter(w)).map(index_of).collect();
+    // At initialization: a calculated output or state derivative depends on the start values of
+    // the states it reads (initial="exact"), on the inputs it reads and on the model parameters
+    // that change it: the same sparsity as in Continuous-Time Mode plus the parameters' probes.
     xml.open("InitialUnknowns", &[]);
     for v in vars.iter().filter(|v| {
         v.initial == Some(Initial::Calculated)
             && (v.causality == Causality::Output || derivative_vars.iter().any(|d| std::ptr::eq(*d, *v)))
     }) {
-        let (_, u) = knowns(v);
-        unknown(&mut xml, v, initial_knowns.iter().copied().chain(u).collect());
+        let (s, u) = knowns(v);
+        let Binding::Derived(d) = v.binding else { unreachable!("a calculated unknown is derived") };
+        let params = sparsity.parameters_of(d).into_iter().map(index_of);
+        unknown(&mut xml, v, s.into_iter().chain(u).chain(params).collect());
     }
     xml.close("InitialUnknowns");
     xml.close("ModelStructure");

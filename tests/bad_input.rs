@@ -347,10 +347,10 @@ fn cases() -> Vec<Case> {
         }),
     ];
     v.push(case(
-        "GetDirectionalDerivative with a parameter as known",
+        "GetDirectionalDerivative with a parameter as known after initialization",
         Initialized,
         Error,
-        "is not a known",
+        "a known only in Initialization Mode",
         move |s| unsafe {
             let mut out = 0.0;
             (fns().get_directional_derivative)(s.component, &vr("y1_ddot"), 1, &vr("cx"), 1, &1.0, &mut out)

@@ -492,3 +492,49 @@ fn exact_kinematics_agrees_with_the_small_angle_model_on_the_fast_amplitudes() {
         eprintln!("{name}: relative difference exact vs small-angle {rel:.2e}");
     }
 }
+
+/// Issue 10, item 10: in Initialization Mode the knowns of <InitialUnknowns> include the
+/// parameters (FMI 2.0.4 section 2.1.9), so fmi2GetDirectionalDerivative takes them there. The
+/// expected values are closed forms: F_found_x = 2 (cx x1 + mux x1'), so d/dcx = 2 x1 and
+/// d/dmux = 2 x1'; the motor torque M = -2 Mmax u Y, so dM/dMmax = -2 u Y (model-notes 3, 4).
+/// After initialization a parameter is no known any more and is refused.
+#[test]
+fn parameters_are_knowns_of_directional_derivatives_in_initialization_mode() {
+    let s = slave();
+    for (name, value) in [("x1", 2e-3), ("x1_dot", 0.05), ("flux_Y", -0.4), ("u_supply", 0.9)] {
+        assert_eq!(s.set_real(&[vr(name)], &[value]), Fmi2Status::Ok);
+    }
+    assert_eq!(s.setup_experiment(None, 0.0, None), Fmi2Status::Ok);
+    assert_eq!(s.enter_initialization_mode(), Fmi2Status::Ok);
+    let derivative = |s: &Slave, unknown: &str, known: &str| {
+        let mut out = [f64::NAN];
+        // SAFETY: one unknown, one known, one seed, one result.
+        let status = unsafe {
+            (library().fns.get_directional_derivative)(
+                s.component,
+                &vr(unknown),
+                1,
+                &vr(known),
+                1,
+                &1.0,
+                out.as_mut_ptr(),
+            )
+        };
+        (status, out[0])
+    };
+    for (unknown, known, expected) in
+        [("F_found_x", "cx", 2.0 * 2e-3), ("F_found_x", "mux", 2.0 * 0.05), ("M", "Mmax", -2.0 * 0.9 * -0.4)]
+    {
+        let (status, value) = derivative(&s, unknown, known);
+        assert_eq!(status, Fmi2Status::Ok, "{}", s.last_message());
+        // Richardson-extrapolated differences in the parameter: ~1e-12 relative.
+        assert!(
+            (value - expected).abs() < 1e-9 * expected.abs(),
+            "d {unknown} / d {known} = {value}, expected {expected}"
+        );
+    }
+    assert_eq!(s.exit_initialization_mode(), Fmi2Status::Ok);
+    let (status, _) = derivative(&s, "F_found_x", "cx");
+    assert_eq!(status, Fmi2Status::Error);
+    assert!(s.last_message().contains("only in Initialization Mode"), "{}", s.last_message());
+}

@@ -112,3 +112,27 @@ def test_states_declare_the_nominals_the_fmu_answers(md, fmu_path, tmp_path):
         assert list(answered) == declared_in_me_order
     finally:
         fmu.freeInstance()
+
+
+def structure(md, section):
+    names = [sv.get("name") for sv in md.find("ModelVariables")]
+    return {
+        names[int(u.get("index")) - 1]: {names[int(d) - 1] for d in u.get("dependencies", "").split()}
+        for u in md.find("ModelStructure").find(section)
+    }
+
+
+def test_initial_unknowns_list_their_real_dependencies(md):
+    # Closed forms of model-notes section 3: the isolators' loads on the foundation are
+    # F_x = 2 (cx x1 + mux x1'), F_y = 2 (cy y1 + muy y1'), M = 2 Hi3^2 (cy phi1 + muy phi1'), and
+    # the motor torque M = -2 Mmax u Y (section 4), or M_ext with external_torque.
+    initial = structure(md, "InitialUnknowns")
+    assert initial["F_found_x"] == {"x1", "x1_dot", "cx", "mux"}
+    assert initial["F_found_y"] == {"y1", "y1_dot", "cy", "muy"}
+    assert initial["M_found"] == {"phi1", "phi1_dot", "cy", "muy", "Hi3"}
+    assert initial["M"] == {"flux_Y", "u_supply", "Mmax", "M_ext", "external_torque"}
+    # Every unknown keeps at least its Continuous-Time dependencies.
+    outputs = structure(md, "Outputs")
+    for name, deps in initial.items():
+        if name in outputs:
+            assert outputs[name] <= deps, name

@@ -646,6 +646,10 @@ impl Instance {
     pub fn directional_derivative(&self, unknowns: &[u32], knowns: &[u32], seed: &[f64], out: &mut [f64]) -> Answer {
         let mut dy = State::zeros();
         let mut du = [0.0; 3];
+        let mut by_parameters = vec![];
+        // FMI 2.0.4 section 2.1.9: in Initialization Mode the knowns are those of
+        // <InitialUnknowns>, which include the parameters; afterwards states and inputs.
+        let initializing = self.now.state == states::INITIALIZATION_MODE;
         for (vr, &dv) in knowns.iter().zip(seed) {
             let var = self.lookup(VarType::Real, *vr)?;
             if !dv.is_finite() {
@@ -654,11 +658,24 @@ impl Instance {
             match var.binding {
                 Binding::State(i) => dy[i] += dv,
                 Binding::Input(id) => du[id as usize] += dv,
-                _ => return refuse(format!("{} is not a known (a continuous state or an input)", var.name)),
+                Binding::Param(info) if initializing => by_parameters.push((info, dv)),
+                Binding::Param(_) => {
+                    return refuse(format!(
+                        "{} is a parameter: a known only in Initialization Mode (<InitialUnknowns>)",
+                        var.name
+                    ))
+                }
+                _ => {
+                    return refuse(format!("{} is not a known (a continuous state, an input or a parameter)", var.name))
+                }
             }
         }
         let (y, inputs) = (*self.now.sim.state(), self.now.sim.inputs);
-        let derivative = self.now.sim.model.outputs_directional(&y, &inputs, &dy, &du);
+        let model = &self.now.sim.model;
+        let mut derivative = model.outputs_directional(&y, &inputs, &dy, &du);
+        for (info, dv) in by_parameters {
+            derivative = derivative.combine(1.0, &model.parameter_derivative(&y, &inputs, info, dv), 1.0);
+        }
         for (vr, value) in unknowns.iter().zip(out.iter_mut()) {
             let var = self.lookup(VarType::Real, *vr)?;
             *value = match var.binding {

@@ -257,6 +257,22 @@ impl VibrationTable {
         }
     }
 
+    /// Derivative of every derived quantity (state derivatives included) at (y, inputs) by a
+    /// Real parameter, times `seed`: central differences in the parameter, Richardson-
+    /// extrapolated (error O(h^4) with h = 1e-4 of the parameter's size: ~1e-12 relative,
+    /// round-off included). The model is smooth in its parameters; the state and inputs stay.
+    pub fn parameter_derivative(&self, y: &State, inputs: &Inputs, param: &params::ParamInfo, seed: f64) -> Outputs {
+        let value = (param.get)(&self.params);
+        let h = 1e-4 * value.abs().max(1e-3 * param.default.abs()).max(1e-6);
+        let at = |dh: f64| {
+            let mut p = self.params;
+            (param.set)(&mut p, value + dh);
+            VibrationTable::new(p).outputs(y, inputs)
+        };
+        let central = |h: f64| at(h).combine(0.5 * seed / h, &at(-h), -0.5 * seed / h);
+        central(h / 2.0).combine(4.0 / 3.0, &central(h), -1.0 / 3.0)
+    }
+
     /// Derived quantities at state `y`.
     pub fn outputs(&self, y: &State, inputs: &Inputs) -> Outputs {
         let p = &self.params;
