@@ -280,13 +280,13 @@ fn run() -> Result<(), String> {
         model_identifier: id,
         generated_at: Some(&generated_at),
     });
+    let cross: Vec<Platform> = chosen.iter().copied().filter(|&p| p != Platform::Linux64).collect();
+    let mut built = platforms::build_cross(&tools, &root, &target_dir(&root), &cross, id)?;
+    if chosen.contains(&Platform::Linux64) {
+        built.insert(0, (Platform::Linux64, library.clone()));
+    }
     let mut binaries = vec![];
-    for &platform in &chosen {
-        let path = if platform == Platform::Linux64 {
-            library.clone()
-        } else {
-            platforms::build_cross(&tools, &root, &target_dir(&root), platform, id)?
-        };
+    for (platform, path) in built {
         let bytes = std::fs::read(&path).map_err(|e| format!("reading {}: {e}", path.display()))?;
         binaries.push((format!("binaries/{}/{}", platform.folder(), platform.binary_name(id)), bytes));
     }

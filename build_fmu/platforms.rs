@@ -217,9 +217,10 @@ fn macos_sdk(tools: &CrossTools, target_dir: &Path) -> Result<PathBuf, String> {
     Ok(sdk)
 }
 
-/// A cargo command of the cross compiler for `target`, with the environment that selects its
-/// linker. The outer cargo's RUSTFLAGS would override the per-target flags: removed.
-pub fn cross_cargo(tools: &CrossTools, root: &Path, target_dir: &Path, target: &str) -> Result<Command, String> {
+/// A cargo command of the cross compiler for `targets`, with the environment that selects each
+/// target's linker (per-target variables, so one invocation builds them all). The outer
+/// cargo's RUSTFLAGS would override the per-target flags: removed.
+pub fn cross_cargo(tools: &CrossTools, root: &Path, target_dir: &Path, targets: &[&str]) -> Result<Command, String> {
     let mut cmd = Command::new(&tools.cargo);
     cmd.current_dir(root)
         .env("RUSTC", &tools.rustc)
@@ -229,67 +230,83 @@ pub fn cross_cargo(tools: &CrossTools, root: &Path, target_dir: &Path, target: &
         .env_remove("CARGO_ENCODED_RUSTFLAGS")
         .env_remove("RUSTDOC")
         .env_remove("RUSTC_WRAPPER");
-    let key = target.to_uppercase().replace('-', "_");
-    match target {
-        "x86_64-pc-windows-gnu" => {
-            let gcc = tools.mingw_gcc.as_ref().ok_or("no mingw gcc")?;
-            cmd.env(format!("CARGO_TARGET_{key}_LINKER"), gcc);
+    for &target in targets {
+        let key = target.to_uppercase().replace('-', "_");
+        match target {
+            // Linker and runner from .cargo/config.toml; checked to be there by `missing`.
+            "x86_64-pc-windows-gnu" => {}
+            "x86_64-apple-darwin" | "aarch64-apple-darwin" => {
+                let sdk = macos_sdk(tools, target_dir)?;
+                let lld = tools.rust_lld.as_ref().ok_or("no rust-lld")?;
+                // rustc passes `-flavor darwin` to a linker named rust-lld; strip=none because
+                // rustc's Mach-O stripping needs rust-objcopy, which Debian's compiler lacks (the
+                // release profile has no debug info to strip).
+                cmd.env(format!("CARGO_TARGET_{key}_LINKER"), lld).env("SDKROOT", &sdk).env(
+                    format!("CARGO_TARGET_{key}_RUSTFLAGS"),
+                    format!(
+                        "-Cstrip=none -Clinker-flavor=ld64.lld -Clink-arg=-syslibroot -Clink-arg={}",
+                        sdk.display()
+                    ),
+                );
+            }
+            other => return Err(format!("no cross set-up for {other}")),
         }
-        "x86_64-apple-darwin" | "aarch64-apple-darwin" => {
-            let sdk = macos_sdk(tools, target_dir)?;
-            let lld = tools.rust_lld.as_ref().ok_or("no rust-lld")?;
-            // rustc passes `-flavor darwin` to a linker named rust-lld; strip=none because
-            // rustc's Mach-O stripping needs rust-objcopy, which Debian's compiler lacks (the
-            // release profile has no debug info to strip).
-            cmd.env(format!("CARGO_TARGET_{key}_LINKER"), lld).env("SDKROOT", &sdk).env(
-                format!("CARGO_TARGET_{key}_RUSTFLAGS"),
-                format!("-Cstrip=none -Clinker-flavor=ld64.lld -Clink-arg=-syslibroot -Clink-arg={}", sdk.display()),
-            );
-        }
-        _ => {}
     }
     Ok(cmd)
 }
 
-/// Build the release library of a cross platform; returns the binary to package.
+/// Build the release libraries of the cross `platforms` in one cargo invocation (the standard
+/// library of each target is built from source; one invocation keeps both cores busy);
+/// returns each platform's binary to package.
 pub fn build_cross(
     tools: &CrossTools,
     root: &Path,
     target_dir: &Path,
-    platform: Platform,
+    platforms: &[Platform],
     id: &str,
-) -> Result<PathBuf, String> {
-    let mut built = vec![];
-    for &target in platform.targets() {
-        let started = std::time::Instant::now();
-        let mut cmd = cross_cargo(tools, root, target_dir, target)?;
-        cmd.args(["build", "--release", "--lib", BUILD_STD, "--target", target]);
-        run(&mut cmd, &format!("cargo build for {target}"))?;
-        let file = match platform {
-            Platform::Win64 => "vibtable.dll",
-            _ => "libvibtable.dylib",
-        };
-        built.push(target_dir.join(target).join("release").join(file));
-        println!("built {target} in {:.0} s", started.elapsed().as_secs_f64());
+) -> Result<Vec<(Platform, PathBuf)>, String> {
+    let targets: Vec<&str> = platforms.iter().flat_map(|p| p.targets().iter().copied()).collect();
+    if targets.is_empty() {
+        return Ok(vec![]);
     }
-    let out = target_dir.join("fmu-binaries").join(platform.folder());
-    std::fs::create_dir_all(&out).map_err(|e| e.to_string())?;
-    let binary = out.join(platform.binary_name(id));
-    if platform == Platform::Darwin64 {
-        // Install name @rpath/<id>.dylib on each slice, then one universal file.
-        let tool = tools.install_name_tool.as_ref().ok_or("no llvm-install-name-tool")?;
-        let mut slices = vec![];
-        for (lib, target) in built.iter().zip(platform.targets()) {
-            let slice = out.join(format!("{target}.dylib"));
-            std::fs::copy(lib, &slice).map_err(|e| format!("copying {}: {e}", lib.display()))?;
-            let install_name = format!("@rpath/{}", platform.binary_name(id));
-            run(Command::new(tool).arg("-id").arg(install_name).arg(&slice), "llvm-install-name-tool -id")?;
-            slices.push(slice);
+    let started = std::time::Instant::now();
+    let mut cmd = cross_cargo(tools, root, target_dir, &targets)?;
+    cmd.args(["build", "--release", "--lib", BUILD_STD]);
+    for target in &targets {
+        cmd.args(["--target", target]);
+    }
+    run(&mut cmd, &format!("cargo build for {}", targets.join(", ")))?;
+    println!("built {} in {:.0} s", targets.join(", "), started.elapsed().as_secs_f64());
+    let mut binaries = vec![];
+    for &platform in platforms {
+        let built: Vec<PathBuf> = platform
+            .targets()
+            .iter()
+            .map(|target| {
+                let file = if platform == Platform::Win64 { "vibtable.dll" } else { "libvibtable.dylib" };
+                target_dir.join(target).join("release").join(file)
+            })
+            .collect();
+        let out = target_dir.join("fmu-binaries").join(platform.folder());
+        std::fs::create_dir_all(&out).map_err(|e| e.to_string())?;
+        let binary = out.join(platform.binary_name(id));
+        if platform == Platform::Darwin64 {
+            // Install name @rpath/<id>.dylib on each slice, then one universal file.
+            let tool = tools.install_name_tool.as_ref().ok_or("no llvm-install-name-tool")?;
+            let mut slices = vec![];
+            for (lib, target) in built.iter().zip(platform.targets()) {
+                let slice = out.join(format!("{target}.dylib"));
+                std::fs::copy(lib, &slice).map_err(|e| format!("copying {}: {e}", lib.display()))?;
+                let install_name = format!("@rpath/{}", platform.binary_name(id));
+                run(Command::new(tool).arg("-id").arg(install_name).arg(&slice), "llvm-install-name-tool -id")?;
+                slices.push(slice);
+            }
+            let lipo = tools.lipo.as_ref().ok_or("no llvm-lipo")?;
+            run(Command::new(lipo).arg("-create").args(&slices).arg("-output").arg(&binary), "llvm-lipo -create")?;
+        } else {
+            std::fs::copy(&built[0], &binary).map_err(|e| format!("copying {}: {e}", built[0].display()))?;
         }
-        let lipo = tools.lipo.as_ref().ok_or("no llvm-lipo")?;
-        run(Command::new(lipo).arg("-create").args(&slices).arg("-output").arg(&binary), "llvm-lipo -create")?;
-    } else {
-        std::fs::copy(&built[0], &binary).map_err(|e| format!("copying {}: {e}", built[0].display()))?;
+        binaries.push((platform, binary));
     }
-    Ok(binary)
+    Ok(binaries)
 }

@@ -7,29 +7,39 @@ set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 cd "$root"
 
+# Each section prints the seconds it took (CI must stay under 30 minutes).
+section() {
+  echo "== $1 (at ${SECONDS} s)"
+}
+
 bash scripts/setup_python.sh
 bash scripts/setup_system.sh
 bash scripts/setup_cross.sh
 
-echo "== cargo fmt --check"
+section "cargo fmt --check"
 cargo fmt --all -- --check
-echo "== cargo clippy"
+section "cargo clippy"
 cargo clippy --all-targets --quiet -- -D warnings
 
-echo "== Rust tests (unit, C ABI)"
+section "Rust tests (unit, C ABI)"
 if cargo nextest --version >/dev/null 2>&1; then
   cargo nextest run --no-fail-fast
 else
   cargo test --no-fail-fast
 fi
 
-echo "== C-ABI tests under valgrind memcheck"
+section "C-ABI tests under valgrind memcheck"
 bash scripts/valgrind_c_abi.sh
 
-echo "== package the FMU for every platform and run its main job"
+section "package the FMU for every platform and run its main job"
 cargo run --release --quiet --bin build_fmu -- --platforms all
 
+section "Windows tests under Wine"
 bash scripts/wine_tests.sh
 
-echo "== Python tests (fmpy)"
+section "fuzzing, a short run of each target"
+bash scripts/fuzz.sh 15
+
+section "Python tests (fmpy)"
 .venv/bin/python -m pytest -q python/tests
+echo "== all tests passed in ${SECONDS} s"

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # The Windows library and test programs, run for real under Wine (issue 9):
 #   1. the crate's unit tests and the C-ABI integration tests, built for x86_64-pc-windows-gnu by
-#      Debian's rustc-web (-Zbuild-std, release profile: the standard library built for the FMU's
-#      win64 binary is reused) and run by Wine (.cargo/config.toml's runner);
+#      Debian's rustc-web (-Zbuild-std, profile cross-test: release without LTO, quick to link)
+#      and run by Wine (.cargo/config.toml's runner);
 #   2. the cross-platform exchange (tests/exchange.rs): Linux writes its start-up figures and a
 #      serialized FMU state, Windows restores Linux's and checks, Linux restores Windows' and checks.
 # Needs the cross toolchains: bash scripts/setup_cross.sh.
@@ -13,7 +13,7 @@ target=x86_64-pc-windows-gnu
 cross=(env RUSTC=/usr/bin/rustc RUSTC_BOOTSTRAP=1 /usr/bin/cargo)
 
 echo "== Windows: unit and C-ABI tests under Wine"
-"${cross[@]}" test --release -Zbuild-std=std,panic_unwind --target "$target" --no-fail-fast --lib \
+"${cross[@]}" test --profile cross-test -Zbuild-std=std,panic_unwind --target "$target" --no-fail-fast --lib \
   --test c_api --test bad_input --test call_sequence --test robustness --test no_alloc
 
 echo "== Linux <-> Windows: start-up figures and serialized FMU states"
@@ -22,6 +22,6 @@ rm -rf "$exchange"
 mkdir -p "$exchange"
 export VIBTABLE_EXCHANGE_DIR="$exchange"
 cargo test --release --quiet --test exchange -- --nocapture
-VIBTABLE_EXCHANGE_PEERS=linux "${cross[@]}" test --release -Zbuild-std=std,panic_unwind --target "$target" \
+VIBTABLE_EXCHANGE_PEERS=linux "${cross[@]}" test --profile cross-test -Zbuild-std=std,panic_unwind --target "$target" \
   --quiet --test exchange -- --nocapture
 VIBTABLE_EXCHANGE_PEERS=windows cargo test --release --quiet --test exchange -- --nocapture

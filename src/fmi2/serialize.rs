@@ -89,9 +89,14 @@ impl Reader<'_> {
     fn f64(&mut self) -> Parse<f64> {
         Ok(f64::from_le_bytes(self.take(8)?.try_into().unwrap()))
     }
+    /// An optional value; an absent one is written as +0.0 and must read so (one byte string
+    /// per state: what is accepted serializes back to the same bytes; found by fuzzing).
     fn opt(&mut self) -> Parse<Option<f64>> {
         let present = self.bool()?;
         let v = self.f64()?;
+        if !present && v.to_bits() != 0 {
+            return Err("an absent optional value carries a value".into());
+        }
         Ok(present.then_some(v))
     }
     fn vec(&mut self) -> Parse<SVector<f64, N_STATES>> {
@@ -219,6 +224,14 @@ fn read_snapshot(r: &mut Reader) -> Parse<Snapshot> {
     let has_dense = r.bool()?;
     let dense =
         DenseSegment { t0: r.f64()?, h: r.f64()?, y0: r.vec()?, y1: r.vec()?, k: [r.vec()?, r.vec()?, r.vec()?] };
+    let segment_values = || {
+        [dense.t0, dense.h].into_iter().chain(
+            [&dense.y0, &dense.y1, &dense.k[0], &dense.k[1], &dense.k[2]].into_iter().flat_map(|v| v.iter().copied()),
+        )
+    };
+    if !has_dense && segment_values().any(|v| v.to_bits() != 0) {
+        return Err("an absent dense-output segment carries values".into());
+    }
     if !t.is_finite() || !t_comm.is_finite() || t_comm > t || !y.iter().chain(y_comm.iter()).all(|v| v.is_finite()) {
         return Err("the saved time or state is not finite".into());
     }
@@ -248,12 +261,7 @@ fn read_snapshot(r: &mut Reader) -> Parse<Snapshot> {
         ),
         (stop_time >= t_comm && !stop_time.is_nan(), "the stop time lies before the communication time"),
         (
-            !has_dense
-                || (positive(dense.h)
-                    && dense.t0.is_finite()
-                    && [&dense.y0, &dense.y1, &dense.k[0], &dense.k[1], &dense.k[2]]
-                        .iter()
-                        .all(|v| v.iter().all(|x| x.is_finite()))),
+            !has_dense || (positive(dense.h) && segment_values().all(f64::is_finite)),
             "the dense-output segment is not finite",
         ),
     ];
@@ -290,12 +298,18 @@ fn read_snapshot(r: &mut Reader) -> Parse<Snapshot> {
 pub fn serialize(s: &Snapshot) -> Vec<u8> {
     let mut payload = Writer(Vec::with_capacity(1600));
     write_snapshot(&mut payload, s);
-    let mut out = Vec::with_capacity(HEADER + payload.0.len() + TRAILER);
+    frame(&payload.0)
+}
+
+/// A payload framed as [`deserialize`] reads it: magic, version, length, payload, checksum.
+/// (Public for the fuzzer, which frames arbitrary payloads to get past the checksum.)
+pub fn frame(payload: &[u8]) -> Vec<u8> {
+    let mut out = Vec::with_capacity(HEADER + payload.len() + TRAILER);
     out.extend_from_slice(MAGIC);
     out.extend_from_slice(&FORMAT_VERSION.to_le_bytes());
-    out.extend_from_slice(&(payload.0.len() as u32).to_le_bytes());
-    out.extend_from_slice(&payload.0);
-    out.extend_from_slice(&fnv1a(&payload.0).to_le_bytes());
+    out.extend_from_slice(&(payload.len() as u32).to_le_bytes());
+    out.extend_from_slice(payload);
+    out.extend_from_slice(&fnv1a(payload).to_le_bytes());
     out
 }
 
