@@ -30,45 +30,33 @@ const STATES: [(&str, u32); 9] = [
     ("continuousTimeMode", states::CONTINUOUS_TIME_MODE),
 ];
 
+// Column groups that recur in the tables (written out once here, as the tables mark them).
+/// Every state but stepInProgress (and fatal): CS table rows such as fmi2Reset, fmi2GetFMUstate.
+const CS_ALIVE: &str = "instantiated initializationMode stepComplete stepFailed stepCanceled terminated error";
+/// Every ME state (but fatal): ME table rows such as fmi2Reset, fmi2GetFMUstate.
+const ME_ALIVE: &str = "instantiated initializationMode eventMode continuousTimeMode terminated error";
+/// Where values can be read: the CS rows of fmi2GetReal etc.
+const CS_VALUES: &str = "initializationMode stepComplete stepFailed stepCanceled terminated error";
+/// The ME rows of fmi2GetReal etc.
+const ME_VALUES: &str = "initializationMode eventMode continuousTimeMode terminated error";
+/// The CS rows of fmi2GetStatus and its typed variants.
+const CS_STATUS: &str = "stepComplete stepInProgress stepFailed terminated";
+
 /// The oracle: (function, states where FMI 2.0.4 section 4.2.4's Co-Simulation table marks it,
 /// states where section 3.2.3's Model Exchange table marks it). "-" means the function is not
 /// in that interface's table at all: refused in every state. (stepInProgress and fatal are not
 /// reachable here: fmi2DoStep never returns fmi2Pending, and no test call panics.)
 const ORACLE: [(&str, &str, &str); 44 - 3] = [
-    (
-        "fmi2SetDebugLogging",
-        "instantiated initializationMode stepComplete stepFailed stepCanceled terminated error",
-        "instantiated initializationMode eventMode continuousTimeMode terminated error",
-    ),
+    ("fmi2SetDebugLogging", CS_ALIVE, ME_ALIVE),
     ("fmi2SetupExperiment", "instantiated", "instantiated"),
     ("fmi2EnterInitializationMode", "instantiated", "instantiated"),
     ("fmi2ExitInitializationMode", "initializationMode", "initializationMode"),
     ("fmi2Terminate", "stepComplete stepFailed", "eventMode continuousTimeMode"),
-    (
-        "fmi2Reset",
-        "instantiated initializationMode stepComplete stepFailed stepCanceled terminated error",
-        "instantiated initializationMode eventMode continuousTimeMode terminated error",
-    ),
-    (
-        "fmi2GetReal",
-        "initializationMode stepComplete stepFailed stepCanceled terminated error",
-        "initializationMode eventMode continuousTimeMode terminated error",
-    ),
-    (
-        "fmi2GetInteger",
-        "initializationMode stepComplete stepFailed stepCanceled terminated error",
-        "initializationMode eventMode continuousTimeMode terminated error",
-    ),
-    (
-        "fmi2GetBoolean",
-        "initializationMode stepComplete stepFailed stepCanceled terminated error",
-        "initializationMode eventMode continuousTimeMode terminated error",
-    ),
-    (
-        "fmi2GetString",
-        "initializationMode stepComplete stepFailed stepCanceled terminated error",
-        "initializationMode eventMode continuousTimeMode terminated error",
-    ),
+    ("fmi2Reset", CS_ALIVE, ME_ALIVE),
+    ("fmi2GetReal", CS_VALUES, ME_VALUES),
+    ("fmi2GetInteger", CS_VALUES, ME_VALUES),
+    ("fmi2GetBoolean", CS_VALUES, ME_VALUES),
+    ("fmi2GetString", CS_VALUES, ME_VALUES),
     (
         "fmi2SetReal",
         "instantiated initializationMode stepComplete",
@@ -77,50 +65,22 @@ const ORACLE: [(&str, &str, &str); 44 - 3] = [
     ("fmi2SetInteger", "instantiated initializationMode stepComplete", "instantiated initializationMode eventMode"),
     ("fmi2SetBoolean", "instantiated initializationMode stepComplete", "instantiated initializationMode eventMode"),
     ("fmi2SetString", "instantiated initializationMode stepComplete", "instantiated initializationMode eventMode"),
-    (
-        "fmi2GetFMUstate",
-        "instantiated initializationMode stepComplete stepFailed stepCanceled terminated error",
-        "instantiated initializationMode eventMode continuousTimeMode terminated error",
-    ),
-    (
-        "fmi2SetFMUstate",
-        "instantiated initializationMode stepComplete stepFailed stepCanceled terminated error",
-        "instantiated initializationMode eventMode continuousTimeMode terminated error",
-    ),
-    (
-        "fmi2FreeFMUstate",
-        "instantiated initializationMode stepComplete stepFailed stepCanceled terminated error",
-        "instantiated initializationMode eventMode continuousTimeMode terminated error",
-    ),
-    (
-        "fmi2SerializedFMUstateSize",
-        "instantiated initializationMode stepComplete stepFailed stepCanceled terminated error",
-        "instantiated initializationMode eventMode continuousTimeMode terminated error",
-    ),
-    (
-        "fmi2SerializeFMUstate",
-        "instantiated initializationMode stepComplete stepFailed stepCanceled terminated error",
-        "instantiated initializationMode eventMode continuousTimeMode terminated error",
-    ),
-    (
-        "fmi2DeSerializeFMUstate",
-        "instantiated initializationMode stepComplete stepFailed stepCanceled terminated error",
-        "instantiated initializationMode eventMode continuousTimeMode terminated error",
-    ),
-    (
-        "fmi2GetDirectionalDerivative",
-        "initializationMode stepComplete stepFailed stepCanceled terminated error",
-        "initializationMode eventMode continuousTimeMode terminated error",
-    ),
+    ("fmi2GetFMUstate", CS_ALIVE, ME_ALIVE),
+    ("fmi2SetFMUstate", CS_ALIVE, ME_ALIVE),
+    ("fmi2FreeFMUstate", CS_ALIVE, ME_ALIVE),
+    ("fmi2SerializedFMUstateSize", CS_ALIVE, ME_ALIVE),
+    ("fmi2SerializeFMUstate", CS_ALIVE, ME_ALIVE),
+    ("fmi2DeSerializeFMUstate", CS_ALIVE, ME_ALIVE),
+    ("fmi2GetDirectionalDerivative", CS_VALUES, ME_VALUES),
     ("fmi2SetRealInputDerivatives", "instantiated initializationMode stepComplete", "-"),
     ("fmi2GetRealOutputDerivatives", "stepComplete stepFailed stepCanceled terminated error", "-"),
     ("fmi2DoStep", "stepComplete", "-"),
     ("fmi2CancelStep", "stepInProgress", "-"),
-    ("fmi2GetStatus", "stepComplete stepInProgress stepFailed terminated", "-"),
-    ("fmi2GetRealStatus", "stepComplete stepInProgress stepFailed terminated", "-"),
-    ("fmi2GetIntegerStatus", "stepComplete stepInProgress stepFailed terminated", "-"),
-    ("fmi2GetBooleanStatus", "stepComplete stepInProgress stepFailed terminated", "-"),
-    ("fmi2GetStringStatus", "stepComplete stepInProgress stepFailed terminated", "-"),
+    ("fmi2GetStatus", CS_STATUS, "-"),
+    ("fmi2GetRealStatus", CS_STATUS, "-"),
+    ("fmi2GetIntegerStatus", CS_STATUS, "-"),
+    ("fmi2GetBooleanStatus", CS_STATUS, "-"),
+    ("fmi2GetStringStatus", CS_STATUS, "-"),
     ("fmi2EnterEventMode", "-", "eventMode continuousTimeMode"),
     ("fmi2NewDiscreteStates", "-", "eventMode"),
     ("fmi2EnterContinuousTimeMode", "-", "eventMode"),
@@ -128,16 +88,12 @@ const ORACLE: [(&str, &str, &str); 44 - 3] = [
     ("fmi2SetTime", "-", "eventMode continuousTimeMode"),
     ("fmi2SetContinuousStates", "-", "continuousTimeMode"),
     ("fmi2GetDerivatives", "-", "eventMode continuousTimeMode terminated error"),
-    ("fmi2GetEventIndicators", "-", "initializationMode eventMode continuousTimeMode terminated error"),
-    ("fmi2GetContinuousStates", "-", "initializationMode eventMode continuousTimeMode terminated error"),
+    ("fmi2GetEventIndicators", "-", ME_VALUES),
+    ("fmi2GetContinuousStates", "-", ME_VALUES),
     ("fmi2GetNominalsOfContinuousStates", "-", "instantiated eventMode continuousTimeMode terminated error"),
     // fmi2GetTypesPlatform, fmi2GetVersion, fmi2Instantiate and fmi2FreeInstance take no
     // instance state (the first three) or end the instance (the last); tested in c_api.rs.
-    (
-        "fmi2FreeInstance",
-        "instantiated initializationMode stepComplete stepFailed stepCanceled terminated error",
-        "instantiated initializationMode eventMode continuousTimeMode terminated error",
-    ),
+    ("fmi2FreeInstance", CS_ALIVE, ME_ALIVE),
 ];
 
 /// Is `function` allowed in `state` of interface `fmu_type`, by the oracle?

@@ -364,6 +364,19 @@ setter!(fmi2SetReal, Fmi2Real, masks::SET_REAL, set_real);
 setter!(fmi2SetInteger, Fmi2Integer, masks::SET_OTHER, set_integer);
 setter!(fmi2SetBoolean, Fmi2Boolean, masks::SET_OTHER, set_boolean);
 
+/// The answer of fmi2GetString and fmi2SetString: the arrays must be there, and any value
+/// reference is unknown (the FMU has no String variables).
+fn no_string_variables(vrs: Option<&[Fmi2ValueReference]>, values_given: bool) -> Answer {
+    let Some(vrs) = vrs else { return null_argument("vr") };
+    if !values_given {
+        return null_argument("value");
+    }
+    match vrs.first() {
+        Some(v) => refuse(format!("unknown String value reference {v}: this FMU has no String variables")),
+        None => Ok(()),
+    }
+}
+
 /// The FMU has no String variables: any value reference is unknown.
 ///
 /// # Safety
@@ -382,16 +395,7 @@ pub unsafe extern "C" fn fmi2GetString(
         format_args!("vr = {}, nvr = {nvr}", Shown(unsafe { slice(vr, nvr) })),
         |_| {
             // SAFETY: nvr elements each, by the standard's contract.
-            let Some(vrs) = (unsafe { slice(vr, nvr) }) else {
-                return null_argument("vr");
-            };
-            if unsafe { slice_mut(value, nvr) }.is_none() {
-                return null_argument("value");
-            }
-            match vrs.first() {
-                Some(v) => refuse(format!("unknown String value reference {v}: this FMU has no String variables")),
-                None => Ok(()),
-            }
+            no_string_variables(unsafe { slice(vr, nvr) }, unsafe { slice_mut(value, nvr) }.is_some())
         },
     )
 }
@@ -412,16 +416,7 @@ pub unsafe extern "C" fn fmi2SetString(
         format_args!("vr = {}, nvr = {nvr}", Shown(unsafe { slice(vr, nvr) })),
         |_| {
             // SAFETY: nvr elements each, by the standard's contract.
-            let Some(vrs) = (unsafe { slice(vr, nvr) }) else {
-                return null_argument("vr");
-            };
-            if unsafe { slice(value, nvr) }.is_none() {
-                return null_argument("value");
-            }
-            match vrs.first() {
-                Some(v) => refuse(format!("unknown String value reference {v}: this FMU has no String variables")),
-                None => Ok(()),
-            }
+            no_string_variables(unsafe { slice(vr, nvr) }, unsafe { slice(value, nvr) }.is_some())
         },
     )
 }
