@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="VibrationTable" guid="{53712d23-0fec-70d4-8f2f-dd17988c22ab}" description="Eccentric-pendulum vibration table (Lanets et al. 2020): 5-DOF mechanics, induction motor, built-in Rosenbrock stepper" author="vibtable-fmu developers" version="0.1.0" generationTool="vibtable-fmu 0.1.0 build_fmu" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="VibrationTable" guid="{d0100232-b20c-2491-fd1c-28310ffe6673}" description="Eccentric-pendulum vibration table (Lanets et al. 2020): 5-DOF mechanics, induction motor, built-in Rosenbrock stepper" author="vibtable-fmu developers" version="0.1.0" generationTool="vibtable-fmu 0.1.0 build_fmu" variableNamingConvention="flat" numberOfEventIndicators="0">
   <ModelExchange modelIdentifier="VibrationTable" needsExecutionTool="false" completedIntegratorStepNotNeeded="true" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <CoSimulation modelIdentifier="VibrationTable" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="1" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
@@ -154,7 +154,7 @@
     <ScalarVariable name="flux_X" valueReference="30" description="Motor rotor flux, real part (normalised)" causality="local" variability="continuous" initial="exact">
       <Real unit="1" nominal="1" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="flux_Y" valueReference="31" description="Motor rotor flux, imaginary part (normalised); M = -2 Mmax u_supply flux_Y" causality="local" variability="continuous" initial="exact">
+    <ScalarVariable name="flux_Y" valueReference="31" description="Motor rotor flux, imaginary part (normalised); M = -2 Mmax psi flux_Y with psi = u_supply*omega_nom/omega0" causality="local" variability="continuous" initial="exact">
       <Real unit="1" nominal="1" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="der_flux_X" valueReference="28" description="Time derivative of flux_X" causality="local" variability="continuous" initial="calculated">
@@ -166,7 +166,7 @@
     <ScalarVariable name="omega0" valueReference="32" description="Synchronous speed of the supply (2 pi f for the 2-pole motor); a frequency converter sets it" causality="input" variability="continuous">
       <Real unit="rad/s" start="314"/>
     </ScalarVariable>
-    <ScalarVariable name="u_supply" valueReference="33" description="Supply voltage ratio: 1 rated, 0 switched off; steady torque scales with its square" causality="input" variability="continuous">
+    <ScalarVariable name="u_supply" valueReference="33" description="Supply voltage ratio: 1 rated, 0 switched off; the stator flux ratio is u_supply*omega_nom/omega0 (V/f drive: u_supply = omega0/omega_nom)" causality="input" variability="continuous">
       <Real unit="1" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="M_ext" valueReference="34" description="External drive torque on the shaft, used when external_torque is true" causality="input" variability="continuous">
@@ -229,14 +229,17 @@
     <ScalarVariable name="T_D" valueReference="53" description="Electromagnetic time constant of the motor" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="0" start="0.0072"/>
     </ScalarVariable>
-    <ScalarVariable name="s_k" valueReference="54" description="Critical slip of the motor (Kloss); default 1/(omega0*T_D)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1" min="0" start="0.44232"/>
+    <ScalarVariable name="s_k" valueReference="54" description="Critical slip of the motor (Kloss) at rated frequency; default 1/(omega_nom*T_D)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" min="0" start="0.44232130219391363"/>
     </ScalarVariable>
     <ScalarVariable name="m_load" valueReference="55" description="Mass of the load on the table" causality="parameter" variability="tunable" initial="exact">
       <Real unit="kg" min="0" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="k_load" valueReference="56" description="Share of the load mass that moves with the table" causality="parameter" variability="tunable" initial="exact">
       <Real unit="1" min="0" max="1" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="omega_nom" valueReference="58" description="Rated synchronous speed of the motor (rated supply frequency times 2 pi for 2 poles): s_k, Mmax and the rated flux refer to it" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad/s" min="0" start="314"/>
     </ScalarVariable>
     <ScalarVariable name="tolerance" valueReference="57" description="Relative tolerance of the built-in Rosenbrock stepper, used when the master defines none" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" min="0.00000000000001" max="0.1" start="0.000001"/>
@@ -284,17 +287,17 @@
       <Unknown index="8" dependencies="8" dependenciesKind="dependent"/>
       <Unknown index="9" dependencies="9" dependenciesKind="dependent"/>
       <Unknown index="10" dependencies="10" dependenciesKind="dependent"/>
-      <Unknown index="11" dependencies="30 34 35" dependenciesKind="dependent dependent dependent"/>
-      <Unknown index="12" dependencies="1 2 3 4 5 6 7 8 9 10 30 34 35" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="13" dependencies="1 2 3 4 5 6 7 8 9 10 30 34 35" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="14" dependencies="1 2 3 4 5 6 7 8 9 10 30 34 35" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="15" dependencies="1 2 3 4 5 6 7 8 9 10 30 34 35" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="16" dependencies="1 2 3 4 5 6 7 8 9 10 30 34 35" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="17" dependencies="1 2 3 4 5 6 7 8 9 10 30 34 35" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="11" dependencies="30 33 34 35" dependenciesKind="dependent dependent dependent dependent"/>
+      <Unknown index="12" dependencies="1 2 3 4 5 6 7 8 9 10 30 33 34 35" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="13" dependencies="1 2 3 4 5 6 7 8 9 10 30 33 34 35" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="14" dependencies="1 2 3 4 5 6 7 8 9 10 30 33 34 35" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="15" dependencies="1 2 3 4 5 6 7 8 9 10 30 33 34 35" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="16" dependencies="1 2 3 4 5 6 7 8 9 10 30 33 34 35" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="17" dependencies="1 2 3 4 5 6 7 8 9 10 30 33 34 35" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
       <Unknown index="18" dependencies="1 6" dependenciesKind="dependent dependent"/>
       <Unknown index="19" dependencies="2 7" dependenciesKind="dependent dependent"/>
       <Unknown index="20" dependencies="3 8" dependenciesKind="dependent dependent"/>
-      <Unknown index="21" dependencies="9 30 34 35" dependenciesKind="dependent dependent dependent dependent"/>
+      <Unknown index="21" dependencies="9 30 33 34 35" dependenciesKind="dependent dependent dependent dependent dependent"/>
       <Unknown index="22" dependencies="6 7 8 9 10" dependenciesKind="dependent dependent dependent dependent dependent"/>
     </Outputs>
     <Derivatives>
@@ -303,29 +306,29 @@
       <Unknown index="8" dependencies="8" dependenciesKind="dependent"/>
       <Unknown index="9" dependencies="9" dependenciesKind="dependent"/>
       <Unknown index="10" dependencies="10" dependenciesKind="dependent"/>
-      <Unknown index="12" dependencies="1 2 3 4 5 6 7 8 9 10 30 34 35" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="13" dependencies="1 2 3 4 5 6 7 8 9 10 30 34 35" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="14" dependencies="1 2 3 4 5 6 7 8 9 10 30 34 35" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="15" dependencies="1 2 3 4 5 6 7 8 9 10 30 34 35" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="16" dependencies="1 2 3 4 5 6 7 8 9 10 30 34 35" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="12" dependencies="1 2 3 4 5 6 7 8 9 10 30 33 34 35" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="13" dependencies="1 2 3 4 5 6 7 8 9 10 30 33 34 35" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="14" dependencies="1 2 3 4 5 6 7 8 9 10 30 33 34 35" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="15" dependencies="1 2 3 4 5 6 7 8 9 10 30 33 34 35" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="16" dependencies="1 2 3 4 5 6 7 8 9 10 30 33 34 35" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
       <Unknown index="31" dependencies="9 29 30 33 34" dependenciesKind="dependent dependent dependent dependent dependent"/>
       <Unknown index="32" dependencies="9 29 30 33" dependenciesKind="dependent dependent dependent dependent"/>
     </Derivatives>
     <InitialUnknowns>
-      <Unknown index="11" dependencies="30 34 35 53 61" dependenciesKind="dependent dependent dependent dependent dependent"/>
-      <Unknown index="12" dependencies="1 2 3 4 5 6 7 8 9 10 30 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 56 57 60 61 63" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="13" dependencies="1 2 3 4 5 6 7 8 9 10 30 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 56 57 60 61 63" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="14" dependencies="1 2 3 4 5 6 7 8 9 10 30 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 56 57 60 61 63" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="15" dependencies="1 2 3 4 5 6 7 8 9 10 30 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 56 57 60 61 63" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="16" dependencies="1 2 3 4 5 6 7 8 9 10 30 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 56 57 60 61 63" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="17" dependencies="1 2 3 4 5 6 7 8 9 10 30 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 56 57 60 61 63" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="11" dependencies="30 33 34 35 53 58 62" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="12" dependencies="1 2 3 4 5 6 7 8 9 10 30 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 56 57 58 61 62 64" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="13" dependencies="1 2 3 4 5 6 7 8 9 10 30 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 56 57 58 61 62 64" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="14" dependencies="1 2 3 4 5 6 7 8 9 10 30 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 56 57 58 61 62 64" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="15" dependencies="1 2 3 4 5 6 7 8 9 10 30 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 56 57 58 61 62 64" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="16" dependencies="1 2 3 4 5 6 7 8 9 10 30 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 56 57 58 61 62 64" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="17" dependencies="1 2 3 4 5 6 7 8 9 10 30 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 56 57 58 61 62 64" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
       <Unknown index="18" dependencies="1 6 36 38" dependenciesKind="dependent dependent dependent dependent"/>
       <Unknown index="19" dependencies="2 7 37 39" dependenciesKind="dependent dependent dependent dependent"/>
       <Unknown index="20" dependencies="3 8 37 39 45" dependenciesKind="dependent dependent dependent dependent dependent"/>
-      <Unknown index="21" dependencies="9 30 34 35 53 61" dependenciesKind="dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="21" dependencies="9 30 33 34 35 53 58 62" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent"/>
       <Unknown index="22" dependencies="6 7 8 9 10 38 39 40 41 45" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="31" dependencies="9 29 30 33 34 54 55 61" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="32" dependencies="9 29 30 33 54 55 61" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="31" dependencies="9 29 30 33 34 54 55 58 62" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="32" dependencies="9 29 30 33 54 55 58 62" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

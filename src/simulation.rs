@@ -152,6 +152,11 @@ impl Simulation {
         self.integrator.restart(self.t_comm, self.y_comm);
     }
 
+    /// The inputs at time `t`, ramped from the communication time with `self.rates`.
+    pub fn inputs_at(&self, t: f64) -> Inputs {
+        Plant { model: &self.model, inputs: self.inputs, rates: self.rates, t_ref: self.t_comm }.inputs_at(t)
+    }
+
     /// Advance to `t_end`, inputs ramped from the current time with `self.rates`.
     pub fn advance_to(&mut self, t_end: f64) -> Result<(), StepError> {
         let plant = Plant { model: &self.model, inputs: self.inputs, rates: self.rates, t_ref: self.t_comm };

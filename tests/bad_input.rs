@@ -228,6 +228,14 @@ fn cases() -> Vec<Case> {
         case("u_supply negative", Initialized, Error, "u_supply = -1", move |s| {
             s.set_real(&[real("u_supply")], &[-1.0])
         }),
+        // model-notes 4b: psi = u_supply omega_nom/omega0; beyond twice rated flux the
+        // unsaturated motor model means nothing (src/model/motor.rs, MAX_FLUX_RATIO).
+        case("omega0 far below rated at full voltage", Initialized, Error, "psi = ", move |s| {
+            s.set_real(&[real("omega0")], &[150.0])
+        }),
+        case("u_supply 2.5 at rated frequency", Initialized, Error, "beyond 2 times rated flux", move |s| {
+            s.set_real(&[real("u_supply")], &[2.5])
+        }),
         case("tolerance 0", Instantiated, Error, "tolerance = 0", move |s| s.set_real(&[real("tolerance")], &[0.0])),
         case("solver_method 5", Instantiated, Error, "solver_method = 5", move |s| s.set_integer(&[0], &[5])),
         case("second value bad: nothing stored", Instantiated, Error, "m2 = -1", move |s| {
@@ -494,4 +502,46 @@ fn freed_null_and_foreign_components_are_refused_without_crashing() {
         assert_eq!((fns().free_fmu_state)(s.component, &mut st), Fmi2Status::Ok);
         assert_eq!((fns().free_fmu_state)(s.component, &mut st), Fmi2Status::Ok);
     }
+}
+
+/// The supply is an operating point as a whole (model-notes 4b): one fmi2SetReal call may move
+/// omega0 and u_supply together, a combination set before initialization is checked when it ends,
+/// and an input ramp is checked at the end of the step it would drive. Every refusal leaves the
+/// instance as it was, and it goes on.
+#[test]
+fn supply_is_checked_as_a_whole_at_initialization_and_over_the_ramp() {
+    let both = [vr("omega0"), vr("u_supply")];
+    // V/f at 24 Hz in one call: psi = 1.
+    let s = initialized(&[], None);
+    assert_eq!(s.set_real(&both, &[150.0, 150.0 / 314.0]), Fmi2Status::Ok, "{}", s.last_message());
+    assert_eq!(s.do_step(0.0, 0.01), Fmi2Status::Ok);
+
+    // Before initialization the pair waits for fmi2ExitInitializationMode.
+    let s = slave();
+    assert_eq!(s.set_real(&[vr("omega0")], &[100.0]), Fmi2Status::Ok);
+    assert_eq!(s.setup_experiment(None, 0.0, None), Fmi2Status::Ok);
+    assert_eq!(s.enter_initialization_mode(), Fmi2Status::Ok);
+    assert_eq!(s.exit_initialization_mode(), Fmi2Status::Error);
+    assert!(s.last_message().contains("psi = ") && s.last_message().contains("3.14"), "{}", s.last_message());
+    assert_eq!(s.set_real(&[vr("u_supply")], &[100.0 / 314.0]), Fmi2Status::Ok);
+    assert_eq!(s.exit_initialization_mode(), Fmi2Status::Ok, "{}", s.last_message());
+    assert_eq!(s.do_step(0.0, 0.01), Fmi2Status::Ok);
+
+    // A ramp of omega0 at -1e4 rad/s^2: 0.1 s would end at omega0 < 0, 0.02 s at psi = 2.75;
+    // 0.01 s ends at omega0 = 214, psi = 1.47: allowed.
+    let s = initialized(&[], None);
+    advance(&s, 0.0, 0.1, 0.01);
+    // SAFETY: a live instance, one element each.
+    let status = unsafe { (fns().set_real_input_derivatives)(s.component, &vr("omega0"), 1, &1, &-1e4) };
+    assert_eq!(status, Fmi2Status::Ok);
+    let before = unsafe { serialized(&s) };
+    for (step, reason) in [(0.1, "omega0 = -686"), (0.02, "psi = 2.754")] {
+        assert_eq!(s.do_step(0.1, step), Fmi2Status::Error);
+        let message = s.last_message();
+        assert!(message.contains("input derivatives") && message.contains(reason), "{message}");
+        assert!(unsafe { serialized(&s) } == before, "the refused step changed the instance");
+    }
+    assert_eq!(s.do_step(0.1, 0.01), Fmi2Status::Ok, "{}", s.last_message());
+    let omega0 = get(&s, &["omega0"])[0];
+    assert!((omega0 - 214.0).abs() < 1e-9, "{omega0}");
 }

@@ -272,7 +272,7 @@ impl Instance {
     pub fn exit_initialization_mode(&mut self) -> Answer {
         let s = &mut self.now;
         s.sim.model.params.validate().or_else(refuse)?;
-        s.sim.inputs.validate().or_else(refuse)?;
+        s.sim.inputs.validate_with(&s.sim.model.params).or_else(refuse)?;
         let tolerance = s.experiment.tolerance.unwrap_or(s.tolerance_param);
         let settings = SolverSettings { tolerance, tableau: tableau::ALL[s.method], ..SolverSettings::default() };
         let y0 = *s.sim.state();
@@ -490,6 +490,12 @@ impl Instance {
                 _ => return refuse(format!("{} is not a Real", var.name)),
             }
         }
+        if inputs_changed && !self.initializing() {
+            // The supply as a whole (after every value of this call) must be an operating point
+            // of the motor; before fmi2ExitInitializationMode, where omega_nom may still change,
+            // that check waits for fmi2ExitInitializationMode.
+            next.sim.inputs.validate_with(&next.sim.model.params).or_else(refuse)?;
+        }
         if inputs_changed && next.state == states::STEP_COMPLETE {
             // A jump of an input is a discontinuity: the step-size history and the dense output
             // belong to the old input and must not be carried across it.
@@ -550,6 +556,17 @@ impl Instance {
         if let Some(stop) = self.now.experiment.stop_time {
             if target > stop + 1e-9 * stop.abs().max(1.0) {
                 return refuse(format!("the step to {target} would pass the stop time {stop}"));
+            }
+        }
+        if self.now.sim.rates.iter().any(|r| *r != 0.0) {
+            // The ramp is linear, so omega0 and u_supply are monotone over the step and
+            // psi = u omega_nom/omega0 too (where omega0 > 0): the end point decides.
+            let end = self.now.sim.inputs_at(target);
+            if let Err(e) = end.validate_with(&self.now.sim.model.params) {
+                return refuse(format!(
+                    "the input derivatives would take the inputs out of range by the end of this step (t = {target}): \
+                     {e}; nothing was done, a shorter step or other derivatives can go on"
+                ));
             }
         }
         let before = self.now.sim.integrator.stats;

@@ -16,7 +16,9 @@ use crate::solver::{tableau, DenseSegment, Rosenbrock, Stats, Tolerances};
 use nalgebra::SVector;
 
 const MAGIC: &[u8; 8] = b"VTFMUSTA";
-pub const FORMAT_VERSION: u32 = 2;
+/// 3: the motor parameter omega_nom joined the parameters (v2 states are refused: their
+/// parameter set and motor law are another build's).
+pub const FORMAT_VERSION: u32 = 3;
 const HEADER: usize = 16;
 const TRAILER: usize = 8;
 
@@ -199,7 +201,12 @@ fn read_snapshot(r: &mut Reader) -> Parse<Snapshot> {
     let terminate_requested = r.bool()?;
     let model_exchange = r.bool()?;
     let inputs = Inputs { supply: Supply { omega0: r.f64()?, u_supply: r.f64()? }, m_ext: r.f64()? };
-    inputs.validate()?;
+    if state & (states::INSTANTIATED | states::INITIALIZATION_MODE) != 0 {
+        // As fmi2SetReal: before initialization ends the supply is checked as a whole later.
+        inputs.validate()?;
+    } else {
+        inputs.validate_with(&params)?;
+    }
     let rates = [r.f64()?, r.f64()?, r.f64()?];
     let integ_tab = r.u32()? as usize;
     let integ_tab = *tableau::ALL.get(integ_tab).ok_or(format!("tableau {integ_tab} is unknown"))?;

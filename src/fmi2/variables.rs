@@ -154,8 +154,8 @@ pub struct Variable {
 }
 
 /// Inputs with direct feedthrough to everything that depends on the shaft torque: the motor's
-/// torque is -2 Mmax u_supply Y, an external drive's is M_ext.
-const TORQUE_INPUTS: &[InputId] = &[InputId::USupply, InputId::MExt];
+/// torque is -2 Mmax psi Y with psi = u_supply omega_nom/omega0, an external drive's is M_ext.
+const TORQUE_INPUTS: &[InputId] = &[InputId::Omega0, InputId::USupply, InputId::MExt];
 
 pub const MODEL_IDENTIFIER: &str = "VibrationTable";
 
@@ -222,6 +222,7 @@ const VALUE_REFERENCES: &[(&str, u32)] = &[
     ("m_load", 55),
     ("k_load", 56),
     ("tolerance", 57),
+    ("omega_nom", 58),
     ("solver_method", 0),
     ("gravity_as_printed", 0),
     ("external_torque", 1),
@@ -372,7 +373,7 @@ fn build() -> Vec<Variable> {
         idx::FLUX_Y,
         Local,
         "1",
-        "Motor rotor flux, imaginary part (normalised); M = -2 Mmax u_supply flux_Y",
+        "Motor rotor flux, imaginary part (normalised); M = -2 Mmax psi flux_Y with psi = u_supply*omega_nom/omega0",
     );
     b.derived("der_flux_X", Derived::FluxRate(0), Local, "1/s", "Time derivative of flux_X");
     b.derived("der_flux_Y", Derived::FluxRate(1), Local, "1/s", "Time derivative of flux_Y");
@@ -396,7 +397,7 @@ fn build() -> Vec<Variable> {
         None,
         Binding::Input(InputId::USupply),
         "1",
-        "Supply voltage ratio: 1 rated, 0 switched off; steady torque scales with its square",
+        "Supply voltage ratio: 1 rated, 0 switched off; the stator flux ratio is u_supply*omega_nom/omega0 (V/f drive: u_supply = omega0/omega_nom)",
         Some(1.0),
     );
     b.push(

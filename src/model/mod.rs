@@ -66,6 +66,16 @@ impl Inputs {
         }
         Ok(())
     }
+
+    /// [`Inputs::validate`] and, for the built-in motor, the supply as an operating point of
+    /// the motor with these parameters ([`motor::check_supply`]: the stator flux ratio).
+    pub fn validate_with(&self, params: &Params) -> Result<(), String> {
+        self.validate()?;
+        if params.external_torque {
+            return Ok(());
+        }
+        motor::check_supply(params, &self.supply)
+    }
 }
 
 /// Everything the model computes at one state, beyond the derivatives.
@@ -207,10 +217,12 @@ impl VibrationTable {
                 sens[(row, 0)] = fj[r][0];
                 sens[(row, 1)] = fj[r][1];
             }
-            // d torque / d u = -2 Mmax Y.
-            let dtorque_du = -2.0 * p.Mmax * y[idx::FLUX_Y];
-            let column = chol.solve(&Vec5::new(0.0, 0.0, 0.0, dtorque_du, 0.0));
-            sens.fixed_view_mut::<5, 1>(5, 1).copy_from(&column);
+            // The torque -2 Mmax psi Y depends on both supply inputs through psi = u omega_nom/omega0.
+            let dtorque = motor::torque_input_derivative(p, &inputs.supply, y[idx::FLUX_Y]);
+            for (col, d) in dtorque.into_iter().enumerate() {
+                let column = chol.solve(&Vec5::new(0.0, 0.0, 0.0, d, 0.0));
+                sens.fixed_view_mut::<5, 1>(5, col).copy_from(&column);
+            }
         }
         sens
     }
@@ -235,8 +247,9 @@ impl VibrationTable {
         let dtorque = if p.external_torque {
             du[2]
         } else {
-            // M = -2 Mmax u Y.
-            motor::torque_dy(p, &inputs.supply) * dy[idx::FLUX_Y] - 2.0 * p.Mmax * y[idx::FLUX_Y] * du[1]
+            // M = -2 Mmax psi(omega0, u) Y.
+            let [d_omega0, d_u] = motor::torque_input_derivative(p, &inputs.supply, y[idx::FLUX_Y]);
+            motor::torque_dy(p, &inputs.supply) * dy[idx::FLUX_Y] + d_omega0 * du[0] + d_u * du[1]
         };
         let terms = mechanics::mass_terms(p, &q);
         let mut dmass = Mat5::zeros();

@@ -101,9 +101,11 @@ declare_params! {
     g = 9.81, "m/s2", POSITIVE, "Gravitational acceleration";
     Mmax = 18.7, "N.m", NON_NEGATIVE, "Breakdown (maximum) torque of the induction motor";
     T_D = 0.0072, "s", POSITIVE, "Electromagnetic time constant of the motor";
-    s_k = 0.44232, "1", POSITIVE, "Critical slip of the motor (Kloss); default 1/(omega0*T_D)";
+    // model-notes 4b: 1/(omega_nom T_D) = 1/(314 * 0.0072) to full double precision.
+    s_k = 0.44232130219391363, "1", POSITIVE, "Critical slip of the motor (Kloss) at rated frequency; default 1/(omega_nom*T_D)";
     m_load = 0.0, "kg", NON_NEGATIVE, "Mass of the load on the table";
     k_load = 1.0, "1", SHARE, "Share of the load mass that moves with the table";
+    omega_nom = 314.0, "rad/s", POSITIVE, "Rated synchronous speed of the motor (rated supply frequency times 2 pi for 2 poles): s_k, Mmax and the rated flux refer to it";
 }
 
 impl Params {
@@ -142,8 +144,11 @@ mod tests {
         assert_eq!(p.cx, 17500.0);
         assert_eq!(p.m3, 153.8);
         assert!(p.validate().is_ok());
-        // s_k default is 1/(omega0 T_D) with omega0 = 314 (model-notes section 4), to 5 digits.
-        assert!((p.s_k - 1.0 / (314.0 * p.T_D)).abs() < 1e-5);
+        // s_k default is 1/(omega_nom T_D) with omega_nom = 314 (model-notes 4b), to the last bit
+        // (one rounding of the division apart at most), and the digits.
+        assert_eq!(p.omega_nom, 314.0);
+        assert!((p.s_k - 1.0 / (314.0 * p.T_D)).abs() <= f64::EPSILON * p.s_k);
+        assert_eq!(p.s_k.to_string(), "0.44232130219391363");
     }
 
     #[test]
