@@ -189,7 +189,7 @@ def write_csv(path, result):
 
 # ---- scenarios --------------------------------------------------------------------------------
 
-TABLE_RECORD = ["phi2_dot", "y1", "y1_ddot", "M", "omega0"]
+TABLE_RECORD = ["phi2_dot", "y1", "y1_ddot", "M", "omega0", "u_supply"]
 
 
 def builtin_motor(table=TABLE_FMU):
@@ -209,13 +209,14 @@ def external_drive(table=TABLE_FMU, motor=None):
 
 
 def frequency_control(table=TABLE_FMU, controller=None, target=24.5, load_time=4.0, load=150.0):
-    """A PI controller sets omega0 to reach a vertical acceleration amplitude; a load is put on
-    the table at `load_time`."""
+    """A PI controller sets omega0, with V/f voltage u_supply, to reach a vertical acceleration
+    amplitude; a load is put on the table at `load_time`."""
     controller = controller or build_companion("FrequencyController")
     return System(
         fmus={"table": table, "controller": controller},
         start={"controller": {"target": target}},
-        connections=[("table", "y1_ddot", "controller", "acceleration"), ("controller", "omega0", "table", "omega0")],
+        connections=[("table", "y1_ddot", "controller", "acceleration"), ("controller", "omega0", "table", "omega0"),
+                     ("controller", "u_supply", "table", "u_supply")],
         events=[(load_time, "table", "m_load", load)],
         record=[("table", v) for v in TABLE_RECORD] + [("controller", "amplitude")],
     )

@@ -175,22 +175,33 @@ phi1'^2 and phi3'^2.</p>
 phi2' = omega0 and, taken literally, unstable. The consistent model behind it is the first-order
 rotor-flux equation used here (no singularity; zero initial state gives M(0) = M'(0) = 0).</li>
 <li>The printed slip (omega0 - phi2')/omega0 means s_k = 1 and gives 284 rad/s instead of the
-reported 305; the default s_k = 1/(omega0 T_D) = 0.44232 gives 300.19 rad/s. s_k stays a parameter.</li>
+reported 305; the default s_k = 1/(omega_nom T_D) = 0.44232130219391363 gives 300.19 rad/s. s_k stays a parameter.</li>
 <li>The isolator damping unit is N s/m (printed as N m/s).</li>
 </ul>
 
 <h2>Motor, supply and external drives</h2>
-<pre>a      = (omega0 - phi2') / (s_k omega0)
-T_D X' = u - X + a Y
-T_D Y' =   - Y - a X
-M      = -2 Mmax u Y         steady state: M = 2 Mmax u^2 a / (1 + a^2)</pre>
-<p><code>u = u_supply</code> is the supply voltage ratio (1 rated, 0 off): it drives the flux and scales the
-stator-side current, so the steady torque is the Kloss curve times u^2 (the induction motor's
-square law). Cutting the supply removes the torque at once; the flux decays with T_D and the shaft
-runs down on bearing friction. A frequency converter sets <code>omega0</code> (2 pi f for the 2-pole motor);
-for V/f operation set <code>u_supply = omega0/314</code> alongside. With <code>external_torque = true</code> the
+<p>A frequency converter sets the synchronous speed <code>omega0</code> (2 pi f for the 2-pole motor) and
+the voltage ratio <code>u = u_supply</code> (1 rated, 0 off). The motor keeps its own constants: T_D, the
+breakdown torque Mmax at rated flux and the critical slip frequency s_k omega_nom, with the fixed
+parameter <code>omega_nom</code> (rated synchronous speed, 314 rad/s; model-notes 4b):</p>
+<pre>psi    = u omega_nom / omega0                 stator flux ratio
+a      = (omega0 - phi2') / (s_k omega_nom)   slip frequency / critical slip frequency
+T_D X' = psi - X + a Y
+T_D Y' =     - Y - a X
+M      = -2 Mmax psi Y         steady state: M = 2 Mmax psi^2 a / (1 + a^2)</pre>
+<table>
+<tr><th>operation</th><th>omega0</th><th>u_supply</th><th>breakdown torque</th></tr>
+<tr><td>rated supply (the paper)</td><td>314</td><td>1</td><td>Mmax at slip speed s_k omega_nom = 138.9 rad/s</td></tr>
+<tr><td>V/f drive below rated frequency</td><td>2 pi f</td><td>omega0/omega_nom</td><td>Mmax at the same slip speed (psi = 1)</td></tr>
+<tr><td>full voltage below rated frequency</td><td>2 pi f</td><td>1</td><td>Mmax psi^2, over-fluxed (psi &gt; 1)</td></tr>
+<tr><td>field weakening above rated frequency</td><td>2 pi f</td><td>1</td><td>Mmax (omega_nom/omega0)^2</td></tr>
+<tr><td>supply cut</td><td>any</td><td>0</td><td>none: torque zero at once, flux decays with T_D</td></tr>
+</table>
+<p>Set both inputs in one fmi2SetReal call when both change. A supply beyond twice rated flux
+(psi &gt; 2) is refused: the model has no magnetic saturation. With <code>external_torque = true</code> the
 input <code>M_ext</code> is the shaft torque and the built-in motor is off: connect a drive FMU's torque to
-<code>M_ext</code> and feed it <code>phi2_dot</code> (and <code>phi2</code>). Inputs are held over a communication step, or
+<code>M_ext</code> and feed it <code>phi2_dot</code> (and <code>phi2</code>); that is the way for a drive with its own
+control or motor model. Inputs are held over a communication step, or
 ramped with <code>fmi2SetRealInputDerivatives</code> (order 1); a changed input restarts the stepper.
 <code>m_load</code> and <code>k_load</code> are tunable: a load can be put on during the run.</p>
 

@@ -320,6 +320,29 @@ fn a_load_put_on_the_table_during_the_run_changes_the_amplitude() {
 }
 
 #[test]
+fn supply_cut_stops_the_torque_at_once_and_the_flux_decays_with_t_d() {
+    // Model-notes 4b: u = 0 gives psi = 0, so M = -2 Mmax psi Y vanishes at once, and the flux
+    // obeys T_D z' = -(1 + i a) z (z = X + iY): |z| decays exactly as exp(-t/T_D) whatever the
+    // slip a(t) does as the shaft slows down. The stepper's error at tolerance 1e-10 is far
+    // below the 1e-7 asked here.
+    let s = initialized(&[], Some(1e-10));
+    advance(&s, 0.0, 1.0, 1e-2);
+    let running = get(&s, &["M", "flux_X", "flux_Y"]);
+    assert!(running[0] > 3.0, "{running:?}");
+    assert_eq!(s.set_real(&[vr("u_supply")], &[0.0]), Fmi2Status::Ok);
+    assert_eq!(get(&s, &["M"])[0], 0.0);
+    let z0 = running[1].hypot(running[2]);
+    let t_d = 0.0072;
+    for k in 1..=5 {
+        assert_eq!(s.do_step(1.0 + (k - 1) as f64 * t_d, t_d), Fmi2Status::Ok);
+        let v = get(&s, &["M", "flux_X", "flux_Y"]);
+        assert_eq!(v[0], 0.0);
+        let want = z0 * (-(k as f64)).exp();
+        assert!((v[1].hypot(v[2]) - want).abs() < 1e-7 * z0, "after {k} T_D: |flux| {} vs {want}", v[1].hypot(v[2]));
+    }
+}
+
+#[test]
 fn external_torque_mode_follows_m_ext() {
     // With external_torque the built-in motor is off and a constant 3.682 N m (the steady motor
     // torque) accelerates the shaft against the bearing friction alone: J = 0.03 kg m2 and

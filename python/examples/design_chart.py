@@ -1,6 +1,7 @@
 """Design chart: steady vertical amplitude and overload of the table against the supply
 frequency (omega0) and the eccentricity (eps), from a parameter sweep of a few hundred 2 s
-start-ups. Runs on Dask: an embedded local cluster with one worker process per core by default,
+start-ups on a V/f frequency converter (u_supply = omega0/314 below the rated 50 Hz, 1 above:
+field weakening). Runs on Dask: an embedded local cluster with one worker process per core by default,
 or a real cluster with --scheduler tcp://host:8786 (the FMU travels to the workers as bytes, so
 they need no shared file system, only fmpy). Shows progress, prints the throughput, writes
 out/examples/design_chart.csv and .png.
@@ -21,6 +22,12 @@ import numpy as np
 from _common import OUT, plt, vc
 
 G = 9.81
+OMEGA_NOM = 314.0  # the motor's rated synchronous speed (the FMU's omega_nom)
+
+
+def v_over_f(omega0):
+    """The converter's voltage: rated flux up to the rated frequency, its voltage limit above."""
+    return min(1.0, omega0 / OMEGA_NOM)
 
 
 def run_point(fmu_bytes, omega0, eps):
@@ -49,7 +56,7 @@ def run_point(fmu_bytes, omega0, eps):
     d, guid, vr = _EXTRACTED[key]
     s = FMU2Slave(guid=guid, unzipDirectory=d, modelIdentifier="VibrationTable", instanceName="sweep")
     s.instantiate()
-    s.setReal([vr["omega0"], vr["eps"]], [omega0, eps])
+    s.setReal([vr["omega0"], vr["u_supply"], vr["eps"]], [omega0, v_over_f(omega0), eps])
     s.setBoolean([vr["interpolate_communication_points"]], [True])
     s.setupExperiment(startTime=0.0, stopTime=2.0)
     s.enterInitializationMode()

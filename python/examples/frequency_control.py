@@ -1,5 +1,6 @@
 """Frequency control: a PI controller FMU (python/fmus/FrequencyController.py) sets the supply's
-synchronous speed omega0 so that the table's vertical acceleration amplitude reaches a target,
+synchronous speed omega0, with the V/f voltage u_supply = min(1, omega0/314) a frequency converter
+applies, so that the table's vertical acceleration amplitude reaches a target,
 and holds it when a load is put on the table during the run (m_load is tunable). Writes
 out/examples/frequency_control.csv and frequency_control.png.
 
@@ -19,16 +20,18 @@ def amplitude_at(result, t_end, window=0.2):
     t = result["time"]
     sel = (t > t_end - window - 1e-9) & (t <= t_end + 1e-9)
     omega = float(np.mean(result["table.phi2_dot"][sel]))
-    return vc.harmonic_amplitude(t[sel], result["table.y1_ddot"][sel], omega), float(np.mean(result["table.omega0"][sel]))
+    return (vc.harmonic_amplitude(t[sel], result["table.y1_ddot"][sel], omega), float(np.mean(result["table.omega0"][sel])),
+            float(np.mean(result["table.u_supply"][sel])))
 
 
 def main(outdir=OUT, step=1e-3, master="fmpy"):
     runner = {"fmpy": vc.run_fmpy, "libcosim": vc.run_cosim}[master]
     r = runner(vc.frequency_control(target=TARGET, load_time=LOAD_TIME, load=LOAD), step, STOP)
-    before, omega_before = amplitude_at(r, LOAD_TIME)
-    after, omega_after = amplitude_at(r, STOP)
+    before, omega_before, u_before = amplitude_at(r, LOAD_TIME)
+    after, omega_after, u_after = amplitude_at(r, STOP)
     print(f"{master}: target {TARGET} m/s2; before the load (t = {LOAD_TIME} s): {before:.3f} m/s2 at omega0 "
-          f"{omega_before:.2f} rad/s; with {LOAD} kg (t = {STOP} s): {after:.3f} m/s2 at omega0 {omega_after:.2f} rad/s")
+          f"{omega_before:.2f} rad/s, u_supply {u_before:.3f}; with {LOAD} kg (t = {STOP} s): {after:.3f} m/s2 at "
+          f"omega0 {omega_after:.2f} rad/s, u_supply {u_after:.3f}")
     outdir.mkdir(parents=True, exist_ok=True)
     vc.write_csv(outdir / f"frequency_control_{master}.csv", r)
     fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
@@ -40,10 +43,14 @@ def main(outdir=OUT, step=1e-3, master="fmpy"):
     ax2.plot(r["time"], r["table.omega0"], label="omega0 (controller)")
     ax2.plot(r["time"], r["table.phi2_dot"], label="shaft speed")
     ax2.axvline(LOAD_TIME, color="r", ls="--", lw=0.8, label=f"{LOAD:g} kg load")
-    ax2.set_xlabel("t [s]"); ax2.set_ylabel("[rad/s]"); ax2.legend(); ax2.grid(alpha=0.3)
+    ax2.set_xlabel("t [s]"); ax2.set_ylabel("[rad/s]"); ax2.legend(loc="lower left"); ax2.grid(alpha=0.3)
+    ax3 = ax2.twinx()
+    ax3.plot(r["time"], r["table.u_supply"], color="tab:green", lw=0.8, label="u_supply (V/f)")
+    ax3.set_ylabel("u_supply"); ax3.legend(loc="lower right")
     fig.tight_layout()
     fig.savefig(outdir / f"frequency_control_{master}.png", dpi=110)
-    return {"before": before, "after": after, "omega_before": omega_before, "omega_after": omega_after}
+    return {"before": before, "after": after, "omega_before": omega_before, "omega_after": omega_after,
+            "u_before": u_before, "u_after": u_after}
 
 
 if __name__ == "__main__":

@@ -1,5 +1,8 @@
 """A PI frequency controller FMU (pythonfmu): it sets the supply's synchronous speed omega0 so
-that the table's vertical acceleration amplitude reaches a target.
+that the table's vertical acceleration amplitude reaches a target, and the voltage as a V/f
+converter does: u_supply = omega0/omega_nominal below the rated frequency (rated flux, so the
+motor keeps its breakdown torque), u_supply = 1 above it (the converter's voltage limit: field
+weakening).
 
 The amplitude is estimated from the measured acceleration a(t) as sqrt(2 <a^2>), with <.> a
 first-order low-pass of time constant `tau` (a few shaft revolutions). The PI law acts on the
@@ -20,6 +23,7 @@ class FrequencyController(Fmi2Slave):
         super().__init__(**kwargs)
         self.acceleration = 0.0
         self.omega0 = 314.0
+        self.u_supply = 1.0
         self.amplitude = 0.0
         self.target = 24.5
         self.kp = 2.0
@@ -35,6 +39,8 @@ class FrequencyController(Fmi2Slave):
                                     description="measured vertical acceleration [m/s2]"))
         self.register_variable(Real("omega0", causality=Fmi2Causality.output,
                                     description="synchronous speed command [rad/s]"))
+        self.register_variable(Real("u_supply", causality=Fmi2Causality.output,
+                                    description="supply voltage ratio command (V/f, at most 1)"))
         self.register_variable(Real("amplitude", causality=Fmi2Causality.output,
                                     description="estimated acceleration amplitude [m/s2]"))
         for name in ("target", "kp", "ki", "tau", "t_on", "omega_nominal", "omega_min", "omega_max"):
@@ -47,6 +53,7 @@ class FrequencyController(Fmi2Slave):
         t = current_time + step_size
         if t < self.t_on:
             self.omega0 = self.omega_nominal
+            self.u_supply = 1.0
             return True
         error = self.target - self.amplitude
         unclamped = self.omega_nominal + self.kp * error + self.ki * (self.integral + error * step_size)
@@ -54,4 +61,5 @@ class FrequencyController(Fmi2Slave):
             self.integral += error * step_size
         self.omega0 = min(max(self.omega_nominal + self.kp * error + self.ki * self.integral, self.omega_min),
                           self.omega_max)
+        self.u_supply = min(1.0, self.omega0 / self.omega_nominal)
         return True

@@ -42,6 +42,9 @@ def test_frequency_controller_reaches_and_holds_the_acceleration_target(tmp_path
     assert abs(f["after"] / target - 1) < 0.02, f
     # A heavier table needs a faster shaft for the same acceleration (above resonance: ~ Omega^2).
     assert f["omega_after"] > f["omega_before"] + 10, f
+    # The controller is a V/f converter: rated flux below the rated frequency, 1 above it.
+    for omega, u in [(f["omega_before"], f["u_before"]), (f["omega_after"], f["u_after"])]:
+        assert abs(u - min(1.0, omega / 314.0)) < 0.01, f
 
 
 @pytest.mark.parametrize("master", MASTERS)

@@ -7,7 +7,7 @@ from fmpy import read_model_description, simulate_fmu
 from fmpy.validation import validate_fmu
 from scipy.integrate import solve_ivp
 
-from reference_model import rhs_factory
+from reference_model import rhs_factory, rhs_lagrange
 
 STATES = ["x1", "y1", "phi1", "phi2", "phi3", "x1_dot", "y1_dot", "phi1_dot", "phi2_dot", "phi3_dot"]
 # Typical size of each state (the FMU's nominals: amplitudes of the running table): errors are
@@ -72,19 +72,55 @@ def test_power_balance_over_the_steady_window(startup):
     assert abs(p_in / p_out - 1) < 2e-2, (p_in, p_out)
 
 
-CASES = [
+CASES = {
+    # The defaults (s_k = 1/(omega_nom T_D) to the last digit on both sides).
+    "default": {},
     # A loaded table with a larger eccentricity and stiffer isolators.
-    dict(m_load=120.0, k_load=0.5, eps=0.0015, cy=30000.0, H23=0.35),
-    # A slower supply (frequency converter at 39.8 Hz) with a stronger motor.
-    dict(omega0=250.0, Mmax=25.0, mu2=0.01, s_k=0.3),
-]
+    "loaded": dict(m_load=120.0, k_load=0.5, eps=0.0015, cy=30000.0, H23=0.35),
+    # Full voltage at 39.8 Hz (over-fluxed, psi = 1.256) with a stronger motor.
+    "slow-supply": dict(omega0=250.0, Mmax=25.0, mu2=0.01, s_k=0.3),
+    # Notes 4b: a V/f drive at 31.8 Hz (psi = 1), and field weakening at 57.3 Hz (psi = 0.87).
+    "v-over-f-200": dict(omega0=200.0, u_supply=200.0 / 314.0),
+    "field-weakening-360": dict(omega0=360.0),
+    # A 60 Hz motor (omega_nom = 377 rad/s) on a 50 Hz supply at rated voltage.
+    "omega-nom-377": dict(omega_nom=377.0, s_k=1.0 / (377.0 * 0.0072)),
+    # The paper's printed gravity (2.20).
+    "gravity-as-printed": dict(gravity_as_printed=True),
+    # Exact kinematics (2.3), from a pendulum deflected by 0.3 rad and a rocked table, where the
+    # un-linearised terms are large (at the default small angles they change 0.03 % only).
+    "exact-kinematics": dict(exact_kinematics=True, phi3=0.3, phi1=0.01),
+    "exact-and-printed": dict(exact_kinematics=True, gravity_as_printed=True, phi3=0.3),
+}
+STATE_INDEX = {name: k for k, name in enumerate(STATES)}
 
 
-@pytest.mark.parametrize("case", CASES, ids=["loaded", "slow-supply"])
-def test_other_parameters_agree_with_an_independent_reference(fmu_path, case):
+def test_the_two_independent_derivations_agree_in_the_small_angle_model():
+    """The notes' printed equations and the Lagrange derivation from the positions (2.4) are
+    written independently; at random states they must give the same f to round-off."""
+    rng = np.random.default_rng(7)
+    scale = np.array([1e-4, 3e-4, 2e-4, 10.0, 0.3, 3e-2, 1e-1, 7e-2, 300.0, 0.7, 1.0, 1.0])
+    for opts in [{}, dict(gravity_as_printed=True), dict(omega0=200.0, u_supply=0.6, omega_nom=300.0)]:
+        a, b = rhs_factory(**opts), rhs_lagrange(**opts)
+        for _ in range(20):
+            y = rng.normal(size=12) * scale
+            fa, fb = a(0.0, y), b(0.0, y)
+            assert np.max(np.abs(fa - fb) / (np.abs(fa) + 1e-12)) < 1e-12, opts
+
+
+@pytest.mark.parametrize("name", list(CASES))
+def test_every_model_variant_agrees_with_an_independent_reference(fmu_path, name):
+    """A 1 s start-up of each model variant (supply laws of notes 4b, printed gravity, exact
+    kinematics) against the Lagrange-derived reference solved by DOP853 at rtol 1e-11."""
+    case = CASES[name]
     t_end = 1.0
-    ref = solve_ivp(rhs_factory(**case), (0.0, t_end), np.zeros(12), method="DOP853",
-                    rtol=1e-11, atol=1e-13)
+    y0 = np.zeros(12)
+    params = {}
+    for key, value in case.items():
+        if key in STATE_INDEX:
+            y0[STATE_INDEX[key]] = value
+        else:
+            params[key] = value
+    ref = solve_ivp(rhs_lagrange(**params), (0.0, t_end), y0, method="DOP853", rtol=1e-11, atol=1e-13)
     assert ref.success
     r = simulate_fmu(fmu_path, stop_time=t_end, output_interval=1e-3, start_values=case,
                      relative_tolerance=1e-8, output=STATES)
@@ -92,8 +128,10 @@ def test_other_parameters_agree_with_an_independent_reference(fmu_path, case):
     want = ref.y[:10, -1]
     scale = NOMINAL + np.where(np.arange(10) == 3, 0.0, np.abs(want))
     err = np.abs(got - want) / scale
-    # At tolerance 1e-8 the FMU's scaled global error is 1.4e-8 and 6e-8 (measured); 1e-6
-    # leaves margin for the reference's own error and still catches any wrong term.
+    # At tolerance 1e-8 the FMU's scaled global error is of order 1e-8 (measured: 1.4e-8 and
+    # 6e-8 on the first two cases); 1e-6 leaves margin for the reference's own error and still
+    # catches any wrong term: the smallest model differences tested here (the printed gravity:
+    # phi1 -0.44 %; s_k rounded to 0.44232: y1 3.5e-5 of its amplitude) are far larger.
     assert err.max() < 1e-6, dict(zip(STATES, err))
 
 

@@ -125,12 +125,13 @@ def structure(md, section):
 def test_initial_unknowns_list_their_real_dependencies(md):
     # Closed forms of model-notes section 3: the isolators' loads on the foundation are
     # F_x = 2 (cx x1 + mux x1'), F_y = 2 (cy y1 + muy y1'), M = 2 Hi3^2 (cy phi1 + muy phi1'), and
-    # the motor torque M = -2 Mmax u Y (section 4), or M_ext with external_torque.
+    # the motor torque M = -2 Mmax psi Y with psi = u_supply omega_nom/omega0 (section 4b), or
+    # M_ext with external_torque.
     initial = structure(md, "InitialUnknowns")
     assert initial["F_found_x"] == {"x1", "x1_dot", "cx", "mux"}
     assert initial["F_found_y"] == {"y1", "y1_dot", "cy", "muy"}
     assert initial["M_found"] == {"phi1", "phi1_dot", "cy", "muy", "Hi3"}
-    assert initial["M"] == {"flux_Y", "u_supply", "Mmax", "M_ext", "external_torque"}
+    assert initial["M"] == {"flux_Y", "u_supply", "omega0", "omega_nom", "Mmax", "M_ext", "external_torque"}
     # Every unknown keeps at least its Continuous-Time dependencies.
     outputs = structure(md, "Outputs")
     for name, deps in initial.items():
