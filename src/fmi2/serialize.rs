@@ -432,4 +432,18 @@ mod tests {
         bytes[8] = 99;
         assert!(deserialize(&bytes).unwrap_err().contains("version"));
     }
+
+    #[test]
+    fn the_fuzzing_seeds_are_states_of_this_format() {
+        // fuzz/seeds/deserialize: a leading mode byte (0 raw, 1 framed payload), then a state
+        // serialized by a running instance; the seeds must reach the field parser, not stop at
+        // the version or the parameter count.
+        let raw = include_bytes!("../../fuzz/seeds/deserialize/state-raw");
+        assert!(deserialize(&raw[1..]).is_ok(), "{:?}", deserialize(&raw[1..]).err());
+        let framed = include_bytes!("../../fuzz/seeds/deserialize/state-framed");
+        assert!(deserialize(&frame(&framed[1..])).is_ok());
+        let regression = include_bytes!("../../fuzz/seeds/deserialize/regression-absent-optional-with-value");
+        let err = deserialize(&frame(&regression[1..])).unwrap_err();
+        assert!(!err.contains("parameters") && !err.contains("version"), "{err}");
+    }
 }
