@@ -68,15 +68,19 @@ impl OdeSystem<N_STATES> for Plant<'_> {
         self.model.derivatives(y, &self.inputs_at(t))
     }
 
-    fn jacobian(&self, t: f64, y: &State) -> (SMatrix<f64, N_STATES, N_STATES>, State) {
+    fn jacobian(&self, t: f64, y: &State, f: &State) -> (SMatrix<f64, N_STATES, N_STATES>, State) {
         let inputs = self.inputs_at(t);
-        let jac = self.model.jacobian(y, &inputs);
+        let jac = self.model.jacobian_with(y, &inputs, Some(f));
         let dfdt = if self.ramped() {
             self.model.input_sensitivity(y, &inputs) * SVector::<f64, 3>::from(self.rates)
         } else {
             State::zeros()
         };
         (jac, dfdt)
+    }
+
+    fn second_order_size(&self) -> usize {
+        5
     }
 }
 
@@ -147,9 +151,11 @@ impl Simulation {
         self.integrator.y[i] = value;
     }
 
-    /// Restart the integrator at the communication point after a jump of an input or parameter.
+    /// Go on from the communication point after a jump of an input or a tunable parameter:
+    /// steps past it are dropped, the error history restarts, the step size carries over
+    /// ([`Rosenbrock::restart_after_jump`]).
     pub fn restart(&mut self) {
-        self.integrator.restart(self.t_comm, self.y_comm);
+        self.integrator.restart_after_jump(self.t_comm, self.y_comm);
     }
 
     /// The inputs at time `t`, ramped from the communication time with `self.rates`.

@@ -741,15 +741,18 @@ mod tests {
     }
 
     #[test]
-    fn a_changed_input_restarts_the_stepper_an_unchanged_one_does_not() {
+    fn a_changed_input_restarts_the_error_history_an_unchanged_one_does_not() {
         let omega0 = variables::by_name("omega0").unwrap().vr;
         let mut inst = running();
         assert!(inst.now.sim.integrator.h_next.is_some());
+        assert!(inst.now.sim.integrator.last_accepted.is_some());
         assert!(inst.set_real(&[omega0], &[314.0]).is_ok());
-        assert!(inst.now.sim.integrator.h_next.is_some(), "same value: nothing changed, no restart");
+        assert!(inst.now.sim.integrator.last_accepted.is_some(), "same value: nothing changed, no restart");
+        let h = inst.now.sim.integrator.h_next;
         assert!(inst.set_real(&[omega0], &[300.0]).is_ok());
-        assert!(inst.now.sim.integrator.h_next.is_none(), "a jump forgets the step-size history");
+        assert!(inst.now.sim.integrator.last_accepted.is_none(), "a jump forgets the error history");
         assert!(inst.now.sim.integrator.dense.is_none());
+        assert_eq!(inst.now.sim.integrator.h_next, h, "and keeps the step size to try");
         assert!(inst.do_step(0.05, 0.05).is_ok());
     }
 
@@ -760,7 +763,7 @@ mod tests {
         let mut inst = running();
         assert!(inst.set_real(&[m_load], &[100.0]).is_ok());
         assert_eq!(inst.now.sim.model.params.m_load, 100.0);
-        assert!(inst.now.sim.integrator.h_next.is_none());
+        assert!(inst.now.sim.integrator.last_accepted.is_none());
         assert!(inst.set_real(&[m1], &[300.0]).is_err());
     }
 }

@@ -165,12 +165,23 @@ impl VibrationTable {
     /// Exact Jacobian d f / d y. From Mass qdd = rhs: d qdd/dz = Mass^-1 (d rhs/dz - dMass/dz qdd),
     /// and only the angles change the mass matrix (only phi2 in the small-angle model).
     pub fn jacobian(&self, y: &State, inputs: &Inputs) -> Jacobian {
+        self.jacobian_with(y, inputs, None)
+    }
+
+    /// [`VibrationTable::jacobian`], given f(y) when the caller has it (an integrator always
+    /// does): its accelerations are the qdd the Jacobian needs, so they are not solved again.
+    pub fn jacobian_with(&self, y: &State, inputs: &Inputs, f: Option<&State>) -> Jacobian {
         let p = &self.params;
-        let torque = self.shaft_torque(y, inputs);
         let (q, qd) = split(y);
         let terms = mechanics::mass_terms(p, &q);
         let chol = MassSolver::new(terms.m);
-        let qdd = chol.solve(&mechanics::forces_with(p, &terms, &q, &qd, torque));
+        let qdd = match f {
+            Some(f) => f.fixed_rows::<5>(5).into_owned(),
+            None => {
+                let torque = self.shaft_torque(y, inputs);
+                chol.solve(&mechanics::forces_with(p, &terms, &q, &qd, torque))
+            }
+        };
         let (mut dq, dqd) = mechanics::forces_jacobian(p, &terms, &q, &qd);
         for (k, &angle) in mechanics::ANGLES.iter().enumerate().filter(|(k, _)| terms.active[*k]) {
             let dmass_qdd = terms.d[k] * qdd;
@@ -178,17 +189,20 @@ impl VibrationTable {
                 dq[(r, angle)] -= dmass_qdd[r];
             }
         }
+        // One solve for the 12 columns of d rhs / d y (positions, velocities, and the flux
+        // states through the torque, which enters rhs4 only, through Y).
+        let mut drhs = SMatrix::<f64, 5, N_STATES>::zeros();
+        drhs.fixed_view_mut::<5, 5>(0, 0).copy_from(&dq);
+        drhs.fixed_view_mut::<5, 5>(0, 5).copy_from(&dqd);
+        if !p.external_torque {
+            drhs[(mechanics::PHI2, idx::FLUX_Y)] = motor::torque_dy(p, &inputs.supply);
+        }
         let mut jac = Jacobian::zeros();
         for i in 0..5 {
             jac[(i, 5 + i)] = 1.0;
         }
-        jac.fixed_view_mut::<5, 5>(5, 0).copy_from(&chol.solve(&dq));
-        jac.fixed_view_mut::<5, 5>(5, 5).copy_from(&chol.solve(&dqd));
+        jac.fixed_view_mut::<5, N_STATES>(5, 0).copy_from(&chol.solve(&drhs));
         if !p.external_torque {
-            // The torque enters rhs4 only, through the flux state Y.
-            let dtorque = motor::torque_dy(p, &inputs.supply);
-            let column = chol.solve(&Vec5::new(0.0, 0.0, 0.0, dtorque, 0.0));
-            jac.fixed_view_mut::<5, 1>(5, idx::FLUX_Y).copy_from(&column);
             let w = y[idx::PHI2_DOT];
             let fj = motor::flux_jacobian(p, &inputs.supply, w, y[idx::FLUX_X], y[idx::FLUX_Y]);
             for (r, row) in [idx::FLUX_X, idx::FLUX_Y].into_iter().enumerate() {

@@ -16,14 +16,23 @@
 mod linalg;
 pub mod tableau;
 
+pub use linalg::WMatrix;
 use nalgebra::{SMatrix, SVector};
 pub use tableau::Tableau;
 
 /// A system of ODEs y' = f(t, y) with its Jacobian.
 pub trait OdeSystem<const N: usize> {
     fn rhs(&self, t: f64, y: &SVector<f64, N>) -> SVector<f64, N>;
-    /// d f / d y and d f / d t at (t, y).
-    fn jacobian(&self, t: f64, y: &SVector<f64, N>) -> (SMatrix<f64, N, N>, SVector<f64, N>);
+    /// d f / d y and d f / d t at (t, y); `f` is f(t, y), which the integrator has already
+    /// evaluated (a system may reuse parts of it).
+    fn jacobian(&self, t: f64, y: &SVector<f64, N>, f: &SVector<f64, N>) -> (SMatrix<f64, N, N>, SVector<f64, N>);
+    /// The number m of leading equations that read q' = v exactly (f_i = y_{m+i} for i < m, so
+    /// the first m rows of the Jacobian are [0 I 0]); 0 when the system has no such structure.
+    /// The step then solves with a Schur complement of size N - m (Hairer and Wanner's RODAS,
+    /// option M1 > 0; Solving ODE II, IV.7 and the RODAS code's documentation).
+    fn second_order_size(&self) -> usize {
+        0
+    }
 }
 
 /// Per-component tolerances.
@@ -172,6 +181,20 @@ impl<const N: usize> Rosenbrock<N> {
         self.dense = None;
     }
 
+    /// Go on from (t, y) after a jump of the system's inputs: the solution from here is smooth,
+    /// but another one. Its error history (the predictive controller's memory) and the dense
+    /// output describe the old solution and are forgotten; the step size to try next is kept,
+    /// since an input that moves a little at every communication point (a drive or controller
+    /// FMU) leaves the solution's time scales as they were, and the error test of the first step
+    /// corrects it where the jump changed them. A fresh start would instead spend the starting
+    /// step-size estimate and several short steps after every communication point.
+    pub fn restart_after_jump(&mut self, t: f64, y: SVector<f64, N>) {
+        self.t = t;
+        self.y = y;
+        self.last_accepted = None;
+        self.dense = None;
+    }
+
     fn error_norm(&self, err: &SVector<f64, N>, y0: &SVector<f64, N>, y1: &SVector<f64, N>) -> f64 {
         let mut sum = 0.0;
         for i in 0..N {
@@ -217,12 +240,7 @@ impl<const N: usize> Rosenbrock<N> {
     ) -> Option<Attempt<N>> {
         let tab = self.tableau;
         let s = tab.stages;
-        let mut w = -jac;
-        let diag = 1.0 / (h * tab.gamma);
-        for i in 0..N {
-            w[(i, i)] += diag;
-        }
-        let lu = linalg::Lu::new(w)?;
+        let lu = WMatrix::new(jac, 1.0 / (h * tab.gamma), sys.second_order_size())?;
         self.stats.lu_decompositions += 1;
         let mut u = [SVector::<f64, N>::zeros(); tableau::MAX_STAGES];
         let mut stage_y = self.y;
@@ -277,7 +295,7 @@ impl<const N: usize> Rosenbrock<N> {
             if !f0.iter().all(|v| v.is_finite()) {
                 return Err(StepError::NonFinite { t: self.t });
             }
-            let (jac, dfdt) = sys.jacobian(self.t, &self.y);
+            let (jac, dfdt) = sys.jacobian(self.t, &self.y, &f0);
             self.stats.jacobian_evaluations += 1;
             let mut h = match self.h_next {
                 Some(h) => h,
@@ -348,7 +366,7 @@ impl<const N: usize> Rosenbrock<N> {
     /// Take exactly one step of size h, without error control (for convergence studies).
     pub fn fixed_step<S: OdeSystem<N>>(&mut self, sys: &S, h: f64) -> Result<f64, StepError> {
         let f0 = sys.rhs(self.t, &self.y);
-        let (jac, dfdt) = sys.jacobian(self.t, &self.y);
+        let (jac, dfdt) = sys.jacobian(self.t, &self.y, &f0);
         self.stats.rhs_evaluations += 1;
         self.stats.jacobian_evaluations += 1;
         let attempt = self.attempt(sys, h, &jac, &dfdt, &f0).ok_or(StepError::SingularMatrix { t: self.t })?;

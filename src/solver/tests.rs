@@ -12,7 +12,7 @@ impl OdeSystem<2> for NonlinearRotation {
         let r2 = y[0] * y[0] + y[1] * y[1];
         Vector2::new(-y[1] * r2, y[0] * r2)
     }
-    fn jacobian(&self, _t: f64, y: &Vector2<f64>) -> (Matrix2<f64>, Vector2<f64>) {
+    fn jacobian(&self, _t: f64, y: &Vector2<f64>, _f: &Vector2<f64>) -> (Matrix2<f64>, Vector2<f64>) {
         let (u, v) = (y[0], y[1]);
         let r2 = u * u + v * v;
         (Matrix2::new(-2.0 * u * v, -r2 - 2.0 * v * v, r2 + 2.0 * u * u, 2.0 * u * v), Vector2::zeros())
@@ -29,7 +29,7 @@ impl OdeSystem<1> for ProtheroRobinson {
     fn rhs(&self, t: f64, y: &Vector1<f64>) -> Vector1<f64> {
         Vector1::new(self.lambda * (y[0] - t.sin()) + t.cos())
     }
-    fn jacobian(&self, t: f64, _y: &Vector1<f64>) -> (SMatrix<f64, 1, 1>, Vector1<f64>) {
+    fn jacobian(&self, t: f64, _y: &Vector1<f64>, _f: &Vector1<f64>) -> (SMatrix<f64, 1, 1>, Vector1<f64>) {
         (SMatrix::<f64, 1, 1>::new(self.lambda), Vector1::new(-self.lambda * t.cos() - t.sin()))
     }
 }
@@ -170,7 +170,7 @@ fn a_blow_up_ends_in_an_error_not_a_hang() {
         fn rhs(&self, _t: f64, y: &Vector1<f64>) -> Vector1<f64> {
             Vector1::new(y[0] * y[0])
         }
-        fn jacobian(&self, _t: f64, y: &Vector1<f64>) -> (SMatrix<f64, 1, 1>, Vector1<f64>) {
+        fn jacobian(&self, _t: f64, y: &Vector1<f64>, _f: &Vector1<f64>) -> (SMatrix<f64, 1, 1>, Vector1<f64>) {
             (SMatrix::<f64, 1, 1>::new(2.0 * y[0]), Vector1::zeros())
         }
     }
