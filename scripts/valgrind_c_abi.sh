@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Runs the C-ABI test suites (bad_input, robustness, c_api) under valgrind memcheck: any invalid
-# read/write, use of uninitialised memory or definite leak fails the run. About a minute.
+# read/write, use of uninitialised memory or definite leak fails the run. The long numerical
+# runs and the 10,000-cycle memory test shorten themselves under UNDER_VALGRIND (they add time,
+# not boundary coverage). About a minute.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 if ! command -v valgrind >/dev/null 2>&1; then

@@ -11,6 +11,13 @@ use vibtable::fmi2::types::{Fmi2Status, FMI2_COSIMULATION, FMI2_MODEL_EXCHANGE};
 use vibtable::fmi2::variables::guid;
 use vibtable::model::{Inputs, Params, State, VibrationTable};
 
+/// Under valgrind (scripts/valgrind_c_abi.sh) the long numerical runs are left out: they go
+/// through the same few C calls as the short tests thousands of times, which memcheck makes
+/// 50 x slower without checking anything new at the boundary. They run in the normal test run.
+fn numerics_only_under_valgrind() -> bool {
+    std::env::var_os("UNDER_VALGRIND").is_some()
+}
+
 #[test]
 fn exports_every_fmi2_function() {
     // Library::load resolves each of them and fails on the first missing one.
@@ -189,6 +196,9 @@ fn restoring_an_fmu_state_repeats_the_same_numbers() {
 
 #[test]
 fn start_up_meets_the_reference_figures() {
+    if numerics_only_under_valgrind() {
+        return;
+    }
     let run = common::startup::simulate(library(), 1e-4, 2.0, &[], 0.0).unwrap();
     let f = Figures::of(&run.series, 9.81);
     // Model-notes section 5: steady speed within 0.1 %, amplitudes within 1 %, the pendulum
@@ -227,6 +237,9 @@ fn rk4_reference(params: Params, inputs: Inputs, t_end: f64) -> State {
 
 #[test]
 fn other_parameter_sets_agree_with_an_independent_integrator() {
+    if numerics_only_under_valgrind() {
+        return;
+    }
     let loaded = (
         vec![("m_load", 120.0), ("k_load", 0.5), ("eps", 0.0015), ("cy", 30000.0), ("H23", 0.35)],
         Params { m_load: 120.0, k_load: 0.5, eps: 0.0015, cy: 30000.0, H23: 0.35, ..Params::default() },
@@ -369,6 +382,9 @@ fn counters(s: &Slave) -> Vec<i32> {
 
 #[test]
 fn interpolating_communication_points_saves_steps_and_keeps_accuracy() {
+    if numerics_only_under_valgrind() {
+        return;
+    }
     let names = ["x1", "y1", "phi1", "phi2", "phi3", "x1_dot", "y1_dot", "phi1_dot", "phi2_dot", "phi3_dot"];
     let run = |interpolate: bool| {
         let s = slave();
@@ -482,6 +498,9 @@ fn ramped_inputs_follow_the_ramp_inside_a_step() {
 
 #[test]
 fn exact_kinematics_agrees_with_the_small_angle_model_on_the_fast_amplitudes() {
+    if numerics_only_under_valgrind() {
+        return;
+    }
     let figures = |exact: bool| {
         let s = slave();
         assert_eq!(s.set_boolean(&[vr("exact_kinematics")], &[exact]), Fmi2Status::Ok);

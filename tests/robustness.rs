@@ -172,6 +172,12 @@ fn one_cycle(k: usize) {
 
 #[test]
 fn ten_thousand_life_cycles_do_not_grow_memory() {
+    // Under valgrind the resident size is valgrind's own; its leak check (scripts/valgrind_c_abi.sh)
+    // is the stricter test there, and it reports every leaked block of a few hundred cycles.
+    if std::env::var_os("UNDER_VALGRIND").is_some() {
+        (0..300).for_each(one_cycle);
+        return;
+    }
     for k in 0..1_000 {
         one_cycle(k);
     }
@@ -180,11 +186,6 @@ fn ten_thousand_life_cycles_do_not_grow_memory() {
         one_cycle(k);
     }
     let after = resident_kib();
-    // Under valgrind the resident size is valgrind's own; its leak check (scripts/valgrind_c_abi.sh)
-    // is the stricter test there.
-    if std::env::var_os("UNDER_VALGRIND").is_some() {
-        return;
-    }
     // An instance is ~3 KiB; leaking one per cycle would add ~30 MiB. Allow allocator noise.
     assert!(after < warm + 1024, "resident memory grew from {warm} KiB to {after} KiB");
 }
