@@ -14,7 +14,9 @@
 //! factorisation, solves, the rest) from timing each part over the states of a real run.
 //!
 //!     bash scripts/setup_system.sh      # SUNDIALS' CVODE runtime library (Debian packages)
-//!     cargo build --release --lib && cargo run --release --example cvode_peer [-- --quick]
+//!     cargo build --release --lib && cargo run --release --example cvode_peer [-- --quick | --profile]
+//!
+//! (`--quick`: the 2 s run only, one timing each; `--profile`: only the profile of our step.)
 //!
 //! CVODE is loaded at run time (libloading) from Debian's libsundials-cvode6 (SUNDIALS 6.4.1;
 //! the library also carries the serial N_Vector, the dense SUNMatrix and the dense linear solver
@@ -35,7 +37,7 @@ use vibtable::fmi2::types::Fmi2Status;
 use vibtable::fmi2::variables::{by_name, guid};
 use vibtable::model::{idx, Inputs, Jacobian, State, VibrationTable, N_STATES};
 use vibtable::simulation::{tolerances, Plant, SolverSettings, NOMINALS};
-use vibtable::solver::{OdeSystem, Rosenbrock, WMatrix};
+use vibtable::solver::{Factorisation, FullLu, OdeSystem, Rosenbrock, SecondOrder};
 
 const Y1_AMPLITUDE: f64 = 0.32245e-3;
 const TOLERANCES: [f64; 7] = [1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10];
@@ -302,6 +304,7 @@ fn per_call(n: usize, mut work: impl FnMut(usize)) -> f64 {
 struct Unstructured<'a>(Plant<'a>);
 
 impl OdeSystem<N_STATES> for Unstructured<'_> {
+    type Factorisation = FullLu<N_STATES>;
     fn rhs(&self, t: f64, y: &State) -> State {
         self.0.rhs(t, y)
     }
@@ -353,19 +356,22 @@ fn profile(model: &VibrationTable, repeats: usize) {
     let t_j_plain = per_call(steps, |i| sink += model.jacobian(&states[i], &Inputs::default())[(8, 8)]);
     let jacs: Vec<Jacobian> = (0..steps).map(|i| plant.jacobian(0.0, &states[i], &fs[i]).0).collect();
     let gamma = settings.tableau.gamma;
-    let factor = |m: usize| {
-        per_call(steps, |i| {
-            black_box(WMatrix::new(black_box(&jacs[i]), 1.0 / (h[i] * gamma), m));
-        })
-    };
-    let solve = |m: usize| {
-        let ws: Vec<_> = (0..steps).map(|i| WMatrix::new(&jacs[i], 1.0 / (h[i] * gamma), m).unwrap()).collect();
-        per_call(steps, |i| {
-            black_box(ws[i].solve(black_box(&fs[i])));
-        })
-    };
-    let (t_lu, t_lu_plain) = (factor(plant.second_order_size()), factor(0));
-    let (t_solve, t_solve_plain) = (solve(plant.second_order_size()), solve(0));
+    type Schur = SecondOrder<N_STATES, 5, 7>;
+    let alpha = |i: usize| 1.0 / (h[i] * gamma);
+    let t_lu = per_call(steps, |i| {
+        black_box(Schur::new(black_box(&jacs[i]), alpha(i)));
+    });
+    let t_lu_plain = per_call(steps, |i| {
+        black_box(FullLu::new(black_box(&jacs[i]), alpha(i)));
+    });
+    let schur: Vec<Schur> = (0..steps).map(|i| Schur::new(&jacs[i], alpha(i)).unwrap()).collect();
+    let plain: Vec<FullLu<N_STATES>> = (0..steps).map(|i| FullLu::new(&jacs[i], alpha(i)).unwrap()).collect();
+    let t_solve = per_call(steps, |i| {
+        black_box(schur[i].solve(black_box(&fs[i])));
+    });
+    let t_solve_plain = per_call(steps, |i| {
+        black_box(plain[i].solve(black_box(&fs[i])));
+    });
     let f_per_step = 8.0;
     let parts = [
         ("f (8 per step)", f_per_step * t_f),
@@ -407,6 +413,10 @@ fn profile(model: &VibrationTable, repeats: usize) {
 
 fn main() -> Result<(), String> {
     let quick = std::env::args().any(|a| a == "--quick");
+    if std::env::args().any(|a| a == "--profile") {
+        profile(&VibrationTable::default(), 5);
+        return Ok(());
+    }
     let cv = Cvode::load()?;
     let exe = std::env::current_exe().map_err(|e| e.to_string())?;
     let lib = Library::load(&built_library_near(&exe).ok_or("build the library first: cargo build --release --lib")?)?;

@@ -5,7 +5,7 @@
 //! integrator, and is all that the FMI layer drives.
 
 use crate::model::{idx, Inputs, State, VibrationTable, N_STATES};
-use crate::solver::{tableau, OdeSystem, Rosenbrock, StepError, Tableau, Tolerances};
+use crate::solver::{tableau, OdeSystem, Rosenbrock, SecondOrder, StepError, Tableau, Tolerances};
 use nalgebra::{SMatrix, SVector};
 
 /// Typical magnitude of each state in operation: the absolute tolerance is `tol * nominal`.
@@ -64,6 +64,9 @@ impl Plant<'_> {
 }
 
 impl OdeSystem<N_STATES> for Plant<'_> {
+    /// The first five equations are q' = v: W is solved by its 7 x 7 Schur complement.
+    type Factorisation = SecondOrder<N_STATES, 5, { N_STATES - 5 }>;
+
     fn rhs(&self, t: f64, y: &State) -> State {
         self.model.derivatives(y, &self.inputs_at(t))
     }
@@ -77,10 +80,6 @@ impl OdeSystem<N_STATES> for Plant<'_> {
             State::zeros()
         };
         (jac, dfdt)
-    }
-
-    fn second_order_size(&self) -> usize {
-        5
     }
 }
 

@@ -20,6 +20,8 @@ pub const ANGLES: [usize; 3] = [PHI1, PHI2, PHI3];
 
 /// The mass matrix with its first derivatives by the angles (phi1, phi2, phi3).
 pub struct MassTerms {
+    /// (sin, cos) of phi1, phi2, phi3, computed once per evaluation (gravity needs them too).
+    pub trig: Trig,
     pub m: Mat5,
     /// d M / d angle_k.
     pub d: [Mat5; 3],
@@ -58,7 +60,7 @@ impl Entry {
 /// The entries of the upper triangle of the mass matrix (model-notes section 3: the small-angle
 /// matrix depends on phi2 only; with `exact_kinematics` it is the matrix of the un-linearised
 /// coordinates (2.3), depending on phi1, phi2 and phi3), and which angles it depends on.
-fn mass_entries(p: &Params, q: &Vec5, mut visit: impl FnMut(usize, usize, &Entry)) -> [bool; 3] {
+fn mass_entries(p: &Params, q: &Vec5, trig: &Trig, mut visit: impl FnMut(usize, usize, &Entry)) -> [bool; 3] {
     let m23 = p.m2 + p.m3;
     let m = p.table_mass() + m23;
     let (a, b, e) = (m23 * p.H12, p.m3 * p.eps, p.m3 * p.H23);
@@ -67,7 +69,7 @@ fn mass_entries(p: &Params, q: &Vec5, mut visit: impl FnMut(usize, usize, &Entry
     const P2: [f64; 3] = [0.0, 1.0, 0.0];
     const P3: [f64; 3] = [0.0, 0.0, 1.0];
     // Each distinct argument's sine and cosine once per evaluation.
-    let sc2 = q[PHI2].sin_cos();
+    let sc2 = trig[1];
     // Each entry goes to `visit` as it is made: this runs in every evaluation of f, so there is
     // no allocation and no array of entries to copy around.
     visit(X1, X1, &Entry::constant(m));
@@ -78,7 +80,7 @@ fn mass_entries(p: &Params, q: &Vec5, mut visit: impl FnMut(usize, usize, &Entry
     visit(X1, PHI2, &Entry::trig(b, P2, sc2, false));
     visit(Y1, PHI2, &Entry::trig(-b, P2, sc2, true));
     if p.exact_kinematics {
-        let (sc1, sc3) = (q[PHI1].sin_cos(), q[PHI3].sin_cos());
+        let (sc1, sc3) = (trig[0], trig[2]);
         let sc12 = (q[PHI1] - q[PHI2]).sin_cos();
         let (sc13, sc23) = ((q[PHI1] + q[PHI3]).sin_cos(), (q[PHI2] + q[PHI3]).sin_cos());
         visit(X1, PHI1, &Entry::trig(-a, P1, sc1, true));
@@ -101,23 +103,37 @@ fn mass_entries(p: &Params, q: &Vec5, mut visit: impl FnMut(usize, usize, &Entry
 
 /// The symmetric positive definite mass matrix and its first derivatives by the angles.
 pub fn mass_terms(p: &Params, q: &Vec5) -> MassTerms {
+    let trig = trig_of(q);
     let mut m = Mat5::zeros();
     let mut d = [Mat5::zeros(); 3];
-    let active = mass_entries(p, q, |i, j, entry| {
+    let active = mass_entries(p, q, &trig, |i, j, entry| {
         m[(i, j)] = entry.value;
         m[(j, i)] = entry.value;
         for (k, dk) in d.iter_mut().enumerate() {
-            dk[(i, j)] = entry.grad[k];
-            dk[(j, i)] = entry.grad[k];
+            if entry.grad[k] != 0.0 {
+                dk[(i, j)] = entry.grad[k];
+                dk[(j, i)] = entry.grad[k];
+            }
         }
     });
-    MassTerms { m, d, active }
+    MassTerms { trig, m, d, active }
+}
+
+/// (sin, cos) of the three angles phi1, phi2, phi3.
+pub type Trig = [(f64, f64); 3];
+
+fn trig_of(q: &Vec5) -> Trig {
+    [q[PHI1].sin_cos(), q[PHI2].sin_cos(), q[PHI3].sin_cos()]
 }
 
 /// The second derivatives of the mass matrix by the angles.
 pub fn mass_hessian(p: &Params, q: &Vec5) -> MassHessian {
+    mass_hessian_with(p, q, &trig_of(q))
+}
+
+fn mass_hessian_with(p: &Params, q: &Vec5, trig: &Trig) -> MassHessian {
     let mut dd = [[Mat5::zeros(); 3]; 3];
-    mass_entries(p, q, |i, j, entry| {
+    mass_entries(p, q, trig, |i, j, entry| {
         for (k, row) in dd.iter_mut().enumerate() {
             for (l, ddkl) in row.iter_mut().enumerate() {
                 let v = entry.curvature * entry.w[k] * entry.w[l];
@@ -141,10 +157,8 @@ struct Gravity {
     grad: [[f64; 3]; 3],
 }
 
-fn gravity(p: &Params, phi1: f64, phi2: f64, phi3: f64) -> Gravity {
-    let (s1, c1) = phi1.sin_cos();
-    let (s2, c2) = phi2.sin_cos();
-    let (s3, c3) = phi3.sin_cos();
+fn gravity(p: &Params, trig: &Trig) -> Gravity {
+    let [(s1, c1), (s2, c2), (s3, c3)] = *trig;
     let m23 = p.m2 + p.m3;
     // The pendulum's own restoring moment is the same in both versions.
     let f3 = -p.m3 * p.g * p.H23 * s3;
@@ -168,10 +182,10 @@ fn gravity(p: &Params, phi1: f64, phi2: f64, phi3: f64) -> Gravity {
 }
 
 /// The applied generalised forces: isolators, bearing friction, drive torque and gravity.
-fn applied_forces(p: &Params, q: &Vec5, qd: &Vec5, torque: f64) -> Vec5 {
+fn applied_forces(p: &Params, trig: &Trig, q: &Vec5, qd: &Vec5, torque: f64) -> Vec5 {
     let w = qd[PHI2];
     let hi3_sq = p.Hi3 * p.Hi3;
-    let grav = gravity(p, q[PHI1], q[PHI2], q[PHI3]);
+    let grav = gravity(p, trig);
     Vec5::new(
         -2.0 * p.cx * q[X1] - 2.0 * p.mux * qd[X1],
         -2.0 * p.cy * q[Y1] - 2.0 * p.muy * qd[Y1],
@@ -181,9 +195,9 @@ fn applied_forces(p: &Params, q: &Vec5, qd: &Vec5, torque: f64) -> Vec5 {
     )
 }
 
-fn applied_forces_jacobian(p: &Params, q: &Vec5) -> (Mat5, Mat5) {
+fn applied_forces_jacobian(p: &Params, trig: &Trig) -> (Mat5, Mat5) {
     let hi3_sq = p.Hi3 * p.Hi3;
-    let grav = gravity(p, q[PHI1], q[PHI2], q[PHI3]);
+    let grav = gravity(p, trig);
     let mut dq = Mat5::zeros();
     let mut dqd = Mat5::zeros();
     dq[(X1, X1)] = -2.0 * p.cx;
@@ -244,19 +258,20 @@ fn inertial_forces_jacobian(terms: &MassTerms, hessian: &MassHessian, qd: &Vec5)
 /// Right-hand side of the mechanics for coordinates `q`, velocities `qd` and shaft torque:
 /// applied forces minus the inertial terms.
 pub fn forces(p: &Params, q: &Vec5, qd: &Vec5, torque: f64) -> Vec5 {
-    applied_forces(p, q, qd, torque) - inertial_forces(&mass_terms(p, q), qd)
+    let terms = mass_terms(p, q);
+    applied_forces(p, &terms.trig, q, qd, torque) - inertial_forces(&terms, qd)
 }
 
 /// The same, reusing mass terms already computed.
 pub fn forces_with(p: &Params, terms: &MassTerms, q: &Vec5, qd: &Vec5, torque: f64) -> Vec5 {
-    applied_forces(p, q, qd, torque) - inertial_forces(terms, qd)
+    applied_forces(p, &terms.trig, q, qd, torque) - inertial_forces(terms, qd)
 }
 
 /// Partial derivatives of [`forces`]: (d rhs/d q, d rhs/d qd). The torque enters rhs4 with
 /// coefficient one, which the caller adds.
 pub fn forces_jacobian(p: &Params, terms: &MassTerms, q: &Vec5, qd: &Vec5) -> (Mat5, Mat5) {
-    let (aq, aqd) = applied_forces_jacobian(p, q);
-    let (cq, cqd) = inertial_forces_jacobian(terms, &mass_hessian(p, q), qd);
+    let (aq, aqd) = applied_forces_jacobian(p, &terms.trig);
+    let (cq, cqd) = inertial_forces_jacobian(terms, &mass_hessian_with(p, q, &terms.trig), qd);
     (aq - cq, aqd - cqd)
 }
 

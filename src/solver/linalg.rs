@@ -6,27 +6,19 @@
 use nalgebra::{SMatrix, SVector};
 
 pub struct Lu<const N: usize> {
-    /// Row-major L (unit diagonal, below) and U (on and above the diagonal), leading n x n.
+    /// Row-major L (unit diagonal, below) and U (on and above the diagonal).
     lu: [[f64; N]; N],
     pivots: [usize; N],
-    /// The factorised block is the leading n x n one (n <= N).
-    n: usize,
 }
 
 impl<const N: usize> Lu<N> {
-    /// Factorise; None if a pivot is zero or not finite (singular or poisoned matrix).
-    #[cfg(test)]
-    pub fn new(a: SMatrix<f64, N, N>) -> Option<Self> {
-        Self::leading(std::array::from_fn(|i| std::array::from_fn(|j| a[(i, j)])), N)
-    }
-
-    /// Factorise the leading n x n block of the row-major `a` (the rest is ignored).
-    pub fn leading(mut a: [[f64; N]; N], n: usize) -> Option<Self> {
+    /// Factorise the row-major `a`; None if a pivot is zero or not finite (singular or poisoned).
+    pub fn new(mut a: [[f64; N]; N]) -> Option<Self> {
         let mut pivots = [0usize; N];
-        for k in 0..n {
+        for k in 0..N {
             let mut p = k;
             let mut best = a[k][k].abs();
-            for (i, row) in a.iter().enumerate().take(n).skip(k + 1) {
+            for (i, row) in a.iter().enumerate().skip(k + 1) {
                 if row[k].abs() > best {
                     best = row[k].abs();
                     p = i;
@@ -38,101 +30,103 @@ impl<const N: usize> Lu<N> {
             pivots[k] = p;
             a.swap(p, k);
             let (upper, lower) = a.split_at_mut(k + 1);
-            let pivot_row = &upper[k][..n];
+            let pivot_row = &upper[k];
             let inv = 1.0 / pivot_row[k];
-            for row in lower.iter_mut().take(n - k - 1) {
+            for row in lower.iter_mut() {
                 let factor = row[k] * inv;
                 row[k] = factor;
                 if factor != 0.0 {
-                    for (x, &u) in row[k + 1..n].iter_mut().zip(&pivot_row[k + 1..n]) {
+                    for (x, &u) in row[k + 1..].iter_mut().zip(&pivot_row[k + 1..]) {
                         *x -= factor * u;
                     }
                 }
             }
         }
-        Some(Lu { lu: a, pivots, n })
+        Some(Lu { lu: a, pivots })
     }
 
-    /// Solve in place for the first n entries of x (the others are left alone).
-    fn solve_in_place(&self, x: &mut [f64; N]) {
-        let n = self.n;
-        for k in 0..n {
+    /// Solve A x = b in place.
+    pub fn solve_in_place(&self, x: &mut [f64; N]) {
+        for k in 0..N {
             x.swap(k, self.pivots[k]);
         }
-        for i in 1..n {
+        for i in 1..N {
             let dot: f64 = self.lu[i][..i].iter().zip(&x[..i]).map(|(a, b)| a * b).sum();
             x[i] -= dot;
         }
-        for i in (0..n).rev() {
-            let dot: f64 = self.lu[i][i + 1..n].iter().zip(&x[i + 1..n]).map(|(a, b)| a * b).sum();
+        for i in (0..N).rev() {
+            let dot: f64 = self.lu[i][i + 1..].iter().zip(&x[i + 1..]).map(|(a, b)| a * b).sum();
             x[i] = (x[i] - dot) / self.lu[i][i];
         }
-    }
-
-    #[cfg(test)]
-    pub fn solve(&self, b: &SVector<f64, N>) -> SVector<f64, N> {
-        let mut x: [f64; N] = std::array::from_fn(|i| b[i]);
-        self.solve_in_place(&mut x);
-        SVector::from(x)
     }
 }
 
 /// The iteration matrix W = alpha I - J of a Rosenbrock step (alpha = 1/(h gamma)), factorised
-/// for its solves.
-///
-/// For a system whose first m equations are q' = v (J = [[0, I, 0], [Jq, Jv, Jz]] in blocks of
-/// m, m and N - 2m columns), W x = b splits: the first m rows say alpha x_q - x_v = b_q, so
-/// x_q = (b_q + x_v)/alpha, and the other N - m rows become the Schur complement system
-/// (alpha I - [Jv Jz] - [Jq 0]/alpha) [x_v; x_z] = b_rest + Jq b_q/alpha of size N - m: a 7 x 7
-/// LU instead of 12 x 12 here (Hairer and Wanner, Solving ODE II, IV.7, "second order
-/// systems"; the M1/M2 option of their RODAS code).
-pub struct WMatrix<const N: usize> {
-    lu: Lu<N>,
-    /// m, the number of leading q' = v rows (0: a plain LU of W).
-    m: usize,
-    inv_alpha: f64,
-    /// Jq / alpha, row-major, in its leading (N - m) x m block.
-    jq: [[f64; N]; N],
+/// for its solves. A system chooses the factorisation that fits its structure
+/// ([`super::OdeSystem::Factorisation`]).
+pub trait Factorisation<const N: usize>: Sized {
+    /// Factorise alpha I - jac; None if it is singular.
+    fn new(jac: &SMatrix<f64, N, N>, alpha: f64) -> Option<Self>;
+    /// x with W x = b.
+    fn solve(&self, b: &SVector<f64, N>) -> SVector<f64, N>;
 }
 
-impl<const N: usize> WMatrix<N> {
-    /// Factorise alpha I - jac; `second_order` is m (0: no such structure). None if W is singular.
-    pub fn new(jac: &SMatrix<f64, N, N>, alpha: f64, second_order: usize) -> Option<Self> {
-        let m = if 2 * second_order <= N { second_order } else { 0 };
-        let n = N - m;
-        let inv_alpha = 1.0 / alpha;
-        let mut s = [[0.0; N]; N];
-        let mut jq = [[0.0; N]; N];
-        for (r, (srow, jrow)) in s.iter_mut().zip(jq.iter_mut()).take(n).enumerate() {
-            for c in 0..m {
-                jrow[c] = jac[(m + r, c)] * inv_alpha;
-                srow[c] = -jac[(m + r, m + c)] - jrow[c];
-            }
-            for c in m..n {
-                srow[c] = -jac[(m + r, m + c)];
-            }
-            srow[r] += alpha;
+/// W by a plain LU with partial pivoting, for systems without structure.
+pub struct FullLu<const N: usize>(Lu<N>);
+
+impl<const N: usize> Factorisation<N> for FullLu<N> {
+    fn new(jac: &SMatrix<f64, N, N>, alpha: f64) -> Option<Self> {
+        let mut w: [[f64; N]; N] = std::array::from_fn(|i| std::array::from_fn(|j| -jac[(i, j)]));
+        for (i, row) in w.iter_mut().enumerate() {
+            row[i] += alpha;
         }
-        Some(WMatrix { lu: Lu::leading(s, n)?, m, inv_alpha, jq })
+        Lu::new(w).map(FullLu)
     }
 
-    /// x with W x = b.
-    pub fn solve(&self, b: &SVector<f64, N>) -> SVector<f64, N> {
-        let (m, n) = (self.m, N - self.m);
-        let b = b.as_slice();
-        let (bq, brest) = b.split_at(m);
-        let mut x = [0.0; N];
-        for ((xr, &br), jrow) in x.iter_mut().zip(brest).zip(&self.jq) {
-            *xr = br + jrow[..m].iter().zip(bq).map(|(a, b)| a * b).sum::<f64>();
+    fn solve(&self, b: &SVector<f64, N>) -> SVector<f64, N> {
+        let mut x: [f64; N] = b.as_slice().try_into().expect("N entries");
+        self.0.solve_in_place(&mut x);
+        SVector::from(x)
+    }
+}
+
+/// W of a system whose first M equations are q' = v, by its Schur complement of size R = N - M.
+///
+/// With J = [[0, I, 0], [Jq, Jv, Jz]] (blocks of M, M and N - 2M columns), the first M rows of
+/// W x = b say alpha x_q - x_v = b_q, so x_q = (b_q + x_v)/alpha, and the other R rows become
+/// (alpha I - [Jv Jz] - [Jq 0]/alpha) [x_v; x_z] = b_rest + Jq b_q/alpha: a 7 x 7 LU instead of
+/// 12 x 12 for the vibration table (Hairer and Wanner, Solving ODE II, IV.7 on second-order
+/// systems; the M1/M2 option of their RODAS code). The sizes are compile-time constants, so the
+/// loops unroll.
+pub struct SecondOrder<const N: usize, const M: usize, const R: usize> {
+    lu: Lu<R>,
+    inv_alpha: f64,
+    /// Jq / alpha, row-major R x M.
+    jq: [[f64; M]; R],
+}
+
+impl<const N: usize, const M: usize, const R: usize> Factorisation<N> for SecondOrder<N, M, R> {
+    fn new(jac: &SMatrix<f64, N, N>, alpha: f64) -> Option<Self> {
+        const { assert!(M + R == N && M <= R, "SecondOrder<N, M, R> needs R = N - M >= M") };
+        debug_assert!((0..M).all(|i| (0..N).all(|j| jac[(i, j)] == if j == i + M { 1.0 } else { 0.0 })));
+        let inv_alpha = 1.0 / alpha;
+        let jq: [[f64; M]; R] = std::array::from_fn(|r| std::array::from_fn(|c| jac[(M + r, c)] * inv_alpha));
+        let mut s: [[f64; R]; R] = std::array::from_fn(|r| std::array::from_fn(|c| -jac[(M + r, M + c)]));
+        for (r, row) in s.iter_mut().enumerate() {
+            for (x, q) in row.iter_mut().zip(&jq[r]) {
+                *x -= q;
+            }
+            row[r] += alpha;
         }
+        Some(SecondOrder { lu: Lu::new(s)?, inv_alpha, jq })
+    }
+
+    fn solve(&self, b: &SVector<f64, N>) -> SVector<f64, N> {
+        let (bq, brest) = b.as_slice().split_at(M);
+        let mut x: [f64; R] =
+            std::array::from_fn(|r| brest[r] + self.jq[r].iter().zip(bq).map(|(a, b)| a * b).sum::<f64>());
         self.lu.solve_in_place(&mut x);
-        // x holds [x_v; x_z] in its first n entries: move them behind x_q.
-        let mut out = SVector::<f64, N>::zeros();
-        out.as_mut_slice()[m..].copy_from_slice(&x[..n]);
-        for c in 0..m {
-            out[c] = (bq[c] + x[c]) * self.inv_alpha;
-        }
-        out
+        SVector::from_fn(|i, _| if i < M { (bq[i] + x[i]) * self.inv_alpha } else { x[i - M] })
     }
 }
 
@@ -145,7 +139,7 @@ mod tests {
     fn solves_a_system_that_needs_pivoting() {
         let a = Matrix3::new(0.0, 2.0, 1.0, 1.0, 1.0, 0.0, 3.0, 0.0, 1.0);
         let x = Vector3::new(1.0, -2.0, 0.5);
-        let solved = Lu::new(a).unwrap().solve(&(a * x));
+        let solved = FullLu::new(&-a, 0.0).unwrap().solve(&(a * x));
         assert!((solved - x).amax() < 1e-14);
     }
 
@@ -166,17 +160,17 @@ mod tests {
             for i in 0..12 {
                 w[(i, i)] += alpha;
             }
-            let x = WMatrix::new(&jac, alpha, 5).unwrap().solve(&b);
+            let x = SecondOrder::<12, 5, 7>::new(&jac, alpha).unwrap().solve(&b);
             let residual = (w * x - b).amax() / (w.amax() * x.amax() + b.amax());
             assert!(residual < 1e-14, "alpha {alpha}: residual {residual}");
-            let plain = WMatrix::new(&jac, alpha, 0).unwrap().solve(&b);
+            let plain = FullLu::new(&jac, alpha).unwrap().solve(&b);
             assert!((x - plain).amax() < 1e-12 * plain.amax(), "alpha {alpha}");
         }
     }
 
     #[test]
     fn refuses_singular_and_nan_matrices() {
-        assert!(Lu::new(Matrix3::new(1.0, 2.0, 3.0, 2.0, 4.0, 6.0, 0.0, 0.0, 1.0)).is_none());
-        assert!(Lu::new(Matrix3::from_element(f64::NAN)).is_none());
+        assert!(FullLu::new(&Matrix3::new(1.0, 2.0, 3.0, 2.0, 4.0, 6.0, 0.0, 0.0, 1.0), 0.0).is_none());
+        assert!(FullLu::new(&Matrix3::from_element(f64::NAN), 0.0).is_none());
     }
 }

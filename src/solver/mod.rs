@@ -16,7 +16,7 @@
 mod linalg;
 pub mod tableau;
 
-pub use linalg::WMatrix;
+pub use linalg::{Factorisation, FullLu, SecondOrder};
 use nalgebra::{SMatrix, SVector};
 pub use tableau::Tableau;
 
@@ -26,13 +26,9 @@ pub trait OdeSystem<const N: usize> {
     /// d f / d y and d f / d t at (t, y); `f` is f(t, y), which the integrator has already
     /// evaluated (a system may reuse parts of it).
     fn jacobian(&self, t: f64, y: &SVector<f64, N>, f: &SVector<f64, N>) -> (SMatrix<f64, N, N>, SVector<f64, N>);
-    /// The number m of leading equations that read q' = v exactly (f_i = y_{m+i} for i < m, so
-    /// the first m rows of the Jacobian are [0 I 0]); 0 when the system has no such structure.
-    /// The step then solves with a Schur complement of size N - m (Hairer and Wanner's RODAS,
-    /// option M1 > 0; Solving ODE II, IV.7 and the RODAS code's documentation).
-    fn second_order_size(&self) -> usize {
-        0
-    }
+    /// How the step factorises W = I/(h gamma) - J: [`FullLu`] in general, [`SecondOrder`] for
+    /// a system whose leading equations are q' = v.
+    type Factorisation: Factorisation<N>;
 }
 
 /// Per-component tolerances.
@@ -240,24 +236,32 @@ impl<const N: usize> Rosenbrock<N> {
     ) -> Option<Attempt<N>> {
         let tab = self.tableau;
         let s = tab.stages;
-        let lu = WMatrix::new(jac, 1.0 / (h * tab.gamma), sys.second_order_size())?;
+        let lu = S::Factorisation::new(jac, 1.0 / (h * tab.gamma))?;
         self.stats.lu_decompositions += 1;
         let mut u = [SVector::<f64, N>::zeros(); tableau::MAX_STAGES];
         let mut stage_y = self.y;
+        let inv_h = 1.0 / h;
+        // Held inputs give df/dt = 0: skip its term in every stage.
+        let ramped = dfdt.iter().any(|v| *v != 0.0);
         for i in 0..s {
             let f = if i == 0 {
                 *f0
             } else {
                 stage_y = self.y;
-                for (j, uj) in u.iter().enumerate().take(i) {
-                    stage_y += uj * tab.a[i][j];
+                for (uj, &a) in u[..i].iter().zip(&tab.a[i][..i]) {
+                    if a != 0.0 {
+                        stage_y.axpy(a, uj, 1.0);
+                    }
                 }
                 self.stats.rhs_evaluations += 1;
                 sys.rhs(self.t + tab.c[i] * h, &stage_y)
             };
-            let mut rhs = f + dfdt * (tab.d[i] * h);
-            for (j, uj) in u.iter().enumerate().take(i) {
-                rhs += uj * (tab.c_mat[i][j] / h);
+            let mut rhs = f;
+            if ramped {
+                rhs.axpy(tab.d[i] * h, dfdt, 1.0);
+            }
+            for (uj, &c) in u[..i].iter().zip(&tab.c_mat[i][..i]) {
+                rhs.axpy(c * inv_h, uj, 1.0);
             }
             u[i] = lu.solve(&rhs);
         }
@@ -265,8 +269,10 @@ impl<const N: usize> Rosenbrock<N> {
         let y1 = stage_y + u[s - 1];
         let mut dense = [SVector::<f64, N>::zeros(); tableau::MAX_DENSE];
         for (r, k) in dense.iter_mut().enumerate().take(tab.dense_rows) {
-            for (j, uj) in u.iter().enumerate().take(s) {
-                *k += uj * tab.h[r][j];
+            for (uj, &c) in u[..s].iter().zip(&tab.h[r][..s]) {
+                if c != 0.0 {
+                    k.axpy(c, uj, 1.0);
+                }
             }
         }
         let err = self.error_norm(&u[s - 1], &self.y, &y1);

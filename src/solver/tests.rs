@@ -8,6 +8,7 @@ use nalgebra::{Matrix2, Vector1, Vector2};
 struct NonlinearRotation;
 
 impl OdeSystem<2> for NonlinearRotation {
+    type Factorisation = super::FullLu<2>;
     fn rhs(&self, _t: f64, y: &Vector2<f64>) -> Vector2<f64> {
         let r2 = y[0] * y[0] + y[1] * y[1];
         Vector2::new(-y[1] * r2, y[0] * r2)
@@ -26,6 +27,7 @@ struct ProtheroRobinson {
 }
 
 impl OdeSystem<1> for ProtheroRobinson {
+    type Factorisation = super::FullLu<1>;
     fn rhs(&self, t: f64, y: &Vector1<f64>) -> Vector1<f64> {
         Vector1::new(self.lambda * (y[0] - t.sin()) + t.cos())
     }
@@ -167,6 +169,7 @@ fn a_blow_up_ends_in_an_error_not_a_hang() {
     // y' = y^2 from y(0) = 1 blows up at t = 1: the stepper must stop there with an error.
     struct BlowUp;
     impl OdeSystem<1> for BlowUp {
+        type Factorisation = super::FullLu<1>;
         fn rhs(&self, _t: f64, y: &Vector1<f64>) -> Vector1<f64> {
             Vector1::new(y[0] * y[0])
         }
