@@ -286,10 +286,10 @@ fn cost_at(points: &[(f64, f64)], target: f64) -> Option<f64> {
     })
 }
 
-/// Seconds per call of `work`, the best of 5 rounds of `n` calls.
+/// Seconds per call of `work`, the best of 15 rounds of `n` calls.
 fn per_call(n: usize, mut work: impl FnMut(usize)) -> f64 {
     let mut best = f64::INFINITY;
-    for _ in 0..5 {
+    for _ in 0..15 {
         let start = Instant::now();
         for i in 0..n {
             work(i);
@@ -320,7 +320,8 @@ fn stepper_seconds(sys: &impl OdeSystem<N_STATES>, repeats: usize) -> (f64, u64)
     for _ in 0..repeats {
         let mut integ = Rosenbrock::new(settings.tableau, tolerances(settings.tolerance), 0.0, State::zeros());
         let start = Instant::now();
-        integ.advance_to(sys, 2.0).unwrap();
+        // As fmi2DoStep steps without interpolation: no dense output.
+        integ.advance(sys, 2.0, 2.0, false).unwrap();
         let t = start.elapsed().as_secs_f64();
         if t < best.0 {
             best = (t, integ.stats.accepted_steps);
@@ -341,7 +342,7 @@ fn profile(model: &VibrationTable, repeats: usize) {
     while integ.t < 2.0 {
         let t = integ.t;
         states.push(integ.y);
-        integ.advance(&plant, t + 1e-12, 2.0).unwrap();
+        integ.advance(&plant, t + 1e-12, 2.0, false).unwrap();
         h.push(integ.t - t);
     }
     let steps = states.len();
@@ -414,7 +415,7 @@ fn profile(model: &VibrationTable, repeats: usize) {
 fn main() -> Result<(), String> {
     let quick = std::env::args().any(|a| a == "--quick");
     if std::env::args().any(|a| a == "--profile") {
-        profile(&VibrationTable::default(), 5);
+        profile(&VibrationTable::default(), 15);
         return Ok(());
     }
     let cv = Cvode::load()?;
@@ -489,6 +490,6 @@ fn main() -> Result<(), String> {
             }
         }
     }
-    profile(&model, repeats.max(3));
+    profile(&model, 15);
     Ok(())
 }

@@ -171,7 +171,8 @@ impl Simulation {
             self.integrator.rewind(self.t_comm, self.y_comm);
         }
         let land_at = if self.interpolate && !ramped { self.stop_time.max(t_end) } else { t_end };
-        let result = self.integrator.advance(&plant, t_end, land_at);
+        // Only interpolation reads the continuous extension; without it the steps skip it.
+        let result = self.integrator.advance(&plant, t_end, land_at, self.interpolate);
         match result {
             Ok(()) => {
                 self.y_comm = match (&self.integrator.dense, self.integrator.t > t_end) {

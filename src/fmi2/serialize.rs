@@ -363,6 +363,8 @@ mod tests {
             0.0,
             crate::model::State::zeros(),
         );
+        // Interpolating, so that the state carries a dense-output segment too.
+        sim.interpolate = true;
         sim.advance_to(0.05).unwrap();
         Snapshot {
             state: states::STEP_COMPLETE,

@@ -233,6 +233,7 @@ impl<const N: usize> Rosenbrock<N> {
         jac: &SMatrix<f64, N, N>,
         dfdt: &SVector<f64, N>,
         f0: &SVector<f64, N>,
+        dense_output: bool,
     ) -> Option<Attempt<N>> {
         let tab = self.tableau;
         let s = tab.stages;
@@ -268,7 +269,7 @@ impl<const N: usize> Rosenbrock<N> {
         // Stiffly accurate: the last stage's input plus its increment is the solution.
         let y1 = stage_y + u[s - 1];
         let mut dense = [SVector::<f64, N>::zeros(); tableau::MAX_DENSE];
-        for (r, k) in dense.iter_mut().enumerate().take(tab.dense_rows) {
+        for (r, k) in dense.iter_mut().enumerate().take(if dense_output { tab.dense_rows } else { 0 }) {
             for (uj, &c) in u[..s].iter().zip(&tab.h[r][..s]) {
                 if c != 0.0 {
                     k.axpy(c, uj, 1.0);
@@ -282,13 +283,20 @@ impl<const N: usize> Rosenbrock<N> {
 
     /// Integrate to exactly `t_end`. On error the integrator stays at the last accepted point.
     pub fn advance_to<S: OdeSystem<N>>(&mut self, sys: &S, t_end: f64) -> Result<(), StepError> {
-        self.advance(sys, t_end, t_end)
+        self.advance(sys, t_end, t_end, true)
     }
 
     /// Take steps until `t >= t_end`, shortening a step only to land exactly on `land_at`
     /// (`land_at >= t_end`; infinite: never). With `land_at > t_end` the last step may pass
-    /// `t_end`, and the dense output covers it.
-    pub fn advance<S: OdeSystem<N>>(&mut self, sys: &S, t_end: f64, land_at: f64) -> Result<(), StepError> {
+    /// `t_end`, and the dense output covers it. Without `dense_output` the steps skip the
+    /// continuous extension (`self.dense` stays None): a caller that never interpolates saves it.
+    pub fn advance<S: OdeSystem<N>>(
+        &mut self,
+        sys: &S,
+        t_end: f64,
+        land_at: f64,
+        dense_output: bool,
+    ) -> Result<(), StepError> {
         let q = self.tableau.embedded_order as f64 + 1.0;
         let mut steps = 0u64;
         while self.t < t_end {
@@ -321,7 +329,7 @@ impl<const N: usize> Rosenbrock<N> {
                 if h < h_min && !last {
                     return Err(StepError::StepSizeUnderflow { t: self.t, h });
                 }
-                let Some(attempt) = self.attempt(sys, h, &jac, &dfdt, &f0) else {
+                let Some(attempt) = self.attempt(sys, h, &jac, &dfdt, &f0, dense_output) else {
                     if rejected_before && h < h_min * 1e3 {
                         return Err(StepError::SingularMatrix { t: self.t });
                     }
@@ -345,7 +353,13 @@ impl<const N: usize> Rosenbrock<N> {
                         // The landing step was shortened; the planned size remains valid.
                         h_new = h_new.max(planned);
                     }
-                    self.dense = Some(DenseSegment { t0: self.t, h, y0: self.y, y1: attempt.y1, k: attempt.dense });
+                    self.dense = dense_output.then_some(DenseSegment {
+                        t0: self.t,
+                        h,
+                        y0: self.y,
+                        y1: attempt.y1,
+                        k: attempt.dense,
+                    });
                     self.last_accepted = Some((h, err.max(1e-2)));
                     self.t = if last { land_at } else { self.t + h };
                     self.y = attempt.y1;
@@ -375,7 +389,7 @@ impl<const N: usize> Rosenbrock<N> {
         let (jac, dfdt) = sys.jacobian(self.t, &self.y, &f0);
         self.stats.rhs_evaluations += 1;
         self.stats.jacobian_evaluations += 1;
-        let attempt = self.attempt(sys, h, &jac, &dfdt, &f0).ok_or(StepError::SingularMatrix { t: self.t })?;
+        let attempt = self.attempt(sys, h, &jac, &dfdt, &f0, true).ok_or(StepError::SingularMatrix { t: self.t })?;
         self.dense = Some(DenseSegment { t0: self.t, h, y0: self.y, y1: attempt.y1, k: attempt.dense });
         self.t += h;
         self.y = attempt.y1;
