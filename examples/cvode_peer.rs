@@ -423,7 +423,7 @@ fn main() -> Result<(), String> {
     let lib = Library::load(&built_library_near(&exe).ok_or("build the library first: cargo build --release --lib")?)?;
     let model = VibrationTable::default();
     let _ = tolerances(1e-6);
-    let repeats = if quick { 1 } else { 3 };
+    let repeats = if quick { 1 } else { 5 };
     let spans: &[f64] = if quick { &[2.0] } else { &[2.0, 100.0] };
     for &span in spans {
         // Reference: RK4 at h and h/2 in parallel, Richardson-extrapolated.
@@ -446,17 +446,32 @@ fn main() -> Result<(), String> {
             "  {:<30} {:>7} {:>9} {:>9} {:>6} {:>10} {:>9}",
             "method", "tol", "steps", "f evals", "jac", "ms", "error"
         );
+        let names = ["ours: Rodas5P, one fmi2DoStep", "CVODE BDF, DQ Jacobian", "CVODE BDF, exact Jacobian"];
+        // The three methods run in turn, `repeats` rounds, each keeping its best time: a slow
+        // moment of this shared machine then costs every method alike.
+        let mut runs: Vec<Vec<Run>> = vec![vec![]; 3];
+        for &tol in &TOLERANCES {
+            let mut best: [Option<Run>; 3] = [None; 3];
+            for _ in 0..repeats {
+                let round = [
+                    our_run(&lib, tol, span, 1),
+                    cvode_run(&cv, &model, tol, span, false, 1),
+                    cvode_run(&cv, &model, tol, span, true, 1),
+                ];
+                for (b, r) in best.iter_mut().zip(round) {
+                    if b.is_none_or(|b| r.seconds < b.seconds) {
+                        *b = Some(r);
+                    }
+                }
+            }
+            for (m, b) in best.into_iter().enumerate() {
+                runs[m].push(b.unwrap());
+            }
+        }
         let mut curves: Vec<(&str, Vec<(f64, f64)>)> = vec![];
-        for (name, which) in
-            [("ours: Rodas5P, one fmi2DoStep", 0), ("CVODE BDF, DQ Jacobian", 1), ("CVODE BDF, exact Jacobian", 2)]
-        {
+        for (m, name) in names.into_iter().enumerate() {
             let mut points = vec![];
-            for &tol in &TOLERANCES {
-                let run = match which {
-                    0 => our_run(&lib, tol, span, repeats),
-                    1 => cvode_run(&cv, &model, tol, span, false, repeats),
-                    _ => cvode_run(&cv, &model, tol, span, true, repeats),
-                };
+            for (run, &tol) in runs[m].iter().zip(&TOLERANCES) {
                 let err = error(&run.y, &reference);
                 points.push((err, run.seconds));
                 println!(

@@ -123,7 +123,27 @@ pub fn mass_terms(p: &Params, q: &Vec5) -> MassTerms {
 pub type Trig = [(f64, f64); 3];
 
 fn trig_of(q: &Vec5) -> Trig {
-    [q[PHI1].sin_cos(), q[PHI2].sin_cos(), q[PHI3].sin_cos()]
+    [small_angle_sin_cos(q[PHI1]), q[PHI2].sin_cos(), small_angle_sin_cos(q[PHI3])]
+}
+
+/// sin and cos of an angle that is small in operation (the table's rocking phi1 ~ 2e-4 rad, the
+/// pendulum's swing phi3 ~ 3e-3 rad): below 1/8 rad by their Taylor series to x^17 (the first
+/// term left out is below 1e-22 relative there), a few multiplications instead of a library
+/// call; elsewhere the library's sin_cos.
+fn small_angle_sin_cos(x: f64) -> (f64, f64) {
+    if x.abs() >= 0.125 || !x.is_finite() {
+        return x.sin_cos();
+    }
+    let x2 = x * x;
+    // Horner forms of sum (-1)^k x^(2k+1)/(2k+1)! and sum (-1)^k x^(2k)/(2k)!, k = 0..8.
+    let mut s = 0.0;
+    let mut c = 0.0;
+    for k in (1..=8).rev() {
+        let k = k as f64;
+        s = (1.0 - s) * x2 * (1.0 / ((2.0 * k) * (2.0 * k + 1.0)));
+        c = (1.0 - c) * x2 * (1.0 / ((2.0 * k - 1.0) * (2.0 * k)));
+    }
+    (x * (1.0 - s), 1.0 - c)
 }
 
 /// The second derivatives of the mass matrix by the angles.
@@ -340,4 +360,18 @@ pub fn foundation_loads(p: &Params, q: &Vec5, qd: &Vec5) -> [f64; 3] {
         2.0 * (p.cy * q[Y1] + p.muy * qd[Y1]),
         2.0 * hi3_sq * (p.cy * q[PHI1] + p.muy * qd[PHI1]),
     ]
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn small_angle_sin_cos_is_the_library_value_to_round_off() {
+        for k in -1000..=1000 {
+            let x = k as f64 * 1.249e-4;
+            let (s, c) = super::small_angle_sin_cos(x);
+            assert!((s - x.sin()).abs() <= 2.0 * f64::EPSILON * x.abs(), "sin {x}: {s} vs {}", x.sin());
+            assert!((c - x.cos()).abs() <= 2.0 * f64::EPSILON, "cos {x}: {c} vs {}", x.cos());
+        }
+        assert_eq!(super::small_angle_sin_cos(0.3), 0.3f64.sin_cos());
+    }
 }
