@@ -17,6 +17,7 @@
 //!     cargo build --release --lib && cargo run --release --example cvode_peer [-- --quick | --profile]
 //!
 //! (`--quick`: the 2 s run only, one timing each; `--profile`: only the profile of our step.)
+//! The full run writes benchmarks/cvode_peer.csv; python/benchmarks/plot_cvode_peer.py draws it.
 //!
 //! CVODE is loaded at run time (libloading) from Debian's libsundials-cvode6 (SUNDIALS 6.4.1;
 //! the library also carries the serial N_Vector, the dense SUNMatrix and the dense linear solver
@@ -425,6 +426,7 @@ fn main() -> Result<(), String> {
     let _ = tolerances(1e-6);
     let repeats = if quick { 1 } else { 5 };
     let spans: &[f64] = if quick { &[2.0] } else { &[2.0, 100.0] };
+    let mut csv = String::from("span_s,method,tolerance,steps,f_evaluations,jacobians,milliseconds,error\n");
     for &span in spans {
         // Reference: RK4 at h and h/2 in parallel, Richardson-extrapolated.
         let h = if span > 10.0 { 1e-5 } else { 5e-6 };
@@ -474,6 +476,13 @@ fn main() -> Result<(), String> {
             for (run, &tol) in runs[m].iter().zip(&TOLERANCES) {
                 let err = error(&run.y, &reference);
                 points.push((err, run.seconds));
+                csv += &format!(
+                    "{span},\"{name}\",{tol:e},{},{},{},{:.4},{err:.4e}\n",
+                    run.steps,
+                    run.f_evals,
+                    run.jacobians,
+                    run.seconds * 1e3
+                );
                 println!(
                     "  {:<30} {:>7.0e} {:>9} {:>9} {:>6} {:>10.3} {:>9.2e}",
                     name,
@@ -504,6 +513,11 @@ fn main() -> Result<(), String> {
                 None => println!("    tol {:.0e}: error {err:.1e}, outside CVODE's measured range", TOLERANCES[k]),
             }
         }
+    }
+    if !quick {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("benchmarks/cvode_peer.csv");
+        std::fs::write(&path, csv).map_err(|e| format!("{}: {e}", path.display()))?;
+        println!("\nwrote {} (plot: .venv/bin/python python/benchmarks/plot_cvode_peer.py)", path.display());
     }
     profile(&model, 15);
     Ok(())
