@@ -76,7 +76,7 @@ fn main() -> Result<(), String> {
 }
 
 /// The built-in motor's flux (model-notes 4, rated supply), advanced by dt exactly for a held
-/// shaft speed w: the linear system T_D z' = (1 - z) - i a z relaxes to its steady state
+/// shaft speed: the linear system T_D z' = (1 - z) - i a z relaxes to its steady state
 /// z_s = 1/(1 + i a) with decay exp(-dt/T_D) and rotation a dt/T_D. Returns the torque.
 struct Motor {
     x: f64,
@@ -88,8 +88,8 @@ impl Motor {
     const T_D: f64 = 0.0072;
     const OMEGA0: f64 = 314.0;
 
-    fn step(&mut self, w: f64, dt: f64) -> f64 {
-        let a = (Self::OMEGA0 - w) * Self::T_D; // s_k omega_nom = 1/T_D by default
+    fn step(&mut self, shaft_speed: f64, dt: f64) -> f64 {
+        let a = (Self::OMEGA0 - shaft_speed) * Self::T_D; // s_k omega_nom = 1/T_D by default
         let (xs, ys) = (1.0 / (1.0 + a * a), -a / (1.0 + a * a));
         let decay = (-dt / Self::T_D).exp();
         let (s, c) = (a * dt / Self::T_D).sin_cos();
@@ -125,19 +125,17 @@ fn coupled(lib: &Library) {
     let (held_steps, held_f) = work(&held);
     let driven = start(true);
     let mut motor = Motor { x: 0.0, y: 0.0 };
-    let mut w = [0.0];
+    let mut shaft_speed = [0.0];
     for k in 0..n {
-        let torque = motor.step(w[0], step);
+        let torque = motor.step(shaft_speed[0], step);
         assert_eq!(driven.set_real(&[vr("M_ext")], &[torque]), Fmi2Status::Ok);
         assert_eq!(driven.do_step(k as f64 * step, step), Fmi2Status::Ok);
-        assert_eq!(driven.get_real(&[vr("phi2_dot")], &mut w), Fmi2Status::Ok);
+        assert_eq!(driven.get_real(&[vr("phi2_dot")], &mut shaft_speed), Fmi2Status::Ok);
     }
     let (steps, f) = work(&driven);
-    let mut speeds = [0.0; 2];
-    let mut wh = [0.0];
-    assert_eq!(held.get_real(&[vr("phi2_dot")], &mut wh), Fmi2Status::Ok);
-    speeds[0] = wh[0];
-    speeds[1] = w[0];
+    let mut held_speed = [0.0];
+    assert_eq!(held.get_real(&[vr("phi2_dot")], &mut held_speed), Fmi2Status::Ok);
+    let speeds = [held_speed[0], shaft_speed[0]];
     println!("coupled run, 2 s at 1 ms communication steps (tolerance 1e-6):");
     println!("  built-in motor, inputs held:        {held_steps:>6} steps, {held_f:>7} f evaluations, speed at 2 s {:.4} rad/s", speeds[0]);
     println!(
