@@ -202,7 +202,8 @@ M      = -2 Mmax psi Y         steady state: M = 2 Mmax psi^2 a / (1 + a^2)</pre
 input <code>M_ext</code> is the shaft torque and the built-in motor is off: connect a drive FMU's torque to
 <code>M_ext</code> and feed it <code>phi2_dot</code> (and <code>phi2</code>); that is the way for a drive with its own
 control or motor model. Inputs are held over a communication step, or
-ramped with <code>fmi2SetRealInputDerivatives</code> (order 1); a changed input restarts the stepper.
+ramped with <code>fmi2SetRealInputDerivatives</code> (order 1); a changed input restarts the stepper's
+error history (the step size carries over).
 <code>m_load</code> and <code>k_load</code> are tunable: a load can be put on during the run.</p>
 
 <h2>Solver</h2>
