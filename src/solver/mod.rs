@@ -167,16 +167,6 @@ impl<const N: usize> Rosenbrock<N> {
         self.dense = None;
     }
 
-    /// Restart from (t, y): the step-size history and the dense output are forgotten, since they
-    /// describe a solution that no longer exists (an input jumped, or the state was set).
-    pub fn restart(&mut self, t: f64, y: SVector<f64, N>) {
-        self.t = t;
-        self.y = y;
-        self.h_next = None;
-        self.last_accepted = None;
-        self.dense = None;
-    }
-
     /// Go on from (t, y) after a jump of the system's inputs: the solution from here is smooth,
     /// but another one. Its error history (the predictive controller's memory) and the dense
     /// output describe the old solution and are forgotten; the step size to try next is kept,
