@@ -271,8 +271,8 @@ impl Instance {
     /// Build the simulation from the parameters, start values and experiment.
     pub fn exit_initialization_mode(&mut self) -> Answer {
         let s = &mut self.now;
-        s.sim.model.params.validate().or_else(refuse)?;
-        s.sim.inputs.validate_with(&s.sim.model.params).or_else(refuse)?;
+        s.sim.model.params().validate().or_else(refuse)?;
+        s.sim.inputs.validate_with(s.sim.model.params()).or_else(refuse)?;
         let tolerance = s.experiment.tolerance.unwrap_or(s.tolerance_param);
         let settings = SolverSettings { tolerance, tableau: tableau::ALL[s.method], ..SolverSettings::default() };
         let y0 = *s.sim.state();
@@ -323,7 +323,7 @@ impl Instance {
     }
 
     fn derived_value(&self, d: Derived, out: &Outputs) -> f64 {
-        variables::derived_value(d, out, self.now.sim.model.params.g)
+        variables::derived_value(d, out, self.now.sim.model.params().g)
     }
 
     fn input_value(&self, id: InputId) -> f64 {
@@ -341,7 +341,7 @@ impl Instance {
             let var = self.lookup(VarType::Real, *vr)?;
             *value = match var.binding {
                 Binding::State(i) => self.now.sim.state()[i],
-                Binding::Param(info) => (info.get)(&self.now.sim.model.params),
+                Binding::Param(info) => (info.get)(self.now.sim.model.params()),
                 Binding::Tolerance => self.now.tolerance_param,
                 Binding::Input(id) => self.input_value(id),
                 Binding::Derived(d) => {
@@ -376,9 +376,9 @@ impl Instance {
         for (vr, value) in vrs.iter().zip(values.iter_mut()) {
             let var = self.lookup(VarType::Boolean, *vr)?;
             let b = match var.binding {
-                Binding::GravityAsPrinted => self.now.sim.model.params.gravity_as_printed,
-                Binding::ExternalTorque => self.now.sim.model.params.external_torque,
-                Binding::ExactKinematics => self.now.sim.model.params.exact_kinematics,
+                Binding::GravityAsPrinted => self.now.sim.model.params().gravity_as_printed,
+                Binding::ExternalTorque => self.now.sim.model.params().external_torque,
+                Binding::ExactKinematics => self.now.sim.model.params().exact_kinematics,
                 Binding::InterpolateCommunicationPoints => self.now.sim.interpolate,
                 _ => return refuse(format!("{} is not a Boolean", var.name)),
             };
@@ -468,9 +468,9 @@ impl Instance {
                             info.range.describe()
                         ));
                     }
-                    (info.set)(&mut next.sim.model.params, value);
+                    next.sim.model.update_params(|p| (info.set)(p, value));
                     // A tunable parameter changed during the run is a jump like an input's.
-                    inputs_changed |= (info.get)(&self.now.sim.model.params) != value;
+                    inputs_changed |= (info.get)(self.now.sim.model.params()) != value;
                 }
                 Binding::Tolerance => {
                     crate::simulation::check_tolerance(value).or_else(refuse)?;
@@ -494,7 +494,7 @@ impl Instance {
             // The supply as a whole (after every value of this call) must be an operating point
             // of the motor; before fmi2ExitInitializationMode, where omega_nom may still change,
             // that check waits for fmi2ExitInitializationMode.
-            next.sim.inputs.validate_with(&next.sim.model.params).or_else(refuse)?;
+            next.sim.inputs.validate_with(next.sim.model.params()).or_else(refuse)?;
         }
         if inputs_changed && next.state == states::STEP_COMPLETE {
             // A jump of an input is a discontinuity: the step-size history and the dense output
@@ -531,9 +531,9 @@ impl Instance {
             self.check_settable(var)?;
             let b = value != FMI2_FALSE;
             match var.binding {
-                Binding::GravityAsPrinted => next.sim.model.params.gravity_as_printed = b,
-                Binding::ExternalTorque => next.sim.model.params.external_torque = b,
-                Binding::ExactKinematics => next.sim.model.params.exact_kinematics = b,
+                Binding::GravityAsPrinted => next.sim.model.update_params(|p| p.gravity_as_printed = b),
+                Binding::ExternalTorque => next.sim.model.update_params(|p| p.external_torque = b),
+                Binding::ExactKinematics => next.sim.model.update_params(|p| p.exact_kinematics = b),
                 Binding::InterpolateCommunicationPoints => next.sim.interpolate = b,
                 _ => return refuse(format!("{} is not a Boolean", var.name)),
             }
@@ -562,7 +562,7 @@ impl Instance {
             // The ramp is linear, so omega0 and u_supply are monotone over the step and
             // psi = u omega_nom/omega0 too (where omega0 > 0): the end point decides.
             let end = self.now.sim.inputs_at(target);
-            if let Err(e) = end.validate_with(&self.now.sim.model.params) {
+            if let Err(e) = end.validate_with(self.now.sim.model.params()) {
                 return refuse(format!(
                     "the input derivatives would take the inputs out of range by the end of this step (t = {target}): \
                      {e}; nothing was done, a shorter step or other derivatives can go on"
@@ -762,7 +762,7 @@ mod tests {
         let m1 = variables::by_name("m1").unwrap().vr;
         let mut inst = running();
         assert!(inst.set_real(&[m_load], &[100.0]).is_ok());
-        assert_eq!(inst.now.sim.model.params.m_load, 100.0);
+        assert_eq!(inst.now.sim.model.params().m_load, 100.0);
         assert!(inst.now.sim.integrator.last_accepted.is_none());
         assert!(inst.set_real(&[m1], &[300.0]).is_err());
     }

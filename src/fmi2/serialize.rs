@@ -114,11 +114,11 @@ fn write_snapshot(w: &mut Writer, s: &Snapshot) {
     w.u32(s.state);
     w.u32(PARAMETERS.len() as u32);
     for info in PARAMETERS {
-        w.f64((info.get)(&s.sim.model.params));
+        w.f64((info.get)(s.sim.model.params()));
     }
-    w.bool(s.sim.model.params.gravity_as_printed);
-    w.bool(s.sim.model.params.external_torque);
-    w.bool(s.sim.model.params.exact_kinematics);
+    w.bool(s.sim.model.params().gravity_as_printed);
+    w.bool(s.sim.model.params().external_torque);
+    w.bool(s.sim.model.params().exact_kinematics);
     w.f64(s.tolerance_param);
     w.u32(s.method as u32);
     w.opt(s.experiment.tolerance);

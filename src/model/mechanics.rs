@@ -4,7 +4,7 @@
 //! consistent form (from the potential g (m2 y2 + m3 y3)) or the paper's printed (2.20).
 
 use super::params::Params;
-use nalgebra::{Matrix5, Vector5};
+use nalgebra::{Matrix4, Matrix5, SMatrix, Vector4, Vector5};
 
 pub type Vec5 = Vector5<f64>;
 pub type Mat5 = Matrix5<f64>;
@@ -119,6 +119,120 @@ pub fn mass_terms(p: &Params, q: &Vec5) -> MassTerms {
     MassTerms { trig, m, d, active }
 }
 
+/// The coordinates other than phi2, as indices into q: the block of the small-angle mass matrix
+/// that does not move.
+const REST: [usize; 4] = [X1, Y1, PHI1, PHI3];
+
+/// The small-angle mass matrix taken apart once per parameter set. Only row and column phi2
+/// depend on the state (model-notes section 3): `M = [[A, u], [u^T, d]]` over (REST, phi2) with A
+/// and d constant and `u = u_s sin phi2 + u_c cos phi2`. Block elimination then solves
+/// `M x = r` with one constant 4 x 4 product and a scalar Schur complement
+/// `d - u^T A^-1 u = d - (alpha s^2 + 2 beta s c + gamma c^2)`, no factorisation per call; and
+/// the velocity terms reduce to `c_REST = phi2'^2 du/dphi2`, `c_phi2 = 0` (from
+/// [`inertial_forces`] with `dM/dphi2 = e2 g^T + g e2^T`, `g = du/dphi2`: the `g phi2'^2` term
+/// stays and the two `e2 (g . q') phi2'` terms cancel).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SmallAngleMass {
+    a_inv: Matrix4<f64>,
+    d: f64,
+    u_s: Vector4<f64>,
+    u_c: Vector4<f64>,
+    /// A^-1 u_s and A^-1 u_c.
+    z_s: Vector4<f64>,
+    z_c: Vector4<f64>,
+    /// u_s^T A^-1 u_s, u_s^T A^-1 u_c, u_c^T A^-1 u_c.
+    alpha: f64,
+    beta: f64,
+    gamma: f64,
+}
+
+impl SmallAngleMass {
+    /// Taken from [`mass_terms`] at phi2 = 0, where the sine terms vanish and their slope is
+    /// their amplitude: `u_c = M[REST, phi2]` and `u_s = dM[REST, phi2]/dphi2` there, exactly.
+    /// None for the exact kinematics (the matrix moves with phi1 and phi3 too) and where the
+    /// constant block is not positive definite (inadmissible parameters).
+    pub fn new(p: &Params) -> Option<SmallAngleMass> {
+        if p.exact_kinematics {
+            return None;
+        }
+        let terms = mass_terms(p, &Vec5::zeros());
+        let a = Matrix4::from_fn(|i, j| terms.m[(REST[i], REST[j])]);
+        let a_inv = a.cholesky()?.inverse();
+        let u_s = Vector4::from_fn(|i, _| terms.d[1][(REST[i], PHI2)]);
+        let u_c = Vector4::from_fn(|i, _| terms.m[(REST[i], PHI2)]);
+        let (z_s, z_c) = (a_inv * u_s, a_inv * u_c);
+        Some(SmallAngleMass {
+            a_inv,
+            d: terms.m[(PHI2, PHI2)],
+            u_s,
+            u_c,
+            z_s,
+            z_c,
+            alpha: u_s.dot(&z_s),
+            beta: u_s.dot(&z_c),
+            gamma: u_c.dot(&z_c),
+        })
+    }
+
+    /// u and du/dphi2 at (sin phi2, cos phi2).
+    fn coupling(&self, (s, c): (f64, f64)) -> (Vector4<f64>, Vector4<f64>) {
+        (self.u_s * s + self.u_c * c, self.u_s * c - self.u_c * s)
+    }
+
+    /// Solve `M(phi2) x = r` for C right-hand sides. A non-finite phi2 gives NaN.
+    pub fn solve<const C: usize>(&self, (s, c): (f64, f64), r: &SMatrix<f64, 5, C>) -> SMatrix<f64, 5, C> {
+        let (u, _) = self.coupling((s, c));
+        let z_u = self.z_s * s + self.z_c * c;
+        let schur = self.d - (self.alpha * s * s + 2.0 * self.beta * s * c + self.gamma * c * c);
+        let mut x = SMatrix::<f64, 5, C>::zeros();
+        for col in 0..C {
+            let r_rest = Vector4::from_fn(|i, _| r[(REST[i], col)]);
+            let z = self.a_inv * r_rest;
+            let x2 = (r[(PHI2, col)] - u.dot(&z)) / schur;
+            x[(PHI2, col)] = x2;
+            for (i, &row) in REST.iter().enumerate() {
+                x[(row, col)] = z[i] - z_u[i] * x2;
+            }
+        }
+        x
+    }
+
+    /// The generalised accelerations: [`forces`] solved with the mass matrix.
+    pub fn accelerations(&self, p: &Params, q: &Vec5, qd: &Vec5, torque: f64) -> Vec5 {
+        let trig = trig_of(q);
+        let (_, g) = self.coupling(trig[1]);
+        let mut rhs = applied_forces(p, &trig, q, qd, torque);
+        let w2 = qd[PHI2] * qd[PHI2];
+        for (i, &row) in REST.iter().enumerate() {
+            rhs[row] -= g[i] * w2;
+        }
+        self.solve(trig[1], &rhs)
+    }
+
+    /// d qdd / d(q, qd) given the accelerations `qdd` at (q, qd): the partial derivatives of the
+    /// right-hand side minus `dM/dphi2 qdd` in the phi2 column, solved with the mass matrix; the
+    /// torque's own column (`torque_column` of the right-hand side, zero for none) is solved
+    /// along as column 10 of the result.
+    pub fn jacobian(&self, p: &Params, q: &Vec5, qd: &Vec5, qdd: &Vec5, torque_column: f64) -> SMatrix<f64, 5, 11> {
+        let trig = trig_of(q);
+        let (u, g) = self.coupling(trig[1]);
+        let (aq, aqd) = applied_forces_jacobian(p, &trig);
+        let mut drhs = SMatrix::<f64, 5, 11>::zeros();
+        drhs.fixed_view_mut::<5, 5>(0, 0).copy_from(&aq);
+        drhs.fixed_view_mut::<5, 5>(0, 5).copy_from(&aqd);
+        let w = qd[PHI2];
+        let g_qdd = (0..4).map(|i| g[i] * qdd[REST[i]]).sum::<f64>();
+        for (i, &row) in REST.iter().enumerate() {
+            // -d(g w^2)/dphi2 = u w^2, -d(g w^2)/dw = -2 g w, and -(dM/dphi2 qdd)_row = -g qdd2.
+            drhs[(row, PHI2)] += u[i] * w * w - g[i] * qdd[PHI2];
+            drhs[(row, 5 + PHI2)] -= 2.0 * g[i] * w;
+        }
+        drhs[(PHI2, PHI2)] -= g_qdd;
+        drhs[(PHI2, 10)] = torque_column;
+        self.solve(trig[1], &drhs)
+    }
+}
+
 /// (sin, cos) of the three angles phi1, phi2, phi3.
 pub type Trig = [(f64, f64); 3];
 
@@ -127,18 +241,26 @@ fn trig_of(q: &Vec5) -> Trig {
 }
 
 /// sin and cos of an angle that is small in operation (the table's rocking phi1 ~ 2e-4 rad, the
-/// pendulum's swing phi3 ~ 3e-3 rad): below 1/8 rad by their Taylor series to x^17 (the first
-/// term left out is below 1e-22 relative there), a few multiplications instead of a library
-/// call; elsewhere the library's sin_cos.
+/// pendulum's swing phi3 ~ 3e-3 rad) by their Taylor series, a few multiplications instead of a
+/// library call: below 1/64 rad to x^7 / x^6 (the first term left out is below 1e-19 of the
+/// value there), below 1/8 rad to x^17 / x^16 (below 1e-22); elsewhere the library's sin_cos.
 fn small_angle_sin_cos(x: f64) -> (f64, f64) {
-    if x.abs() >= 0.125 || !x.is_finite() {
-        return x.sin_cos();
+    let a = x.abs();
+    if a < 1.0 / 64.0 {
+        taylor_sin_cos::<3>(x)
+    } else if a < 0.125 {
+        taylor_sin_cos::<8>(x)
+    } else {
+        x.sin_cos()
     }
+}
+
+/// Horner forms of sum (-1)^k x^(2k+1)/(2k+1)! and sum (-1)^k x^(2k)/(2k)!, k = 0..K.
+fn taylor_sin_cos<const K: usize>(x: f64) -> (f64, f64) {
     let x2 = x * x;
-    // Horner forms of sum (-1)^k x^(2k+1)/(2k+1)! and sum (-1)^k x^(2k)/(2k)!, k = 0..8.
     let mut s = 0.0;
     let mut c = 0.0;
-    for k in (1..=8).rev() {
+    for k in (1..=K).rev() {
         let k = k as f64;
         s = (1.0 - s) * x2 * (1.0 / ((2.0 * k) * (2.0 * k + 1.0)));
         c = (1.0 - c) * x2 * (1.0 / ((2.0 * k - 1.0) * (2.0 * k)));
@@ -366,8 +488,9 @@ pub fn foundation_loads(p: &Params, q: &Vec5, qd: &Vec5) -> [f64; 3] {
 mod tests {
     #[test]
     fn small_angle_sin_cos_is_the_library_value_to_round_off() {
-        for k in -1000..=1000 {
-            let x = k as f64 * 1.249e-4;
+        // Both series: steps of 1.249e-4 up to 0.1249 rad, and finer ones across 1/64.
+        let across = (-1000..=1000).map(|k| 1.0 / 64.0 + k as f64 * 1.1e-7);
+        for x in (-1000..=1000).map(|k| k as f64 * 1.249e-4).chain(across) {
             let (s, c) = super::small_angle_sin_cos(x);
             assert!((s - x.sin()).abs() <= 2.0 * f64::EPSILON * x.abs(), "sin {x}: {s} vs {}", x.sin());
             assert!((c - x.cos()).abs() <= 2.0 * f64::EPSILON, "cos {x}: {c} vs {}", x.cos());

@@ -119,14 +119,35 @@ fn split(y: &State) -> (Vec5, Vec5) {
 }
 
 /// The vibration table with its parameters; the pure function `f(y, inputs)`.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+///
+/// The parameters are read with [`VibrationTable::params`] and changed with
+/// [`VibrationTable::update_params`], which keeps what is computed from them once per parameter
+/// set (the small-angle mass matrix taken apart) in step.
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct VibrationTable {
-    pub params: Params,
+    params: Params,
+    small_angle: Option<mechanics::SmallAngleMass>,
+}
+
+impl Default for VibrationTable {
+    fn default() -> Self {
+        VibrationTable::new(Params::default())
+    }
 }
 
 impl VibrationTable {
     pub fn new(params: Params) -> Self {
-        VibrationTable { params }
+        VibrationTable { params, small_angle: mechanics::SmallAngleMass::new(&params) }
+    }
+
+    pub fn params(&self) -> &Params {
+        &self.params
+    }
+
+    /// Change the parameters in place.
+    pub fn update_params(&mut self, change: impl FnOnce(&mut Params)) {
+        change(&mut self.params);
+        self.small_angle = mechanics::SmallAngleMass::new(&self.params);
     }
 
     fn shaft_torque(&self, y: &State, inputs: &Inputs) -> f64 {
@@ -137,19 +158,25 @@ impl VibrationTable {
         }
     }
 
-    /// Generalised accelerations solved from the mass matrix (Cholesky: it is SPD).
-    fn accelerations(&self, y: &State, torque: f64) -> (Vec5, Mat5, Vec5) {
+    /// Generalised accelerations solved from the mass matrix: by block elimination in the
+    /// small-angle model, by Cholesky (it is SPD) with the exact kinematics.
+    fn accelerations(&self, y: &State, torque: f64) -> (Vec5, Vec5) {
         let p = &self.params;
         let (q, qd) = split(y);
-        let terms = mechanics::mass_terms(p, &q);
-        let qdd = MassSolver::new(terms.m).solve(&mechanics::forces_with(p, &terms, &q, &qd, torque));
-        (qdd, terms.m, qd)
+        let qdd = match &self.small_angle {
+            Some(small) => small.accelerations(p, &q, &qd, torque),
+            None => {
+                let terms = mechanics::mass_terms(p, &q);
+                MassSolver::new(terms.m).solve(&mechanics::forces_with(p, &terms, &q, &qd, torque))
+            }
+        };
+        (qdd, qd)
     }
 
     /// dy/dt.
     pub fn derivatives(&self, y: &State, inputs: &Inputs) -> State {
         let torque = self.shaft_torque(y, inputs);
-        let (qdd, _, qd) = self.accelerations(y, torque);
+        let (qdd, qd) = self.accelerations(y, torque);
         let mut dy = State::zeros();
         dy.fixed_rows_mut::<5>(0).copy_from(&qd);
         dy.fixed_rows_mut::<5>(5).copy_from(&qdd);
@@ -173,6 +200,31 @@ impl VibrationTable {
     pub fn jacobian_with(&self, y: &State, inputs: &Inputs, f: Option<&State>) -> Jacobian {
         let p = &self.params;
         let (q, qd) = split(y);
+        let mut jac = Jacobian::zeros();
+        for i in 0..5 {
+            jac[(i, 5 + i)] = 1.0;
+        }
+        if !p.external_torque {
+            let w = y[idx::PHI2_DOT];
+            let fj = motor::flux_jacobian(p, &inputs.supply, w, y[idx::FLUX_X], y[idx::FLUX_Y]);
+            for (r, row) in [idx::FLUX_X, idx::FLUX_Y].into_iter().enumerate() {
+                jac[(row, idx::PHI2_DOT)] = fj[r][0];
+                jac[(row, idx::FLUX_X)] = fj[r][1];
+                jac[(row, idx::FLUX_Y)] = fj[r][2];
+            }
+        }
+        // The torque enters rhs4 only, through the flux state Y.
+        let torque_dy = if p.external_torque { 0.0 } else { motor::torque_dy(p, &inputs.supply) };
+        if let Some(small) = &self.small_angle {
+            let qdd = match f {
+                Some(f) => f.fixed_rows::<5>(5).into_owned(),
+                None => self.accelerations(y, self.shaft_torque(y, inputs)).0,
+            };
+            let rows = small.jacobian(p, &q, &qd, &qdd, torque_dy);
+            jac.fixed_view_mut::<5, 10>(5, 0).copy_from(&rows.fixed_view::<5, 10>(0, 0));
+            jac.fixed_view_mut::<5, 1>(5, idx::FLUX_Y).copy_from(&rows.fixed_view::<5, 1>(0, 10));
+            return jac;
+        }
         let terms = mechanics::mass_terms(p, &q);
         let chol = MassSolver::new(terms.m);
         let qdd = match f {
@@ -194,23 +246,8 @@ impl VibrationTable {
         let mut drhs = SMatrix::<f64, 5, N_STATES>::zeros();
         drhs.fixed_view_mut::<5, 5>(0, 0).copy_from(&dq);
         drhs.fixed_view_mut::<5, 5>(0, 5).copy_from(&dqd);
-        if !p.external_torque {
-            drhs[(mechanics::PHI2, idx::FLUX_Y)] = motor::torque_dy(p, &inputs.supply);
-        }
-        let mut jac = Jacobian::zeros();
-        for i in 0..5 {
-            jac[(i, 5 + i)] = 1.0;
-        }
+        drhs[(mechanics::PHI2, idx::FLUX_Y)] = torque_dy;
         jac.fixed_view_mut::<5, N_STATES>(5, 0).copy_from(&chol.solve(&drhs));
-        if !p.external_torque {
-            let w = y[idx::PHI2_DOT];
-            let fj = motor::flux_jacobian(p, &inputs.supply, w, y[idx::FLUX_X], y[idx::FLUX_Y]);
-            for (r, row) in [idx::FLUX_X, idx::FLUX_Y].into_iter().enumerate() {
-                jac[(row, idx::PHI2_DOT)] = fj[r][0];
-                jac[(row, idx::FLUX_X)] = fj[r][1];
-                jac[(row, idx::FLUX_Y)] = fj[r][2];
-            }
-        }
         jac
     }
 
@@ -304,7 +341,7 @@ impl VibrationTable {
     pub fn outputs(&self, y: &State, inputs: &Inputs) -> Outputs {
         let p = &self.params;
         let torque = self.shaft_torque(y, inputs);
-        let (qdd, mass, qd) = self.accelerations(y, torque);
+        let (qdd, qd) = self.accelerations(y, torque);
         let (q, _) = split(y);
         Outputs {
             torque,
@@ -312,7 +349,7 @@ impl VibrationTable {
             foundation: mechanics::foundation_loads(p, &q, &qd),
             drive_power: torque * qd[mechanics::PHI2],
             dissipation: mechanics::dissipation(p, &qd),
-            energy: 0.5 * qd.dot(&(mass * qd)) + mechanics::potential_energy(p, &q),
+            energy: mechanics::kinetic_energy(p, &q, &qd) + mechanics::potential_energy(p, &q),
             flux_rate: if p.external_torque {
                 [0.0, 0.0]
             } else {

@@ -202,7 +202,7 @@ fn printed_gravity_differs_only_in_gravity_terms() {
 fn at_rest_only_the_motor_flux_moves() {
     let model = VibrationTable::default();
     let dy = model.derivatives(&State::zeros(), &Inputs::default());
-    assert!((dy[idx::FLUX_X] - 1.0 / model.params.T_D).abs() < 1e-9);
+    assert!((dy[idx::FLUX_X] - 1.0 / model.params().T_D).abs() < 1e-9);
     // phi2 = 0 puts the eccentric's weight on the lever arm eps: the shaft starts to turn.
     assert!(dy[idx::PHI2_DOT] != 0.0);
     assert_eq!(dy[idx::X1], 0.0);
@@ -225,7 +225,7 @@ fn output_rates_follow_the_chain_rule() {
     let inputs = Inputs::default();
     let rates = model.output_rates(&y, &inputs);
     let out = model.outputs(&y, &inputs);
-    let p = &model.params;
+    let p = model.params();
     // Foundation force 2 (cy y1 + muy y1'): its rate is 2 (cy y1' + muy y1'').
     let exact = 2.0 * (p.cy * y[idx::Y1_DOT] + p.muy * out.accel[1]);
     assert!((rates.foundation[1] - exact).abs() < 1e-7 * exact.abs(), "{} vs {exact}", rates.foundation[1]);
@@ -291,4 +291,47 @@ fn output_directional_derivatives_match_extrapolated_differences() {
             }
         }
     }
+}
+
+/// The small-angle model's block elimination against the general path (mass matrix and its
+/// derivatives assembled, Cholesky solve, the inertial terms of Lagrange's equations from
+/// `inertial_forces`): a different method for the same f and Jacobian, equal to round-off.
+#[test]
+fn block_elimination_matches_the_general_cholesky_path() {
+    let inputs = Inputs { m_ext: 3.1, ..Inputs::default() };
+    let small_angle_sets = parameter_sets().into_iter().filter(|p| !p.exact_kinematics);
+    let mut count = 0;
+    for p in small_angle_sets {
+        let fast = VibrationTable::new(p);
+        assert!(fast.small_angle.is_some());
+        let general = VibrationTable { params: p, small_angle: None };
+        for k in 0..40 {
+            // phi2 over several turns, the other states scaled from the running state.
+            let mut y = running_state() * (0.5 + 0.03 * k as f64);
+            y[idx::PHI2] = -20.0 + 1.37 * k as f64;
+            let (f_fast, f_general) = (fast.derivatives(&y, &inputs), general.derivatives(&y, &inputs));
+            let (j_fast, j_general) = (fast.jacobian(&y, &inputs), general.jacobian(&y, &inputs));
+            for i in 0..N_STATES {
+                let scale = f_general.amax();
+                assert!(
+                    (f_fast[i] - f_general[i]).abs() <= 1e-13 * scale,
+                    "f[{}]: {f_fast} vs {f_general}",
+                    STATE_NAMES[i]
+                );
+                let row_scale = j_general.row(i).amax().max(1e-300);
+                for j in 0..N_STATES {
+                    assert!(
+                        (j_fast[(i, j)] - j_general[(i, j)]).abs() <= 1e-13 * row_scale,
+                        "J[{}, {}]: {} vs {}",
+                        STATE_NAMES[i],
+                        STATE_NAMES[j],
+                        j_fast[(i, j)],
+                        j_general[(i, j)]
+                    );
+                }
+            }
+            count += 1;
+        }
+    }
+    assert_eq!(count, 4 * 40);
 }

@@ -137,6 +137,15 @@ pub struct Rosenbrock<const N: usize> {
     pub dense: Option<DenseSegment<N>>,
 }
 
+/// `acc += a x`, element by element: the stage sums' inner loop, which the compiler unrolls and
+/// vectorises for a fixed N (nalgebra's general `axpy` also scales `acc` by its beta).
+#[inline]
+fn add_scaled<const N: usize>(acc: &mut SVector<f64, N>, a: f64, x: &SVector<f64, N>) {
+    for (o, xi) in acc.iter_mut().zip(x.iter()) {
+        *o += a * xi;
+    }
+}
+
 struct Attempt<const N: usize> {
     y1: SVector<f64, N>,
     err: f64,
@@ -241,7 +250,7 @@ impl<const N: usize> Rosenbrock<N> {
                 stage_y = self.y;
                 for (uj, &a) in u[..i].iter().zip(&tab.a[i][..i]) {
                     if a != 0.0 {
-                        stage_y.axpy(a, uj, 1.0);
+                        add_scaled(&mut stage_y, a, uj);
                     }
                 }
                 self.stats.rhs_evaluations += 1;
@@ -249,10 +258,10 @@ impl<const N: usize> Rosenbrock<N> {
             };
             let mut rhs = f;
             if ramped {
-                rhs.axpy(tab.d[i] * h, dfdt, 1.0);
+                add_scaled(&mut rhs, tab.d[i] * h, dfdt);
             }
             for (uj, &c) in u[..i].iter().zip(&tab.c_mat[i][..i]) {
-                rhs.axpy(c * inv_h, uj, 1.0);
+                add_scaled(&mut rhs, c * inv_h, uj);
             }
             u[i] = lu.solve(&rhs);
         }
@@ -262,7 +271,7 @@ impl<const N: usize> Rosenbrock<N> {
         for (r, k) in dense.iter_mut().enumerate().take(if dense_output { tab.dense_rows } else { 0 }) {
             for (uj, &c) in u[..s].iter().zip(&tab.h[r][..s]) {
                 if c != 0.0 {
-                    k.axpy(c, uj, 1.0);
+                    add_scaled(k, c, uj);
                 }
             }
         }
