@@ -345,6 +345,19 @@ fn run() -> Result<(), String> {
     );
     println!("result: {}", csv.display());
     let figures = Figures::of(&run.series, vibtable::model::Params::default().g);
+    // The steady figures for other tools (the Python side's analysis is tested against them).
+    let figures_csv = opts.out.with_file_name("startup_figures.csv");
+    let rows = [
+        ("shaft_speed", figures.shaft_speed),
+        ("y1_amplitude", figures.y1_amplitude),
+        ("x1_amplitude", figures.x1_amplitude),
+        ("phi1_amplitude", figures.phi1_amplitude),
+        ("overload", figures.overload),
+        ("torque", figures.torque),
+        ("motor_power", figures.motor_power),
+    ];
+    let text: String = rows.iter().map(|(name, v)| format!("{name},{v:e}\n")).collect();
+    std::fs::write(&figures_csv, format!("name,value\n{text}")).map_err(|e| e.to_string())?;
     println!("\nFigures of model-notes section 5 (last {} s of the run):\n", vibtable::analysis::STEADY_WINDOW);
     print!("{}", figures.render_table());
     Ok(())

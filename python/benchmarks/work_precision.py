@@ -5,7 +5,7 @@ the Co-Simulation FMU simulated by fmpy with 1 ms communication steps. Peers on 
 equations: fmpy's CVode on our Model Exchange interface, and scipy's solve_ivp (DOP853, Radau,
 LSODA) driving our Model Exchange derivatives. The reference at t = 2 s comes from a different
 method: scipy's DOP853 at rtol 1e-13 on the independent numpy equations
-(python/tests/reference_model.py), checked against our Rodas5P at 1e-12.
+(python/vibtable/reference.py), checked against our Rodas5P at 1e-12.
 
 Errors at t = 2 s: the shaft angle absolutely (rad) and y1 relative to its amplitude
 (0.32245 mm); "error" below is the larger of the two. Comparisons "at equal error" interpolate
@@ -23,13 +23,11 @@ import os
 import pathlib
 import shutil
 import subprocess
-import sys
 import time
 
 import numpy as np
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(ROOT / "python" / "tests"))
 FMU = ROOT / "out" / "VibrationTable.fmu"
 OUT = ROOT / "benchmarks"
 TOLERANCES = [1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10]
@@ -42,7 +40,7 @@ COUNTERS = ["solver_steps", "solver_rejected_steps", "solver_rhs_evaluations", "
 
 def reference():
     from scipy.integrate import solve_ivp
-    from reference_model import rhs_factory
+    from vibtable.reference import rhs_factory
     sol = solve_ivp(rhs_factory(), (0.0, 2.0), np.zeros(12), method="DOP853", rtol=1e-13, atol=1e-16)
     return sol.y[3, -1], sol.y[1, -1]
 

@@ -7,20 +7,24 @@ coupled_drive.png.
     .venv/bin/python python/examples/coupled_drive.py
 """
 
-from _common import OUT, plt, vc
+import vibtable as vt
+from vibtable import scenarios
+from vibtable.plotting import EXAMPLES_OUT as OUT, plt
 
 STEPS = [1e-4, 2e-4, 5e-4, 1e-3, 2e-3, 5e-3, 1e-2]
 
 
 def main(outdir=OUT, steps=STEPS, masters=("fmpy", "libcosim")):
-    runners = {"fmpy": vc.run_fmpy, "libcosim": vc.run_cosim}
-    reference = vc.run_fmpy(vc.builtin_motor(), 1e-4, 2.0)
-    ref_speed, ref_amp = vc.steady_figures(reference["time"], reference["table.phi2_dot"], reference["table.y1"])
+    runners = {"fmpy": vt.run_fmpy, "libcosim": vt.run_cosim}
+    reference = vt.run_fmpy(scenarios.builtin_motor(), 1e-4, 2.0)
+    ref = vt.analysis.run_figures(reference)
+    ref_speed, ref_amp = ref["shaft_speed"], ref["y1_amplitude"]
     rows, runs = [], {}
     for master in masters:
         for step in steps:
-            r = runners[master](vc.external_drive(), step, 2.0)
-            speed, amp = vc.steady_figures(r["time"], r["table.phi2_dot"], r["table.y1"])
+            r = runners[master](scenarios.external_drive(), step, 2.0)
+            f = vt.analysis.run_figures(r)
+            speed, amp = f["shaft_speed"], f["y1_amplitude"]
             rows.append((master, step, speed, amp, 100 * (speed / ref_speed - 1), 100 * (amp / ref_amp - 1)))
             runs[(master, step)] = r
     print(f"built-in motor (reference, step 1e-4): speed {ref_speed:.4f} rad/s, y1 amplitude {ref_amp * 1e3:.5f} mm")
@@ -29,7 +33,7 @@ def main(outdir=OUT, steps=STEPS, masters=("fmpy", "libcosim")):
         print(f"{master:<9} {step:>9.0e} {speed:>10.4f} {amp * 1e3:>12.5f} {es:>+9.4f}% {ea:>+8.4f}%")
     outdir.mkdir(parents=True, exist_ok=True)
     fine = runs[(masters[0], steps[0])]
-    vc.write_csv(outdir / "coupled_drive.csv", fine)
+    vt.write_csv(outdir / "coupled_drive.csv", fine)
     with open(outdir / "coupled_drive_errors.csv", "w") as f:
         f.write("master,step,speed,y1_amplitude,speed_error_percent,amplitude_error_percent\n")
         for row in rows:

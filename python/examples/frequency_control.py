@@ -9,31 +9,35 @@ out/examples/frequency_control.csv and frequency_control.png.
 
 import numpy as np
 
-from _common import OUT, plt, vc
+import vibtable as vt
+from vibtable import scenarios
+from vibtable.plotting import EXAMPLES_OUT as OUT, plt
 
 TARGET = 24.5  # m/s2, 2.5 g
 LOAD_TIME, LOAD, STOP = 4.0, 150.0, 8.0
 
 
 def amplitude_at(result, t_end, window=0.2):
-    """Acceleration amplitude (first harmonic) over the window before t_end."""
+    """Acceleration amplitude (first harmonic) over the window before t_end, with the mean supply
+    frequency and voltage there."""
     t = result["time"]
     sel = (t > t_end - window - 1e-9) & (t <= t_end + 1e-9)
-    omega = float(np.mean(result["table.phi2_dot"][sel]))
-    return (vc.harmonic_amplitude(t[sel], result["table.y1_ddot"][sel], omega), float(np.mean(result["table.omega0"][sel])),
-            float(np.mean(result["table.u_supply"][sel])))
+    f = vt.steady_figures(t[sel], {"phi2_dot": result["table.phi2_dot"][sel], "y1_ddot": result["table.y1_ddot"][sel]},
+                          window=window)
+    return (f["y1_ddot_amplitude"], vt.analysis.time_mean(t[sel], result["table.omega0"][sel]),
+            vt.analysis.time_mean(t[sel], result["table.u_supply"][sel]))
 
 
 def main(outdir=OUT, step=1e-3, master="fmpy"):
-    runner = {"fmpy": vc.run_fmpy, "libcosim": vc.run_cosim}[master]
-    r = runner(vc.frequency_control(target=TARGET, load_time=LOAD_TIME, load=LOAD), step, STOP)
+    runner = {"fmpy": vt.run_fmpy, "libcosim": vt.run_cosim}[master]
+    r = runner(scenarios.frequency_control(target=TARGET, load_time=LOAD_TIME, load=LOAD), step, STOP)
     before, omega_before, u_before = amplitude_at(r, LOAD_TIME)
     after, omega_after, u_after = amplitude_at(r, STOP)
     print(f"{master}: target {TARGET} m/s2; before the load (t = {LOAD_TIME} s): {before:.3f} m/s2 at omega0 "
           f"{omega_before:.2f} rad/s, u_supply {u_before:.3f}; with {LOAD} kg (t = {STOP} s): {after:.3f} m/s2 at "
           f"omega0 {omega_after:.2f} rad/s, u_supply {u_after:.3f}")
     outdir.mkdir(parents=True, exist_ok=True)
-    vc.write_csv(outdir / f"frequency_control_{master}.csv", r)
+    vt.write_csv(outdir / f"frequency_control_{master}.csv", r)
     fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
     ax1.plot(r["time"], r["table.y1_ddot"], lw=0.4, color="0.6", label="y1_ddot")
     ax1.plot(r["time"], r["controller.amplitude"], label="estimated amplitude")

@@ -10,15 +10,16 @@ import pathlib
 import numpy as np
 from fmpy import simulate_fmu
 
-from _common import plt, vc
+import vibtable as vt
+from vibtable.plotting import plt
 
-IMG = vc.ROOT / "docs" / "img"
+IMG = vt.ROOT / "docs" / "img"
 
 
 def main(outdir=IMG):
     outdir = pathlib.Path(outdir)
     outdir.mkdir(parents=True, exist_ok=True)
-    r = simulate_fmu(str(vc.TABLE_FMU), stop_time=2.0, output_interval=2e-4,
+    r = simulate_fmu(str(vt.TABLE_FMU), stop_time=2.0, output_interval=2e-4,
                      output=["x1", "y1", "phi1", "phi2", "phi3", "phi2_dot"])
     t = r["time"]
     panels = [("x1", 1e3, "x1 [mm]"), ("y1", 1e3, "y1 [mm]"), ("phi1", 1e4, "phi1 [1e-4 rad]"),

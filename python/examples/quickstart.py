@@ -1,5 +1,5 @@
 """Quick start: simulate the packaged FMU in fmpy and plot the vertical displacement."""
-from _common import OUT, plt  # headless matplotlib and the output folder (out/examples)
+from vibtable.plotting import EXAMPLES_OUT as OUT, plt  # headless matplotlib, out/examples
 from fmpy import simulate_fmu
 
 result = simulate_fmu("out/VibrationTable.fmu", stop_time=2.0, output_interval=1e-3, output=["y1", "phi2_dot"])

@@ -9,16 +9,18 @@ Writes out/examples/start_stop_<master>.csv and .png.
 
 import numpy as np
 
-from _common import OUT, plt, vc
+import vibtable as vt
+from vibtable import scenarios
+from vibtable.plotting import EXAMPLES_OUT as OUT, plt
 
 OFF, STOP = 3.0, 25.0
 
 
 def main(outdir=OUT, step=1e-3, master="fmpy"):
-    runner = {"fmpy": vc.run_fmpy, "libcosim": vc.run_cosim}[master]
-    r = runner(vc.start_stop(off_time=OFF), step, STOP)
+    runner = {"fmpy": vt.run_fmpy, "libcosim": vt.run_cosim}[master]
+    r = runner(scenarios.start_stop(off_time=OFF), step, STOP)
     t, y1, speed = r["time"], r["table.y1"], r["table.phi2_dot"]
-    _, steady = vc.steady_figures(t[t <= OFF], speed[t <= OFF], y1[t <= OFF])
+    steady = vt.steady_figures(t[t <= OFF], {"phi2_dot": speed[t <= OFF], "y1": y1[t <= OFF]})["y1_amplitude"]
     down = t > OFF
     peak_index = np.argmax(np.abs(y1) * down)
     peak = float(abs(y1[peak_index]))
@@ -49,7 +51,7 @@ def main(outdir=OUT, step=1e-3, master="fmpy"):
           f"passing the isolators' resonance ({natural:.2f} rad/s) at t = {t_res:.2f} s: |y1| <= "
           f"{resonance_amplitude * 1e3:.4f} mm ({resonance_amplitude / steady:.3f} x steady)")
     outdir.mkdir(parents=True, exist_ok=True)
-    vc.write_csv(outdir / f"start_stop_{master}.csv", r)
+    vt.write_csv(outdir / f"start_stop_{master}.csv", r)
     fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(9, 6), sharex=True)
     ax1.plot(t, y1 * 1e3, lw=0.5)
     ax1.axvline(OFF, color="r", ls="--", lw=0.8, label="supply off")

@@ -3,16 +3,16 @@ libcosim): an external motor-drive FMU, a PI frequency controller with a load pu
 run, and start / run / stop with the supply switch. They run the example scripts' code."""
 
 import pathlib
-import sys
+import runpy
+from types import SimpleNamespace
 
 import pytest
 
 EXAMPLES = pathlib.Path(__file__).resolve().parents[1] / "examples"
-sys.path.insert(0, str(EXAMPLES))
-
-import coupled_drive  # noqa: E402
-import frequency_control  # noqa: E402
-import start_stop  # noqa: E402
+# The example scripts' functions, loaded from their files (they import the vibtable package).
+coupled_drive, frequency_control, start_stop = (
+    SimpleNamespace(**runpy.run_path(str(EXAMPLES / f"{name}.py")))
+    for name in ("coupled_drive", "frequency_control", "start_stop"))
 
 MASTERS = ["fmpy", "libcosim"]
 

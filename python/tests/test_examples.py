@@ -2,16 +2,18 @@
 embedded Dask cluster (the same code runs on a real cluster with --scheduler)."""
 
 import pathlib
+import runpy
 import subprocess
 import sys
+from types import SimpleNamespace
 
 import numpy as np
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(ROOT / "python" / "examples"))
-
-import design_chart  # noqa: E402
-import pictures  # noqa: E402
+EXAMPLES = ROOT / "python" / "examples"
+# The example scripts' functions, loaded from their files (they import the vibtable package).
+design_chart = SimpleNamespace(**runpy.run_path(str(EXAMPLES / "design_chart.py")))
+pictures = SimpleNamespace(**runpy.run_path(str(EXAMPLES / "pictures.py")))
 
 
 def test_quickstart_runs(fmu_path):

@@ -7,12 +7,19 @@ from fmpy import read_model_description, simulate_fmu
 from fmpy.validation import validate_fmu
 from scipy.integrate import solve_ivp
 
-from reference_model import rhs_factory, rhs_lagrange
+import vibtable as vt
+from vibtable.reference import rhs_factory, rhs_lagrange
 
 STATES = ["x1", "y1", "phi1", "phi2", "phi3", "x1_dot", "y1_dot", "phi1_dot", "phi2_dot", "phi3_dot"]
-# Typical size of each state (the FMU's nominals: amplitudes of the running table): errors are
-# compared relative to these plus the value itself (phi2 absolutely, in rad).
-NOMINAL = np.array([1e-4, 3e-4, 2e-4, 1.0, 3e-3, 3e-2, 1e-1, 7e-2, 1.0, 7e-1])
+
+
+@pytest.fixture(scope="module")
+def nominal(fmu_path):
+    """Typical size of each state: the nominals the FMU declares (amplitudes of the running
+    table; test_model_description checks they are what fmi2GetNominalsOfContinuousStates
+    answers). Errors are compared relative to these plus the value itself (phi2 absolutely)."""
+    by_name = {v.name: v for v in read_model_description(fmu_path).modelVariables}
+    return np.array([float(by_name[name].nominal) for name in STATES])
 
 
 def test_fmpy_validates_the_fmu_with_no_problem(fmu_path):
@@ -31,14 +38,6 @@ def test_model_description_declares_co_simulation_and_the_contract_variables(fmu
     assert names["omega0"].causality == "input" and float(names["omega0"].start) == 314.0
 
 
-def harmonic_amplitude(t, x, omega):
-    """First-harmonic amplitude at omega of x(t), with mean and linear drift removed."""
-    tau = t - t[0]
-    A = np.column_stack([np.ones_like(tau), tau, np.cos(omega * tau), np.sin(omega * tau)])
-    coef, *_ = np.linalg.lstsq(A, x, rcond=None)
-    return np.hypot(coef[2], coef[3])
-
-
 @pytest.fixture(scope="module")
 def startup(fmu_path):
     return simulate_fmu(fmu_path, stop_time=2.0, output_interval=2e-4,
@@ -48,17 +47,29 @@ def startup(fmu_path):
 def test_start_up_matches_the_reference_figures(startup):
     r = startup
     t = r["time"]
-    window = t >= 1.8 - 1e-9
-    omega = np.trapezoid(r["phi2_dot"][window], t[window]) / (t[window][-1] - t[window][0])
+    f = vt.steady_figures(t, {name: r[name] for name in ["phi2_dot", "y1", "x1", "phi1"]})
     # model-notes section 5: speed within 0.1 %, amplitudes within 1 %.
-    assert abs(omega / 300.19 - 1) < 1e-3, omega
+    assert abs(f["shaft_speed"] / 300.19 - 1) < 1e-3, f
     for name, ref in [("y1", 0.3225e-3), ("x1", 0.0949e-3), ("phi1", 2.166e-4)]:
-        amp = harmonic_amplitude(t[window], r[name][window], omega)
-        assert abs(amp / ref - 1) < 1e-2, (name, amp, ref)
-    overload = harmonic_amplitude(t[window], r["y1"][window], omega) * omega ** 2 / 9.81
-    assert abs(overload / 2.96 - 1) < 1e-2, overload
-    torque = np.mean(r["M"][window])
+        assert abs(f[f"{name}_amplitude"] / ref - 1) < 1e-2, (name, f, ref)
+    assert abs(f["overload"] / 2.96 - 1) < 1e-2, f
+    torque = vt.analysis.time_mean(t[vt.analysis.steady_window(t)], r["M"][vt.analysis.steady_window(t)])
     assert abs(torque / 3.682 - 1) < 2e-3, torque
+
+
+def test_python_figures_agree_with_the_rust_main_job(fmu_path):
+    """The Rust side's figures of the README's main job (build_fmu: out/startup_figures.csv) and
+    vibtable.analysis on the same samples (out/startup.csv): the same definitions by two
+    implementations (normal equations in Rust, numpy's lstsq here) agree to round-off."""
+    out = vt.paths.OUT
+    if not (out / "startup_figures.csv").exists():
+        pytest.skip("run the main job first: cargo run --release --bin build_fmu")
+    lines = (out / "startup_figures.csv").read_text().splitlines()[1:]
+    rust = {name: float(value) for name, value in (line.split(",") for line in lines)}
+    samples = np.genfromtxt(out / "startup.csv", delimiter=",", names=True)
+    ours = vt.steady_figures(samples["time"], {n: samples[n] for n in ["phi2_dot", "y1", "x1", "phi1"]})
+    for name in ["shaft_speed", "y1_amplitude", "x1_amplitude", "phi1_amplitude", "overload"]:
+        assert abs(ours[name] / rust[name] - 1) < 1e-9, (name, ours[name], rust[name])
 
 
 def test_power_balance_over_the_steady_window(startup):
@@ -108,7 +119,7 @@ def test_the_two_independent_derivations_agree_in_the_small_angle_model():
 
 
 @pytest.mark.parametrize("name", list(CASES))
-def test_every_model_variant_agrees_with_an_independent_reference(fmu_path, name):
+def test_every_model_variant_agrees_with_an_independent_reference(fmu_path, nominal, name):
     """A 1 s start-up of each model variant (supply laws of notes 4b, printed gravity, exact
     kinematics) against the Lagrange-derived reference solved by DOP853 at rtol 1e-11."""
     case = CASES[name]
@@ -126,7 +137,7 @@ def test_every_model_variant_agrees_with_an_independent_reference(fmu_path, name
                      relative_tolerance=1e-8, output=STATES)
     got = np.array([r[name][-1] for name in STATES])
     want = ref.y[:10, -1]
-    scale = NOMINAL + np.where(np.arange(10) == 3, 0.0, np.abs(want))
+    scale = nominal + np.where(np.arange(10) == 3, 0.0, np.abs(want))
     err = np.abs(got - want) / scale
     # At tolerance 1e-8 the FMU's scaled global error is of order 1e-8 (measured: 1.4e-8 and
     # 6e-8 on the first two cases); 1e-6 leaves margin for the reference's own error and still
@@ -135,7 +146,7 @@ def test_every_model_variant_agrees_with_an_independent_reference(fmu_path, name
     assert err.max() < 1e-6, dict(zip(STATES, err))
 
 
-def test_model_exchange_with_cvode_agrees_with_co_simulation(fmu_path):
+def test_model_exchange_with_cvode_agrees_with_co_simulation(fmu_path, nominal):
     """fmpy's CVode on the ME interface against our Co-Simulation at the same tolerance. CVode's
     global error on this oscillatory problem is far above its tolerance (~1e-3 of the amplitudes
     at rtol 1e-6: benchmarks/work_precision.txt), ours ~3 x the tolerance, so the difference is
@@ -147,7 +158,7 @@ def test_model_exchange_with_cvode_agrees_with_co_simulation(fmu_path):
                           relative_tolerance=tol, output=STATES)
         got_me = np.array([me[n][-1] for n in STATES])
         got_cs = np.array([cs[n][-1] for n in STATES])
-        scale = NOMINAL + np.where(np.arange(10) == 3, 0.0, np.abs(got_cs))
+        scale = nominal + np.where(np.arange(10) == 3, 0.0, np.abs(got_cs))
         return np.max(np.abs(got_me - got_cs) / scale)
     coarse, fine = difference(1e-6), difference(1e-8)
     # Measured: 7.1e-4 and 6.0e-6 (scaled), phi3_dot and phi2 leading.

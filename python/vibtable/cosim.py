@@ -6,8 +6,8 @@
   algorithm, connections, and an override manipulator for the scheduled changes.
 
 A `System` names the FMUs, their start values, the connections, scheduled changes of variables
-("events": a supply switched off, a load put on the table) and the variables to record. The
-scenario builders below are what the example scripts and the tests run.
+("events": a supply switched off, a load put on the table) and the variables to record; the
+scenarios (`vibtable.scenarios`) are built from it.
 """
 
 import pathlib
@@ -18,10 +18,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-ROOT = pathlib.Path(__file__).resolve().parents[1]
-OUT = ROOT / "out"
-TABLE_FMU = OUT / "VibrationTable.fmu"
-COMPANIONS = ROOT / "python" / "fmus"
+from .paths import COMPANIONS, OUT
 
 
 @dataclass
@@ -163,69 +160,8 @@ def run_cosim(system, step, stop):
 
 
 
-# ---- analysis ---------------------------------------------------------------------------------
-
-def harmonic_amplitude(t, x, omega):
-    """First-harmonic amplitude at omega of x(t), mean and linear drift removed (least squares)."""
-    tau = t - t[0]
-    A = np.column_stack([np.ones_like(tau), tau, np.cos(omega * tau), np.sin(omega * tau)])
-    coef, *_ = np.linalg.lstsq(A, x, rcond=None)
-    return float(np.hypot(coef[2], coef[3]))
-
-
-def steady_figures(t, speed, y1, window=0.2):
-    """Mean shaft speed and vertical amplitude over the last `window` seconds."""
-    sel = t >= t[-1] - window - 1e-9
-    omega = float(np.mean(speed[sel]))
-    return omega, harmonic_amplitude(t[sel], y1[sel], omega)
-
-
 def write_csv(path, result):
     path.parent.mkdir(parents=True, exist_ok=True)
     keys = list(result)
     np.savetxt(path, np.column_stack([result[k] for k in keys]), delimiter=",", header=",".join(keys),
                comments="")
-
-
-# ---- scenarios --------------------------------------------------------------------------------
-
-TABLE_RECORD = ["phi2_dot", "y1", "y1_ddot", "M", "omega0", "u_supply"]
-
-
-def builtin_motor(table=TABLE_FMU):
-    """The table alone with its built-in motor (the reference for the external drive)."""
-    return System(fmus={"table": table}, record=[("table", v) for v in TABLE_RECORD])
-
-
-def external_drive(table=TABLE_FMU, motor=None):
-    """The table in external_torque mode, driven by the InductionMotor FMU."""
-    motor = motor or build_companion("InductionMotor")
-    return System(
-        fmus={"table": table, "motor": motor},
-        start={"table": {"external_torque": True}},
-        connections=[("table", "phi2_dot", "motor", "w"), ("motor", "M", "table", "M_ext")],
-        record=[("table", v) for v in TABLE_RECORD] + [("motor", "M")],
-    )
-
-
-def frequency_control(table=TABLE_FMU, controller=None, target=24.5, load_time=4.0, load=150.0):
-    """A PI controller sets omega0, with V/f voltage u_supply, to reach a vertical acceleration
-    amplitude; a load is put on the table at `load_time`."""
-    controller = controller or build_companion("FrequencyController")
-    return System(
-        fmus={"table": table, "controller": controller},
-        start={"controller": {"target": target}},
-        connections=[("table", "y1_ddot", "controller", "acceleration"), ("controller", "omega0", "table", "omega0"),
-                     ("controller", "u_supply", "table", "u_supply")],
-        events=[(load_time, "table", "m_load", load)],
-        record=[("table", v) for v in TABLE_RECORD] + [("controller", "amplitude")],
-    )
-
-
-def start_stop(table=TABLE_FMU, off_time=3.0):
-    """Supply on at 0, off at `off_time`: run-up, operation, run-down through resonance."""
-    return System(
-        fmus={"table": table},
-        events=[(off_time, "table", "u_supply", 0.0)],
-        record=[("table", v) for v in TABLE_RECORD + ["F_found_y", "u_supply"]],
-    )

@@ -1,0 +1,20 @@
+"""The Python side of the vibration-table FMU.
+
+- `vibtable.cosim`: the co-simulation masters (fmpy loop, libcosim) and `System`;
+- `vibtable.scenarios`: the coupling scenarios of the examples and tests;
+- `vibtable.analysis`: the steady-state figures (one first-harmonic fit);
+- `vibtable.sweeps`: parameter sweeps on Dask (`vibtable.sweep(...)`);
+- `vibtable.reference`: independent equations of the model, for tests and benchmarks;
+- `vibtable.paths`: where the project's FMU and outputs are.
+"""
+
+from . import analysis, cosim, paths, scenarios, sweeps
+from .analysis import harmonic_amplitude, steady_figures
+from .cosim import System, build_companion, run_cosim, run_fmpy, write_csv
+from .paths import OUT, ROOT, TABLE_FMU
+from .sweeps import SweepError, run_locally, sweep
+
+__version__ = "0.1.0"
+__all__ = ["analysis", "cosim", "paths", "scenarios", "sweeps", "harmonic_amplitude", "steady_figures", "System",
+           "build_companion", "run_cosim", "run_fmpy", "write_csv", "OUT", "ROOT", "TABLE_FMU", "SweepError",
+           "run_locally", "sweep"]

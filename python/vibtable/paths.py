@@ -1,0 +1,10 @@
+"""Where the project's files are, for the package installed in editable mode from the project's
+`python/` folder (a copy uploaded to Dask workers does not use them)."""
+
+import pathlib
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+OUT = ROOT / "out"
+TABLE_FMU = OUT / "VibrationTable.fmu"
+COMPANIONS = ROOT / "python" / "fmus"
+EXAMPLES_OUT = OUT / "examples"

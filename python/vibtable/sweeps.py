@@ -1,0 +1,248 @@
+"""Parameter sweeps of the FMU on Dask: one start-up per point, figures of its steady end.
+
+    table = vibtable.sweep("out/VibrationTable.fmu",
+                           {"omega0": [250.0, 314.0], "eps": [1e-3, 2e-3]},
+                           ["shaft_speed", "y1_amplitude", "overload", "M"])
+
+Workers get everything from the client: the FMU as bytes (scattered once to every worker) and,
+unless `upload=False`, this package as a zip (`Client.upload_file`, which also reaches workers
+that join later), so a worker started from any environment with fmpy, numpy and dask runs the
+sweep. Lost workers are Dask's business: it reschedules their tasks; a point that still fails is
+reported by name (`SweepError`), never dropped.
+"""
+
+import hashlib
+import io
+import itertools
+import os
+import pathlib
+import sys
+import tempfile
+import time
+import zipfile
+
+import numpy as np
+
+from . import analysis
+
+# FMUs extracted in this process (a worker's), by content hash: once per worker, not per task.
+_EXTRACTED = {}
+
+
+class SweepError(RuntimeError):
+    """Points of a sweep that gave no result: `missing` lists (index, point, error)."""
+
+    def __init__(self, missing, total):
+        self.missing = missing
+        shown = "; ".join(f"#{i} {point}: {error!r}" for i, point, error in missing[:10])
+        more = f" (and {len(missing) - 10} more)" if len(missing) > 10 else ""
+        super().__init__(f"{len(missing)} of {total} sweep points gave no result: {shown}{more}")
+
+
+def points_of(parameters):
+    """The sweep's points as a list of {name: value}: from a mapping of names to sequences (every
+    combination, the first name varying slowest), a sequence of mappings, or a DataFrame (its
+    rows)."""
+    if hasattr(parameters, "to_dict") and hasattr(parameters, "columns"):
+        return [dict(row) for row in parameters.to_dict("records")]
+    if isinstance(parameters, dict):
+        names = list(parameters)
+        return [dict(zip(names, values)) for values in itertools.product(*(parameters[n] for n in names))]
+    return [dict(p) for p in parameters]
+
+
+def _plan(outputs, window, stop_time, sample_step):
+    """What a run records: the series for the steady figures, the variables read at the end."""
+    series, finals = ["phi2_dot"], []
+    for name in outputs:
+        need = analysis.needed_series(name)
+        if need is None:
+            finals.append(name)
+        else:
+            series += [s for s in need if s not in series]
+    return {"outputs": list(outputs), "series": series, "finals": finals, "window": window,
+            "stop_time": stop_time, "sample_step": sample_step}
+
+
+def _scratch_dir():
+    try:
+        from dask.distributed import get_worker
+        return get_worker().local_directory
+    except (ImportError, ValueError):  # not on a worker: a bare loop or a test
+        return tempfile.gettempdir()
+
+
+def _extract(fmu_bytes):
+    """The FMU unpacked in this process: (directory, model description, variables by name)."""
+    key = hashlib.sha1(fmu_bytes).hexdigest()
+    if key not in _EXTRACTED:
+        from fmpy import read_model_description
+        d = tempfile.mkdtemp(prefix="vibtable-", dir=_scratch_dir())
+        path = os.path.join(d, "model.fmu")
+        with open(path, "wb") as f:
+            f.write(fmu_bytes)
+        zipfile.ZipFile(path).extractall(d)
+        md = read_model_description(path)
+        _EXTRACTED[key] = (d, md, {v.name: v for v in md.modelVariables})
+    return _EXTRACTED[key]
+
+
+def run_point(fmu_bytes, point, plan):
+    """One run: set the point's start values, simulate to the stop time with samples over the
+    steady window, return {output: value}."""
+    from fmpy.fmi2 import FMU2Slave
+
+    d, md, variables = _extract(fmu_bytes)
+    unknown = [n for n in list(point) + plan["finals"] + plan["series"] if n not in variables]
+    if unknown:
+        raise KeyError(f"not a variable of {md.modelName}: {', '.join(unknown)}")
+    s = FMU2Slave(guid=md.guid, unzipDirectory=d, modelIdentifier=md.coSimulation.modelIdentifier,
+                  instanceName="sweep")
+    s.instantiate()
+    try:
+        for name, value in point.items():
+            v = variables[name]
+            if v.type == "Boolean":
+                s.setBoolean([v.valueReference], [bool(value)])
+            elif v.type == "Integer":
+                s.setInteger([v.valueReference], [int(value)])
+            else:
+                s.setReal([v.valueReference], [float(value)])
+        if "interpolate_communication_points" in variables and "interpolate_communication_points" not in point:
+            # The sampling steps are far shorter than the integrator's: let it step past them.
+            s.setBoolean([variables["interpolate_communication_points"].valueReference], [True])
+        stop, window, dt = plan["stop_time"], plan["window"], plan["sample_step"]
+        s.setupExperiment(startTime=0.0, stopTime=stop)
+        s.enterInitializationMode()
+        s.exitInitializationMode()
+        t_from = stop - window
+        n = int(round(window / dt))
+        times = t_from + dt * np.arange(n + 1)
+        times[-1] = stop
+        vrs = [variables[name].valueReference for name in plan["series"]]
+        samples = np.empty((n + 1, len(vrs)))
+        s.doStep(currentCommunicationPoint=0.0, communicationStepSize=t_from)
+        samples[0] = s.getReal(vrs)
+        for k in range(n):
+            s.doStep(currentCommunicationPoint=times[k], communicationStepSize=times[k + 1] - times[k])
+            samples[k + 1] = s.getReal(vrs)
+        figures = analysis.steady_figures(times, dict(zip(plan["series"], samples.T)), window)
+        finals = dict(zip(plan["finals"], s.getReal([variables[n].valueReference for n in plan["finals"]])))
+        s.terminate()
+    finally:
+        s.freeInstance()
+    return {name: float(figures[name] if name in figures else finals[name]) for name in plan["outputs"]}
+
+
+def package_zip(directory):
+    """This package's sources as a zip (importable from sys.path) in `directory`; its name
+    carries the content hash."""
+    root = pathlib.Path(__file__).resolve().parent
+    buffer = io.BytesIO()
+    with zipfile.ZipFile(buffer, "w", zipfile.ZIP_DEFLATED) as z:
+        for src in sorted(root.glob("*.py")):
+            z.writestr(f"vibtable/{src.name}", src.read_bytes())
+    data = buffer.getvalue()
+    path = pathlib.Path(directory) / f"vibtable-{hashlib.sha1(data).hexdigest()[:12]}.zip"
+    path.write_bytes(data)
+    return path
+
+
+class _Progress:
+    """A one-line progress bar on a terminal, a line per tenth otherwise; or a callable
+    `progress(done, total)`."""
+
+    def __init__(self, total, progress):
+        self.total, self.done, self.t0 = total, 0, time.perf_counter()
+        self.callback = progress if callable(progress) else None
+        self.show = progress if isinstance(progress, bool) else total >= 20
+        self.tty = sys.stdout.isatty()
+
+    def step(self):
+        self.done += 1
+        if self.callback:
+            self.callback(self.done, self.total)
+        if not self.show:
+            return
+        rate = self.done / max(time.perf_counter() - self.t0, 1e-9)
+        if self.tty:
+            bar = "#" * (30 * self.done // self.total)
+            print(f"\r  [{bar:<30}] {self.done}/{self.total} runs, {rate:.1f} runs/s", end="", flush=True)
+            if self.done == self.total:
+                print()
+        elif self.done % max(1, self.total // 10) == 0 or self.done == self.total:
+            print(f"  {self.done}/{self.total} runs done ({100 * self.done / self.total:.0f} %), {rate:.1f} runs/s",
+                  flush=True)
+
+
+def sweep(fmu_path, parameters, outputs, client=None, *, stop_time=2.0, window=analysis.STEADY_WINDOW,
+          sample_step=5e-4, upload=True, progress=None):
+    """Run the FMU once per point of `parameters` and return a pandas DataFrame, one row per point
+    in the order given: the point's values, then `outputs`.
+
+    parameters: start values by variable name (see `points_of`); outputs: steady figures
+    (`shaft_speed`, `<variable>_amplitude`, `overload`: `vibtable.analysis.steady_figures` over
+    the last `window` seconds, sampled every `sample_step`) or variable names (their value at
+    `stop_time`). client: a `dask.distributed.Client`; None starts an embedded local cluster with
+    one single-threaded worker process per core. upload: send this package to the workers (not
+    needed where they import `vibtable` themselves). progress: True / False for the progress
+    bar (default: on from 20 points), or a callable `progress(done, total)`.
+
+    The DataFrame's `attrs` hold `wall_time` (s), `throughput` (runs/s) and `workers`. Raises
+    `SweepError` naming the points that failed; nothing is dropped silently.
+    """
+    import pandas as pd
+    from dask.distributed import Client, LocalCluster, as_completed
+
+    points = points_of(parameters)
+    plan = _plan(outputs, window, stop_time, sample_step)
+    fmu_bytes = pathlib.Path(fmu_path).read_bytes()
+    cluster = None
+    if client is None:
+        cluster = LocalCluster(n_workers=os.cpu_count(), threads_per_worker=1, processes=True,
+                               dashboard_address=None)
+        client = Client(cluster)
+    try:
+        if upload:
+            with tempfile.TemporaryDirectory() as d:
+                client.upload_file(str(package_zip(d)))
+        workers = len(client.scheduler_info()["workers"])
+        data = client.scatter(fmu_bytes, broadcast=True)
+        # Every worker imports fmpy and unpacks the FMU once, outside the timing.
+        client.run(_extract, fmu_bytes)
+        bar = _Progress(len(points), progress)
+        t0 = time.perf_counter()
+        futures = [client.submit(run_point, data, point, plan, pure=False) for point in points]
+        index = {f.key: i for i, f in enumerate(futures)}
+        results, missing = [None] * len(points), []
+        for future in as_completed(futures):
+            i = index[future.key]
+            if future.status == "finished":
+                results[i] = future.result()
+            else:
+                missing.append((i, points[i], future.exception()))
+            bar.step()
+        wall = time.perf_counter() - t0
+    finally:
+        if cluster is not None:
+            client.close()
+            cluster.close()
+    if missing:
+        raise SweepError(sorted(missing, key=lambda m: m[0]), len(points))
+    table = pd.DataFrame([{**p, **r} for p, r in zip(points, results)])
+    table.attrs.update(wall_time=wall, throughput=len(points) / wall, workers=workers)
+    return table
+
+
+def run_locally(fmu_path, parameters, outputs, *, stop_time=2.0, window=analysis.STEADY_WINDOW, sample_step=5e-4):
+    """The same runs as `sweep` in a bare loop in this process (no Dask): the peer for the
+    per-task overhead. Returns (DataFrame, wall time in s)."""
+    import pandas as pd
+
+    points = points_of(parameters)
+    plan = _plan(outputs, window, stop_time, sample_step)
+    fmu_bytes = pathlib.Path(fmu_path).read_bytes()
+    _extract(fmu_bytes)
+    t0 = time.perf_counter()
+    rows = [{**p, **run_point(fmu_bytes, p, plan)} for p in points]
+    return pd.DataFrame(rows), time.perf_counter() - t0
