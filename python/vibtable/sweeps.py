@@ -34,7 +34,7 @@ class SweepError(RuntimeError):
 
     def __init__(self, missing, total):
         self.missing = missing
-        shown = "; ".join(f"#{i} {point}: {error!r}" for i, point, error in missing[:10])
+        shown = "; ".join(f"#{i} {point}: {error}" for i, point, error in missing[:10])
         more = f" (and {len(missing) - 10} more)" if len(missing) > 10 else ""
         super().__init__(f"{len(missing)} of {total} sweep points gave no result: {shown}{more}")
 
@@ -134,6 +134,19 @@ def run_point(fmu_bytes, point, plan):
     return {name: float(figures[name] if name in figures else finals[name]) for name in plan["outputs"]}
 
 
+def run_batch(fmu_bytes, points, plan):
+    """Several runs in one task (Dask's cost per task is a few ms, a run's about 10 ms): a list
+    of (True, outputs) or (False, the error) per point, so one bad point fails alone."""
+    results = []
+    for point in points:
+        try:
+            results.append((True, run_point(fmu_bytes, point, plan)))
+        except Exception as e:  # reported by the client with the point, never dropped
+            # As text: not every exception survives pickling (fmpy's FMICallException does not).
+            results.append((False, f"{type(e).__name__}: {e}"))
+    return results
+
+
 def package_zip(directory):
     """This package's sources as a zip (importable from sys.path) in `directory`; its name
     carries the content hash."""
@@ -176,7 +189,7 @@ class _Progress:
 
 
 def sweep(fmu_path, parameters, outputs, client=None, *, stop_time=2.0, window=analysis.STEADY_WINDOW,
-          sample_step=5e-4, upload=True, progress=None):
+          sample_step=5e-4, upload=True, progress=None, batch=None):
     """Run the FMU once per point of `parameters` and return a pandas DataFrame, one row per point
     in the order given: the point's values, then `outputs`.
 
@@ -186,7 +199,9 @@ def sweep(fmu_path, parameters, outputs, client=None, *, stop_time=2.0, window=a
     `stop_time`). client: a `dask.distributed.Client`; None starts an embedded local cluster with
     one single-threaded worker process per core. upload: send this package to the workers (not
     needed where they import `vibtable` themselves). progress: True / False for the progress
-    bar (default: on from 20 points), or a callable `progress(done, total)`.
+    bar (default: on from 20 points), or a callable `progress(done, total)`. batch: runs per
+    Dask task (default: about 8 tasks per worker, at most 8 runs per task, which keeps Dask's
+    cost per task small against the runs and still balances the load).
 
     The DataFrame's `attrs` hold `wall_time` (s), `throughput` (runs/s) and `workers`. Raises
     `SweepError` naming the points that failed; nothing is dropped silently.
@@ -212,16 +227,21 @@ def sweep(fmu_path, parameters, outputs, client=None, *, stop_time=2.0, window=a
         client.run(_extract, fmu_bytes)
         bar = _Progress(len(points), progress)
         t0 = time.perf_counter()
-        futures = [client.submit(run_point, data, point, plan, pure=False) for point in points]
-        index = {f.key: i for i, f in enumerate(futures)}
+        if batch is None:
+            batch = max(1, min(8, len(points) // (8 * max(workers, 1))))
+        chunks = [range(k, min(k + batch, len(points))) for k in range(0, len(points), batch)]
+        futures = [client.submit(run_batch, data, [points[i] for i in chunk], plan, pure=False) for chunk in chunks]
+        chunk_of = {f.key: chunk for f, chunk in zip(futures, chunks)}
         results, missing = [None] * len(points), []
         for future in as_completed(futures):
-            i = index[future.key]
-            if future.status == "finished":
-                results[i] = future.result()
-            else:
-                missing.append((i, points[i], future.exception()))
-            bar.step()
+            chunk = chunk_of[future.key]
+            outcomes = future.result() if future.status == "finished" else [(False, future.exception())] * len(chunk)
+            for i, (ok, value) in zip(chunk, outcomes):
+                if ok:
+                    results[i] = value
+                else:
+                    missing.append((i, points[i], value))
+                bar.step()
         wall = time.perf_counter() - t0
     finally:
         if cluster is not None:
