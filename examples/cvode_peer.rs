@@ -334,7 +334,7 @@ fn stepper_seconds(sys: &impl OdeSystem<N_STATES>, repeats: usize) -> (f64, u64)
 /// Time each part of our step over the states of a real 2 s run at tolerance 1e-6.
 fn profile(model: &VibrationTable, repeats: usize) {
     let settings = SolverSettings::default();
-    let plant = Plant { model, inputs: Inputs::default(), rates: [0.0; 3], t_ref: 0.0 };
+    let plant = Plant { model, inputs: Inputs::default(), rates: [0.0; vibtable::model::N_INPUTS], t_ref: 0.0 };
     // The states and step sizes of a run, one step per call (advance to just past the current
     // time, landing only on 2 s).
     let mut integ = Rosenbrock::new(settings.tableau, tolerances(settings.tolerance), 0.0, State::zeros());

@@ -2,7 +2,7 @@
 
 use crate::fmi2::instance::LOG_CATEGORIES;
 use crate::fmi2::variables::{self, Binding, Causality, Derived, Initial, InputId, VarType, Variable};
-use crate::model::{idx, Inputs, Params, State, VibrationTable, N_STATES};
+use crate::model::{idx, Inputs, Params, State, VibrationTable, N_INPUTS, N_STATES};
 use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, Event};
 use quick_xml::Writer;
 
@@ -44,11 +44,29 @@ struct Sparsity {
     derivative: Vec<(Vec<usize>, Vec<InputId>)>,
     /// Probe results for the derived outputs, per state: (perturbed outputs - base) != 0.
     outputs: Vec<Vec<(crate::model::Outputs, crate::model::Outputs)>>,
+    /// The same per input (direct feedthrough).
+    input_probes: Vec<Vec<(crate::model::Outputs, crate::model::Outputs)>>,
     /// The same per model parameter (a Real one moved by 1e-3 of its size, a Boolean flipped).
     parameters: Vec<(&'static Variable, Vec<(crate::model::Outputs, crate::model::Outputs)>)>,
 }
 
-const INPUTS: [InputId; 3] = [InputId::Omega0, InputId::USupply, InputId::MExt];
+const INPUTS: [InputId; N_INPUTS] = [
+    InputId::Omega0,
+    InputId::USupply,
+    InputId::MExt,
+    InputId::XFound,
+    InputId::YFound,
+    InputId::PhiFound,
+    InputId::XFoundDot,
+    InputId::YFoundDot,
+    InputId::PhiFoundDot,
+];
+
+/// Inputs away from zero and symmetry (a moving foundation, a torque on the shaft).
+fn generic_inputs() -> Inputs {
+    let base = crate::model::Base { q: [2.1e-5, -3.2e-5, 1.3e-5], qd: [1.1e-3, -2.3e-3, 4.7e-4] };
+    Inputs { m_ext: 2.5, base, ..Inputs::default() }
+}
 
 fn generic_state() -> State {
     State::from_column_slice(&[1.1e-4, -2.3e-4, 1.7e-4, 0.83, 0.011, 0.027, 0.079, 0.063, 301.3, -0.019, 0.61, -0.43])
@@ -67,9 +85,10 @@ fn variants() -> [Params; 4] {
 impl Sparsity {
     fn compute() -> Sparsity {
         let y = generic_state();
-        let inputs = Inputs { m_ext: 2.5, ..Inputs::default() };
+        let inputs = generic_inputs();
         let mut derivative = vec![(vec![], vec![]); N_STATES];
         let mut outputs = vec![vec![]; N_STATES];
+        let mut input_probes = vec![vec![]; N_INPUTS];
         let mut parameters: Vec<_> =
             variables::variables().iter().filter(|v| is_model_parameter(v)).map(|v| (v, vec![])).collect();
         for p in variants() {
@@ -78,13 +97,18 @@ impl Sparsity {
             let sens = model.input_sensitivity(&y, &inputs);
             for (i, (states, ins)) in derivative.iter_mut().enumerate() {
                 states.extend((0..N_STATES).filter(|&j| jac[(i, j)] != 0.0));
-                ins.extend((0..3).filter(|&k| sens[(i, k)] != 0.0).map(|k| INPUTS[k]));
+                ins.extend((0..N_INPUTS).filter(|&k| sens[(i, k)] != 0.0).map(|k| INPUTS[k]));
             }
             let base = model.outputs(&y, &inputs);
             for (j, probes) in outputs.iter_mut().enumerate() {
                 let mut shifted = y;
                 shifted[j] += 1e-3 * (y[j].abs() + crate::simulation::NOMINALS[j]);
                 probes.push((base, model.outputs(&shifted, &inputs)));
+            }
+            for (k, probes) in input_probes.iter_mut().enumerate() {
+                let mut moved = inputs;
+                moved.set(k, inputs.get(k) + 1e-3 * (inputs.get(k).abs() + 1e-3));
+                probes.push((base, model.outputs(&y, &moved)));
             }
             for (v, probes) in parameters.iter_mut() {
                 let mut moved = p;
@@ -101,7 +125,7 @@ impl Sparsity {
                 probes.push((base, VibrationTable::new(moved).outputs(&y, &inputs)));
             }
         }
-        Sparsity { derivative, outputs, parameters }
+        Sparsity { derivative, outputs, input_probes, parameters }
     }
 
     /// The model parameters a derived quantity depends on (for <InitialUnknowns>).
@@ -114,17 +138,19 @@ impl Sparsity {
             .collect()
     }
 
-    /// (states, inputs) of a derived quantity. Inputs of outputs are their declared feedthrough.
+    /// (states, inputs) of a derived quantity: the inputs are its direct feedthrough.
     fn row(&self, d: Derived) -> (Vec<usize>, Vec<InputId>) {
         match d {
             Derived::Accel(k) => self.derivative[idx::X1_DOT + k].clone(),
             Derived::FluxRate(k) => self.derivative[idx::FLUX_X + k].clone(),
             _ => {
                 let value = |o: &crate::model::Outputs| variables::derived_value(d, o, 9.81);
-                let states = (0..N_STATES)
-                    .filter(|&j| self.outputs[j].iter().any(|(base, probe)| value(base) != value(probe)))
-                    .collect();
-                (states, vec![])
+                let moves = |probes: &Vec<(crate::model::Outputs, crate::model::Outputs)>| {
+                    probes.iter().any(|(base, probe)| value(base) != value(probe))
+                };
+                let states = (0..N_STATES).filter(|&j| moves(&self.outputs[j])).collect();
+                let inputs = (0..N_INPUTS).filter(|&k| moves(&self.input_probes[k])).map(|k| INPUTS[k]).collect();
+                (states, inputs)
             }
         }
     }
@@ -322,10 +348,7 @@ pub fn render_with(opts: &RenderOptions) -> String {
     let knowns = |v: &Variable| -> (Vec<usize>, Vec<usize>) {
         let (states, inputs): (Vec<usize>, Vec<InputId>) = match v.binding {
             Binding::State(i) => (vec![i], vec![]),
-            Binding::Derived(d) => {
-                let row = sparsity.row(d);
-                (row.0, row.1.into_iter().chain(v.feedthrough.iter().copied()).collect())
-            }
+            Binding::Derived(d) => sparsity.row(d),
             _ => (vec![], vec![]),
         };
         let mut s: Vec<usize> = states.into_iter().map(state_index).collect();

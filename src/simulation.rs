@@ -4,7 +4,7 @@
 //! a master passed) over a communication step. [`Simulation`] owns the model, the inputs and the
 //! integrator, and is all that the FMI layer drives.
 
-use crate::model::{idx, Inputs, State, VibrationTable, N_STATES};
+use crate::model::{idx, Inputs, State, VibrationTable, N_INPUTS, N_STATES};
 use crate::solver::{tableau, OdeSystem, Rosenbrock, SecondOrder, StepError, Tableau, Tolerances};
 use nalgebra::{SMatrix, SVector};
 
@@ -43,8 +43,8 @@ pub fn tolerances(tol: f64) -> Tolerances<N_STATES> {
 pub struct Plant<'a> {
     pub model: &'a VibrationTable,
     pub inputs: Inputs,
-    /// d/dt of (omega0, u_supply, M_ext).
-    pub rates: [f64; 3],
+    /// d/dt of the inputs, in the order of [`crate::model::INPUT_NAMES`].
+    pub rates: [f64; N_INPUTS],
     pub t_ref: f64,
 }
 
@@ -52,9 +52,9 @@ impl Plant<'_> {
     pub fn inputs_at(&self, t: f64) -> Inputs {
         let dt = t - self.t_ref;
         let mut inputs = self.inputs;
-        inputs.supply.omega0 += self.rates[0] * dt;
-        inputs.supply.u_supply += self.rates[1] * dt;
-        inputs.m_ext += self.rates[2] * dt;
+        for (k, rate) in self.rates.iter().enumerate().filter(|(_, r)| **r != 0.0) {
+            inputs.set(k, inputs.get(k) + rate * dt);
+        }
         inputs
     }
 
@@ -75,7 +75,7 @@ impl OdeSystem<N_STATES> for Plant<'_> {
         let inputs = self.inputs_at(t);
         let jac = self.model.jacobian_with(y, &inputs, Some(f));
         let dfdt = if self.ramped() {
-            self.model.input_sensitivity(y, &inputs) * SVector::<f64, 3>::from(self.rates)
+            self.model.input_sensitivity(y, &inputs) * SVector::<f64, N_INPUTS>::from(self.rates)
         } else {
             State::zeros()
         };
@@ -109,7 +109,7 @@ impl Default for SolverSettings {
 pub struct Simulation {
     pub model: VibrationTable,
     pub inputs: Inputs,
-    pub rates: [f64; 3],
+    pub rates: [f64; N_INPUTS],
     pub integrator: Rosenbrock<N_STATES>,
     pub t_comm: f64,
     pub y_comm: State,
@@ -125,7 +125,7 @@ impl Simulation {
         Simulation {
             model,
             inputs,
-            rates: [0.0; 3],
+            rates: [0.0; N_INPUTS],
             integrator,
             t_comm: t0,
             y_comm: y0,

@@ -248,7 +248,7 @@ fn other_parameter_sets_agree_with_an_independent_integrator() {
     let slow_supply = (
         vec![("omega0", 250.0), ("Mmax", 25.0), ("mu2", 0.01), ("s_k", 0.3)],
         Params { Mmax: 25.0, mu2: 0.01, s_k: 0.3, ..Params::default() },
-        Inputs { supply: vibtable::model::Supply { omega0: 250.0, u_supply: 1.0 }, m_ext: 0.0 },
+        Inputs { supply: vibtable::model::Supply { omega0: 250.0, u_supply: 1.0 }, m_ext: 0.0, ..Inputs::default() },
     );
     let names = ["x1", "y1", "phi1", "phi2", "phi3", "x1_dot", "y1_dot", "phi1_dot", "phi2_dot", "phi3_dot"];
     for (start, params, inputs) in [loaded, slow_supply] {

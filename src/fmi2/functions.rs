@@ -897,7 +897,7 @@ pub extern "C" fn fmi2DoStep(
         let result = inst.do_step(current_communication_point, communication_step_size);
         // Input derivatives hold for one communication step; afterwards inputs are held again
         // unless the master sets new ones.
-        inst.now.sim.rates = [0.0; 3];
+        inst.now.sim.rates = [0.0; crate::model::N_INPUTS];
         result
     })
 }

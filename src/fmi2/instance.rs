@@ -327,12 +327,7 @@ impl Instance {
     }
 
     fn input_value(&self, id: InputId) -> f64 {
-        let inputs = &self.now.sim.inputs;
-        match id {
-            InputId::Omega0 => inputs.supply.omega0,
-            InputId::USupply => inputs.supply.u_supply,
-            InputId::MExt => inputs.m_ext,
-        }
+        self.now.sim.inputs.get(id as usize)
     }
 
     pub fn get_real(&self, vrs: &[u32], values: &mut [f64]) -> Answer {
@@ -479,11 +474,7 @@ impl Instance {
                 Binding::Input(id) => {
                     let inputs = &mut next.sim.inputs;
                     let old = self.input_value(id);
-                    match id {
-                        InputId::Omega0 => inputs.supply.omega0 = value,
-                        InputId::USupply => inputs.supply.u_supply = value,
-                        InputId::MExt => inputs.m_ext = value,
-                    }
+                    inputs.set(id as usize, value);
                     inputs.validate().or_else(refuse)?;
                     inputs_changed |= old != value;
                 }
@@ -662,7 +653,7 @@ impl Instance {
     /// states and inputs, exactly (`VibrationTable::outputs_directional`).
     pub fn directional_derivative(&self, unknowns: &[u32], knowns: &[u32], seed: &[f64], out: &mut [f64]) -> Answer {
         let mut dy = State::zeros();
-        let mut du = [0.0; 3];
+        let mut du = [0.0; crate::model::N_INPUTS];
         let mut by_parameters = vec![];
         // FMI 2.0.4 section 2.1.9: in Initialization Mode the knowns are those of
         // <InitialUnknowns>, which include the parameters; afterwards states and inputs.

@@ -10,15 +10,16 @@
 //! A state saved in one process restores in another and steps on bit for bit.
 
 use super::instance::{states, Experiment, Snapshot};
-use crate::model::{Inputs, Params, Supply, VibrationTable, N_STATES, PARAMETERS};
+use crate::model::{Inputs, Params, VibrationTable, N_INPUTS, N_STATES, PARAMETERS};
 use crate::simulation::Simulation;
 use crate::solver::{tableau, DenseSegment, Rosenbrock, Stats, Tolerances};
 use nalgebra::SVector;
 
 const MAGIC: &[u8; 8] = b"VTFMUSTA";
 /// 3: the motor parameter omega_nom joined the parameters (v2 states are refused: their
-/// parameter set and motor law are another build's).
-pub const FORMAT_VERSION: u32 = 3;
+/// parameter set and motor law are another build's). 4: the six base-motion inputs of the
+/// foundation and their rates follow the three inputs of v3.
+pub const FORMAT_VERSION: u32 = 4;
 const HEADER: usize = 16;
 const TRAILER: usize = 8;
 
@@ -127,9 +128,7 @@ fn write_snapshot(w: &mut Writer, s: &Snapshot) {
     w.bool(s.terminate_requested);
     w.bool(s.model_exchange);
     let sim = &s.sim;
-    w.f64(sim.inputs.supply.omega0);
-    w.f64(sim.inputs.supply.u_supply);
-    w.f64(sim.inputs.m_ext);
+    (0..N_INPUTS).for_each(|k| w.f64(sim.inputs.get(k)));
     sim.rates.iter().for_each(|&r| w.f64(r));
     let integ = &sim.integrator;
     let tab = tableau::ALL.iter().position(|t| t.name == integ.tableau.name).expect("a known tableau");
@@ -200,14 +199,20 @@ fn read_snapshot(r: &mut Reader) -> Parse<Snapshot> {
     let experiment = Experiment { tolerance: r.opt()?, start_time: r.f64()?, stop_time: r.opt()? };
     let terminate_requested = r.bool()?;
     let model_exchange = r.bool()?;
-    let inputs = Inputs { supply: Supply { omega0: r.f64()?, u_supply: r.f64()? }, m_ext: r.f64()? };
+    let mut inputs = Inputs::default();
+    for k in 0..N_INPUTS {
+        inputs.set(k, r.f64()?);
+    }
     if state & (states::INSTANTIATED | states::INITIALIZATION_MODE) != 0 {
         // As fmi2SetReal: before initialization ends the supply is checked as a whole later.
         inputs.validate()?;
     } else {
         inputs.validate_with(&params)?;
     }
-    let rates = [r.f64()?, r.f64()?, r.f64()?];
+    let mut rates = [0.0; N_INPUTS];
+    for rate in rates.iter_mut() {
+        *rate = r.f64()?;
+    }
     let integ_tab = r.u32()? as usize;
     let integ_tab = *tableau::ALL.get(integ_tab).ok_or(format!("tableau {integ_tab} is unknown"))?;
     let tol = Tolerances { rtol: r.vec()?, atol: r.vec()? };

@@ -94,12 +94,18 @@ impl Variable {
     }
 }
 
-/// Inputs of the FMU, in the order of `Plant::rates`.
+/// Inputs of the FMU, in the order of `Plant::rates` and `model::INPUT_NAMES`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum InputId {
     Omega0 = 0,
     USupply = 1,
     MExt = 2,
+    XFound = 3,
+    YFound = 4,
+    PhiFound = 5,
+    XFoundDot = 6,
+    YFoundDot = 7,
+    PhiFoundDot = 8,
 }
 
 /// Quantities computed from the state and the inputs.
@@ -149,13 +155,7 @@ pub struct Variable {
     pub start: Option<f64>,
     pub min: Option<f64>,
     pub max: Option<f64>,
-    /// Inputs that act on this output without delay (direct feedthrough).
-    pub feedthrough: &'static [InputId],
 }
-
-/// Inputs with direct feedthrough to everything that depends on the shaft torque: the motor's
-/// torque is -2 Mmax psi Y with psi = u_supply omega_nom/omega0, an external drive's is M_ext.
-const TORQUE_INPUTS: &[InputId] = &[InputId::Omega0, InputId::USupply, InputId::MExt];
 
 pub const MODEL_IDENTIFIER: &str = "VibrationTable";
 
@@ -223,6 +223,12 @@ const VALUE_REFERENCES: &[(&str, u32)] = &[
     ("k_load", 56),
     ("tolerance", 57),
     ("omega_nom", 58),
+    ("x_found", 59),
+    ("y_found", 60),
+    ("phi_found", 61),
+    ("x_found_dot", 62),
+    ("y_found_dot", 63),
+    ("phi_found_dot", 64),
     ("solver_method", 0),
     ("gravity_as_printed", 0),
     ("external_torque", 1),
@@ -273,7 +279,6 @@ impl Builder {
             start,
             min: None,
             max: None,
-            feedthrough: &[],
         });
         self.vars.last_mut().unwrap()
     }
@@ -300,14 +305,6 @@ impl Builder {
         unit: &'static str,
         desc: &'static str,
     ) {
-        let feedthrough = match d {
-            Derived::Torque | Derived::Accel(_) | Derived::Overload | Derived::DrivePower => TORQUE_INPUTS,
-            Derived::Foundation(_)
-            | Derived::Dissipated
-            | Derived::Loss(_)
-            | Derived::Energy
-            | Derived::FluxRate(_) => &[],
-        };
         self.push(
             name,
             VarType::Real,
@@ -318,8 +315,7 @@ impl Builder {
             unit,
             desc,
             None,
-        )
-        .feedthrough = feedthrough;
+        );
     }
 }
 
@@ -411,6 +407,34 @@ fn build() -> Vec<Variable> {
         "External drive torque on the shaft, used when external_torque is true",
         Some(0.0),
     );
+    // The foundation's motion under the isolators (model-notes 3b): a foundation or building
+    // model outputs its displacement and its rate; the isolators act on the relative motion.
+    let base_inputs: [(&str, InputId, &str, &str); 6] = [
+        ("x_found", InputId::XFound, "m", "Horizontal displacement of the foundation under the isolators"),
+        ("y_found", InputId::YFound, "m", "Vertical displacement of the foundation under the isolators"),
+        ("phi_found", InputId::PhiFound, "rad", "Rocking angle of the foundation under the isolators"),
+        (
+            "x_found_dot",
+            InputId::XFoundDot,
+            "m/s",
+            "Horizontal velocity of the foundation (its model's output; not derived from x_found)",
+        ),
+        (
+            "y_found_dot",
+            InputId::YFoundDot,
+            "m/s",
+            "Vertical velocity of the foundation (its model's output; not derived from y_found)",
+        ),
+        (
+            "phi_found_dot",
+            InputId::PhiFoundDot,
+            "rad/s",
+            "Rocking rate of the foundation (its model's output; not derived from phi_found)",
+        ),
+    ];
+    for (name, id, unit, desc) in base_inputs {
+        b.push(name, VarType::Real, Input, Variability::Continuous, None, Binding::Input(id), unit, desc, Some(0.0));
+    }
 
     for info in PARAMETERS {
         let v = b.push(

@@ -4,6 +4,7 @@
 //! consistent form (from the potential g (m2 y2 + m3 y3)) or the paper's printed (2.20).
 
 use super::params::Params;
+use super::Base;
 use nalgebra::{Matrix4, Matrix5, SMatrix, Vector4, Vector5};
 
 pub type Vec5 = Vector5<f64>;
@@ -198,10 +199,10 @@ impl SmallAngleMass {
     }
 
     /// The generalised accelerations: [`forces`] solved with the mass matrix.
-    pub fn accelerations(&self, p: &Params, q: &Vec5, qd: &Vec5, torque: f64) -> Vec5 {
+    pub fn accelerations(&self, p: &Params, q: &Vec5, qd: &Vec5, torque: f64, base: &Base) -> Vec5 {
         let trig = trig_of(q);
         let (_, g) = self.coupling(trig[1]);
-        let mut rhs = applied_forces(p, &trig, q, qd, torque);
+        let mut rhs = applied_forces(p, &trig, q, qd, torque, base);
         let w2 = qd[PHI2] * qd[PHI2];
         for (i, &row) in REST.iter().enumerate() {
             rhs[row] -= g[i] * w2;
@@ -323,18 +324,34 @@ fn gravity(p: &Params, trig: &Trig) -> Gravity {
     }
 }
 
-/// The applied generalised forces: isolators, bearing friction, drive torque and gravity.
-fn applied_forces(p: &Params, trig: &Trig, q: &Vec5, qd: &Vec5, torque: f64) -> Vec5 {
+/// The isolators' stretch: the table's translation and rocking relative to the foundation's
+/// (model-notes 3b; coordinates absolute, so a fixed foundation is `base` at zero) and the rates.
+fn isolator_stretch(q: &Vec5, qd: &Vec5, base: &Base) -> ([f64; 3], [f64; 3]) {
+    let rows = [X1, Y1, PHI1];
+    ([0, 1, 2].map(|k| q[rows[k]] - base.q[k]), [0, 1, 2].map(|k| qd[rows[k]] - base.qd[k]))
+}
+
+/// The applied generalised forces: isolators (on the motion relative to the foundation),
+/// bearing friction, drive torque and gravity.
+fn applied_forces(p: &Params, trig: &Trig, q: &Vec5, qd: &Vec5, torque: f64, base: &Base) -> Vec5 {
     let w = qd[PHI2];
     let hi3_sq = p.Hi3 * p.Hi3;
     let grav = gravity(p, trig);
+    let (r, rd) = isolator_stretch(q, qd, base);
     Vec5::new(
-        -2.0 * p.cx * q[X1] - 2.0 * p.mux * qd[X1],
-        -2.0 * p.cy * q[Y1] - 2.0 * p.muy * qd[Y1],
-        -2.0 * p.cy * hi3_sq * q[PHI1] - 2.0 * p.muy * hi3_sq * qd[PHI1] - p.mu2 * (qd[PHI1] - w) + grav.force[0],
+        -2.0 * p.cx * r[0] - 2.0 * p.mux * rd[0],
+        -2.0 * p.cy * r[1] - 2.0 * p.muy * rd[1],
+        -2.0 * p.cy * hi3_sq * r[2] - 2.0 * p.muy * hi3_sq * rd[2] - p.mu2 * (qd[PHI1] - w) + grav.force[0],
         torque - p.mu2 * (w - qd[PHI1]) - p.mu3 * (w - qd[PHI3]) + grav.force[1],
         -p.mu3 * (qd[PHI3] - w) + grav.force[2],
     )
+}
+
+/// d(applied forces)/d(base): the foundation's coordinates (x0, y0, phi0) and rates, as the
+/// three rows (X1, Y1, PHI1) they act on with their coefficients: (row, d/d coordinate, d/d rate).
+pub fn base_coefficients(p: &Params) -> [(usize, f64, f64); 3] {
+    let hi3_sq = p.Hi3 * p.Hi3;
+    [(X1, 2.0 * p.cx, 2.0 * p.mux), (Y1, 2.0 * p.cy, 2.0 * p.muy), (PHI1, 2.0 * p.cy * hi3_sq, 2.0 * p.muy * hi3_sq)]
 }
 
 fn applied_forces_jacobian(p: &Params, trig: &Trig) -> (Mat5, Mat5) {
@@ -399,14 +416,14 @@ fn inertial_forces_jacobian(terms: &MassTerms, hessian: &MassHessian, qd: &Vec5)
 
 /// Right-hand side of the mechanics for coordinates `q`, velocities `qd` and shaft torque:
 /// applied forces minus the inertial terms.
-pub fn forces(p: &Params, q: &Vec5, qd: &Vec5, torque: f64) -> Vec5 {
+pub fn forces(p: &Params, q: &Vec5, qd: &Vec5, torque: f64, base: &Base) -> Vec5 {
     let terms = mass_terms(p, q);
-    applied_forces(p, &terms.trig, q, qd, torque) - inertial_forces(&terms, qd)
+    applied_forces(p, &terms.trig, q, qd, torque, base) - inertial_forces(&terms, qd)
 }
 
 /// The same, reusing mass terms already computed.
-pub fn forces_with(p: &Params, terms: &MassTerms, q: &Vec5, qd: &Vec5, torque: f64) -> Vec5 {
-    applied_forces(p, &terms.trig, q, qd, torque) - inertial_forces(terms, qd)
+pub fn forces_with(p: &Params, terms: &MassTerms, q: &Vec5, qd: &Vec5, torque: f64, base: &Base) -> Vec5 {
+    applied_forces(p, &terms.trig, q, qd, torque, base) - inertial_forces(terms, qd)
 }
 
 /// Partial derivatives of [`forces`]: (d rhs/d q, d rhs/d qd). The torque enters rhs4 with
@@ -417,25 +434,29 @@ pub fn forces_jacobian(p: &Params, terms: &MassTerms, q: &Vec5, qd: &Vec5) -> (M
     (aq - cq, aqd - cqd)
 }
 
-/// Potential energy of the isolators and of gravity, consistent with [`forces`] when the
-/// consistent gravity is selected (zero at rest with phi2 = 0 up to the constant m3 g eps sin 0).
-pub fn potential_energy(p: &Params, q: &Vec5) -> f64 {
+/// Potential energy of the isolators (on their stretch relative to the foundation) and of
+/// gravity, consistent with [`forces`] when the consistent gravity is selected (zero at rest with
+/// phi2 = 0 up to the constant m3 g eps sin 0).
+pub fn potential_energy(p: &Params, q: &Vec5, base: &Base) -> f64 {
     let m23 = p.m2 + p.m3;
-    p.cx * q[X1] * q[X1]
-        + p.cy * q[Y1] * q[Y1]
-        + p.cy * p.Hi3 * p.Hi3 * q[PHI1] * q[PHI1]
+    let (r, _) = isolator_stretch(q, q, base);
+    p.cx * r[0] * r[0]
+        + p.cy * r[1] * r[1]
+        + p.cy * p.Hi3 * p.Hi3 * r[2] * r[2]
         + m23 * p.g * p.H12 * (1.0 - q[PHI1].cos())
         + p.m3 * p.g * p.eps * q[PHI2].sin()
         + p.m3 * p.g * p.H23 * (1.0 - q[PHI3].cos())
 }
 
-/// Gradient of [`potential_energy`] by q (its exact derivative, term by term).
-pub fn potential_gradient(p: &Params, q: &Vec5) -> Vec5 {
+/// Gradient of [`potential_energy`] by q (its exact derivative, term by term); by the
+/// foundation's coordinates it is minus the isolator terms.
+pub fn potential_gradient(p: &Params, q: &Vec5, base: &Base) -> Vec5 {
     let m23 = p.m2 + p.m3;
+    let (r, _) = isolator_stretch(q, q, base);
     Vec5::new(
-        2.0 * p.cx * q[X1],
-        2.0 * p.cy * q[Y1],
-        2.0 * p.cy * p.Hi3 * p.Hi3 * q[PHI1] + m23 * p.g * p.H12 * q[PHI1].sin(),
+        2.0 * p.cx * r[0],
+        2.0 * p.cy * r[1],
+        2.0 * p.cy * p.Hi3 * p.Hi3 * r[2] + m23 * p.g * p.H12 * q[PHI1].sin(),
         p.m3 * p.g * p.eps * q[PHI2].cos(),
         p.m3 * p.g * p.H23 * q[PHI3].sin(),
     )
@@ -447,40 +468,46 @@ pub fn kinetic_energy(p: &Params, q: &Vec5, qd: &Vec5) -> f64 {
 }
 
 /// Dissipated power of each damper: (isolators x, isolators y, rocking, bearing table-shaft,
-/// bearing shaft-pendulum), all in W and non-negative.
-pub fn dissipation(p: &Params, qd: &Vec5) -> [f64; 5] {
+/// bearing shaft-pendulum), all in W and non-negative; the isolators on the rates relative to
+/// the foundation.
+pub fn dissipation(p: &Params, qd: &Vec5, base: &Base) -> [f64; 5] {
+    let (_, rd) = isolator_stretch(qd, qd, base);
     let rel2 = qd[PHI2] - qd[PHI1];
     let rel3 = qd[PHI2] - qd[PHI3];
     [
-        2.0 * p.mux * qd[X1] * qd[X1],
-        2.0 * p.muy * qd[Y1] * qd[Y1],
-        2.0 * p.muy * p.Hi3 * p.Hi3 * qd[PHI1] * qd[PHI1],
+        2.0 * p.mux * rd[0] * rd[0],
+        2.0 * p.muy * rd[1] * rd[1],
+        2.0 * p.muy * p.Hi3 * p.Hi3 * rd[2] * rd[2],
         p.mu2 * rel2 * rel2,
         p.mu3 * rel3 * rel3,
     ]
 }
 
-/// Directional derivative of [`dissipation`] along a change `dqd` of the velocities.
-pub fn dissipation_derivative(p: &Params, qd: &Vec5, dqd: &Vec5) -> [f64; 5] {
+/// Directional derivative of [`dissipation`] along a change `dqd` of the velocities and
+/// `dbase_rates` of the foundation's rates.
+pub fn dissipation_derivative(p: &Params, qd: &Vec5, dqd: &Vec5, base: &Base, dbase_rates: &[f64; 3]) -> [f64; 5] {
+    let (_, rd) = isolator_stretch(qd, qd, base);
+    let drd = [dqd[X1] - dbase_rates[0], dqd[Y1] - dbase_rates[1], dqd[PHI1] - dbase_rates[2]];
     let (rel2, drel2) = (qd[PHI2] - qd[PHI1], dqd[PHI2] - dqd[PHI1]);
     let (rel3, drel3) = (qd[PHI2] - qd[PHI3], dqd[PHI2] - dqd[PHI3]);
     [
-        4.0 * p.mux * qd[X1] * dqd[X1],
-        4.0 * p.muy * qd[Y1] * dqd[Y1],
-        4.0 * p.muy * p.Hi3 * p.Hi3 * qd[PHI1] * dqd[PHI1],
+        4.0 * p.mux * rd[0] * drd[0],
+        4.0 * p.muy * rd[1] * drd[1],
+        4.0 * p.muy * p.Hi3 * p.Hi3 * rd[2] * drd[2],
         2.0 * p.mu2 * rel2 * drel2,
         2.0 * p.mu3 * rel3 * drel3,
     ]
 }
 
 /// Forces and moment that the isolators pass to the foundation: (Fx, Fy, M), positive along the
-/// table's coordinates.
-pub fn foundation_loads(p: &Params, q: &Vec5, qd: &Vec5) -> [f64; 3] {
+/// table's coordinates, from the stretch and its rate relative to the foundation (model-notes 3b).
+pub fn foundation_loads(p: &Params, q: &Vec5, qd: &Vec5, base: &Base) -> [f64; 3] {
     let hi3_sq = p.Hi3 * p.Hi3;
+    let (r, rd) = isolator_stretch(q, qd, base);
     [
-        2.0 * (p.cx * q[X1] + p.mux * qd[X1]),
-        2.0 * (p.cy * q[Y1] + p.muy * qd[Y1]),
-        2.0 * hi3_sq * (p.cy * q[PHI1] + p.muy * qd[PHI1]),
+        2.0 * (p.cx * r[0] + p.mux * rd[0]),
+        2.0 * (p.cy * r[1] + p.muy * rd[1]),
+        2.0 * hi3_sq * (p.cy * r[2] + p.muy * rd[2]),
     ]
 }
 

@@ -38,21 +38,61 @@ pub mod idx {
 pub const STATE_NAMES: [&str; N_STATES] =
     ["x1", "y1", "phi1", "phi2", "phi3", "x1_dot", "y1_dot", "phi1_dot", "phi2_dot", "phi3_dot", "flux_X", "flux_Y"];
 
+/// The foundation's motion under the isolators (model-notes 3b): its translation and rocking
+/// (x0, y0, phi0), absolute like x1, y1, phi1, and their rates (given by the foundation's model,
+/// not derived here). Zero: the fixed foundation of the paper.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Base {
+    pub q: [f64; 3],
+    pub qd: [f64; 3],
+}
+
+/// Number of inputs, in the order of [`Inputs::get`] and [`INPUT_NAMES`].
+pub const N_INPUTS: usize = 9;
+
+/// The inputs' names as the FMU shows them, in the order of [`Inputs::get`].
+pub const INPUT_NAMES: [&str; N_INPUTS] =
+    ["omega0", "u_supply", "M_ext", "x_found", "y_found", "phi_found", "x_found_dot", "y_found_dot", "phi_found_dot"];
+
 /// The inputs of the model, held or interpolated by the caller.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Inputs {
     pub supply: Supply,
     /// External shaft torque, N m, used when `Params::external_torque` is set.
     pub m_ext: f64,
+    /// The foundation's motion.
+    pub base: Base,
 }
 
 impl Default for Inputs {
     fn default() -> Self {
-        Inputs { supply: Supply::default(), m_ext: 0.0 }
+        Inputs { supply: Supply::default(), m_ext: 0.0, base: Base::default() }
     }
 }
 
 impl Inputs {
+    /// Input k in the order of [`INPUT_NAMES`].
+    pub fn get(&self, k: usize) -> f64 {
+        match k {
+            0 => self.supply.omega0,
+            1 => self.supply.u_supply,
+            2 => self.m_ext,
+            3..=5 => self.base.q[k - 3],
+            _ => self.base.qd[k - 6],
+        }
+    }
+
+    /// Set input k in the order of [`INPUT_NAMES`].
+    pub fn set(&mut self, k: usize, value: f64) {
+        match k {
+            0 => self.supply.omega0 = value,
+            1 => self.supply.u_supply = value,
+            2 => self.m_ext = value,
+            3..=5 => self.base.q[k - 3] = value,
+            _ => self.base.qd[k - 6] = value,
+        }
+    }
+
     pub fn validate(&self) -> Result<(), String> {
         let s = &self.supply;
         if !(s.omega0.is_finite() && s.omega0 > 0.0) {
@@ -63,6 +103,9 @@ impl Inputs {
         }
         if !self.m_ext.is_finite() {
             return Err(format!("M_ext = {} must be finite", self.m_ext));
+        }
+        if let Some(k) = (3..N_INPUTS).find(|&k| !self.get(k).is_finite()) {
+            return Err(format!("{} = {} must be finite", INPUT_NAMES[k], self.get(k)));
         }
         Ok(())
     }
@@ -160,14 +203,14 @@ impl VibrationTable {
 
     /// Generalised accelerations solved from the mass matrix: by block elimination in the
     /// small-angle model, by Cholesky (it is SPD) with the exact kinematics.
-    fn accelerations(&self, y: &State, torque: f64) -> (Vec5, Vec5) {
+    fn accelerations(&self, y: &State, torque: f64, base: &Base) -> (Vec5, Vec5) {
         let p = &self.params;
         let (q, qd) = split(y);
         let qdd = match &self.small_angle {
-            Some(small) => small.accelerations(p, &q, &qd, torque),
+            Some(small) => small.accelerations(p, &q, &qd, torque, base),
             None => {
                 let terms = mechanics::mass_terms(p, &q);
-                MassSolver::new(terms.m).solve(&mechanics::forces_with(p, &terms, &q, &qd, torque))
+                MassSolver::new(terms.m).solve(&mechanics::forces_with(p, &terms, &q, &qd, torque, base))
             }
         };
         (qdd, qd)
@@ -176,7 +219,7 @@ impl VibrationTable {
     /// dy/dt.
     pub fn derivatives(&self, y: &State, inputs: &Inputs) -> State {
         let torque = self.shaft_torque(y, inputs);
-        let (qdd, qd) = self.accelerations(y, torque);
+        let (qdd, qd) = self.accelerations(y, torque, &inputs.base);
         let mut dy = State::zeros();
         dy.fixed_rows_mut::<5>(0).copy_from(&qd);
         dy.fixed_rows_mut::<5>(5).copy_from(&qdd);
@@ -218,7 +261,7 @@ impl VibrationTable {
         if let Some(small) = &self.small_angle {
             let qdd = match f {
                 Some(f) => f.fixed_rows::<5>(5).into_owned(),
-                None => self.accelerations(y, self.shaft_torque(y, inputs)).0,
+                None => self.accelerations(y, self.shaft_torque(y, inputs), &inputs.base).0,
             };
             let rows = small.jacobian(p, &q, &qd, &qdd, torque_dy);
             jac.fixed_view_mut::<5, 10>(5, 0).copy_from(&rows.fixed_view::<5, 10>(0, 0));
@@ -231,7 +274,7 @@ impl VibrationTable {
             Some(f) => f.fixed_rows::<5>(5).into_owned(),
             None => {
                 let torque = self.shaft_torque(y, inputs);
-                chol.solve(&mechanics::forces_with(p, &terms, &q, &qd, torque))
+                chol.solve(&mechanics::forces_with(p, &terms, &q, &qd, torque, &inputs.base))
             }
         };
         let (mut dq, dqd) = mechanics::forces_jacobian(p, &terms, &q, &qd);
@@ -253,11 +296,19 @@ impl VibrationTable {
 
     /// Derivative of f with respect to the inputs (omega0, u_supply, M_ext), column-wise.
     /// Multiplied by the inputs' time derivatives it gives df/dt for interpolated inputs.
-    pub fn input_sensitivity(&self, y: &State, inputs: &Inputs) -> SMatrix<f64, N_STATES, 3> {
+    pub fn input_sensitivity(&self, y: &State, inputs: &Inputs) -> SMatrix<f64, N_STATES, N_INPUTS> {
         let p = &self.params;
-        let mut sens = SMatrix::<f64, N_STATES, 3>::zeros();
+        let mut sens = SMatrix::<f64, N_STATES, N_INPUTS>::zeros();
         let (q, _) = split(y);
         let chol = MassSolver::new(mechanics::mass_matrix(p, &q));
+        // The foundation's motion enters the isolator rows linearly (model-notes 3b).
+        for (k, (row, d_coordinate, d_rate)) in mechanics::base_coefficients(p).into_iter().enumerate() {
+            for (col, d) in [(3 + k, d_coordinate), (6 + k, d_rate)] {
+                let mut unit = Vec5::zeros();
+                unit[row] = d;
+                sens.fixed_view_mut::<5, 1>(5, col).copy_from(&chol.solve(&unit));
+            }
+        }
         if p.external_torque {
             let column = chol.solve(&Vec5::new(0.0, 0.0, 0.0, 1.0, 0.0));
             sens.fixed_view_mut::<5, 1>(5, 2).copy_from(&column);
@@ -281,17 +332,21 @@ impl VibrationTable {
     /// Time derivatives of the derived quantities along the solution through `y`, inputs held:
     /// d/dt g(y(t)) = g'(y) f(y), exactly.
     pub fn output_rates(&self, y: &State, inputs: &Inputs) -> Outputs {
-        self.outputs_directional(y, inputs, &self.derivatives(y, inputs), &[0.0; 3])
+        self.outputs_directional(y, inputs, &self.derivatives(y, inputs), &[0.0; N_INPUTS])
     }
 
     /// Exact directional derivative of every derived quantity at (y, inputs) along a change `dy`
-    /// of the state and `du` = (d omega0, d u_supply, d M_ext) of the inputs: the accelerations
+    /// of the state and `du` of the inputs (in the order of [`INPUT_NAMES`]): the accelerations
     /// and flux rates from the exact Jacobian and input sensitivity, the torque from the motor
     /// law, the loads, losses and energy from their closed forms (the loads are linear in the
     /// state, the losses quadratic in the velocities, the energy 1/2 qd' M(q) qd + V(q)).
-    pub fn outputs_directional(&self, y: &State, inputs: &Inputs, dy: &State, du: &[f64; 3]) -> Outputs {
+    pub fn outputs_directional(&self, y: &State, inputs: &Inputs, dy: &State, du: &[f64; N_INPUTS]) -> Outputs {
         let p = &self.params;
-        let df = self.jacobian(y, inputs) * dy + self.input_sensitivity(y, inputs) * SVector::<f64, 3>::from(*du);
+        let df =
+            self.jacobian(y, inputs) * dy + self.input_sensitivity(y, inputs) * SVector::<f64, N_INPUTS>::from(*du);
+        let base = &inputs.base;
+        // The change of the foundation's motion, and of the table's relative to it.
+        let dbase = Base { q: [du[3], du[4], du[5]], qd: [du[6], du[7], du[8]] };
         let (q, qd) = split(y);
         let (dq, dqd) = split(dy);
         let torque = self.shaft_torque(y, inputs);
@@ -310,13 +365,19 @@ impl VibrationTable {
         Outputs {
             torque: dtorque,
             accel: [df[5], df[6], df[7], df[8], df[9]],
-            // Linear in (q, qd) with no constant part: its derivative is itself at (dq, dqd).
-            foundation: mechanics::foundation_loads(p, &dq, &dqd),
+            // Linear in the stretch (q - base, qd - base rates) with no constant part: its
+            // derivative is itself at the changes.
+            foundation: mechanics::foundation_loads(p, &dq, &dqd, &dbase),
             drive_power: dtorque * qd[mechanics::PHI2] + torque * dqd[mechanics::PHI2],
-            dissipation: mechanics::dissipation_derivative(p, &qd, &dqd),
+            dissipation: mechanics::dissipation_derivative(p, &qd, &dqd, base, &dbase.qd),
             energy: qd.dot(&(terms.m * dqd))
                 + 0.5 * qd.dot(&(dmass * qd))
-                + mechanics::potential_gradient(p, &q).dot(&dq),
+                + mechanics::potential_gradient(p, &q, base).dot(&dq)
+                - mechanics::base_coefficients(p)
+                    .iter()
+                    .enumerate()
+                    .map(|(k, &(row, c, _))| c * (q[row] - base.q[k]) * dbase.q[k])
+                    .sum::<f64>(),
             flux_rate: [df[idx::FLUX_X], df[idx::FLUX_Y]],
         }
     }
@@ -341,15 +402,15 @@ impl VibrationTable {
     pub fn outputs(&self, y: &State, inputs: &Inputs) -> Outputs {
         let p = &self.params;
         let torque = self.shaft_torque(y, inputs);
-        let (qdd, qd) = self.accelerations(y, torque);
+        let (qdd, qd) = self.accelerations(y, torque, &inputs.base);
         let (q, _) = split(y);
         Outputs {
             torque,
             accel: [qdd[0], qdd[1], qdd[2], qdd[3], qdd[4]],
-            foundation: mechanics::foundation_loads(p, &q, &qd),
+            foundation: mechanics::foundation_loads(p, &q, &qd, &inputs.base),
             drive_power: torque * qd[mechanics::PHI2],
-            dissipation: mechanics::dissipation(p, &qd),
-            energy: mechanics::kinetic_energy(p, &q, &qd) + mechanics::potential_energy(p, &q),
+            dissipation: mechanics::dissipation(p, &qd, &inputs.base),
+            energy: mechanics::kinetic_energy(p, &q, &qd) + mechanics::potential_energy(p, &q, &inputs.base),
             flux_rate: if p.external_torque {
                 [0.0, 0.0]
             } else {

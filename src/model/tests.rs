@@ -121,29 +121,26 @@ fn input_sensitivity_matches_finite_differences() {
     let y = running_state();
     for p in parameter_sets() {
         let model = VibrationTable::new(p);
-        let base = Inputs { supply: Supply { omega0: 290.0, u_supply: 0.8 }, m_ext: 2.0 };
+        let base = moving_inputs();
         let exact = model.input_sensitivity(&y, &base);
-        for k in 0..3 {
-            let h = 1e-6;
+        for (k, name) in INPUT_NAMES.iter().enumerate() {
+            let h = 1e-6 * (base.get(k).abs() + 1e-3);
             let (mut up, mut down) = (base, base);
-            match k {
-                0 => {
-                    up.supply.omega0 += h;
-                    down.supply.omega0 -= h
-                }
-                1 => {
-                    up.supply.u_supply += h;
-                    down.supply.u_supply -= h
-                }
-                _ => {
-                    up.m_ext += h;
-                    down.m_ext -= h
-                }
-            }
+            up.set(k, base.get(k) + h);
+            down.set(k, base.get(k) - h);
             let fd = (model.derivatives(&y, &up) - model.derivatives(&y, &down)) / (2.0 * h);
             let scale = fd.amax().max(exact.column(k).amax()).max(1e-12);
-            assert!((fd - exact.column(k)).amax() <= 1e-6 * scale, "input {k}");
+            assert!((fd - exact.column(k)).amax() <= 1e-6 * scale, "input {name}");
         }
+    }
+}
+
+/// Inputs with the supply off its rated point, a torque, and a moving foundation.
+fn moving_inputs() -> Inputs {
+    Inputs {
+        supply: Supply { omega0: 290.0, u_supply: 0.8 },
+        m_ext: 2.0,
+        base: Base { q: [3.1e-5, -4.2e-5, 1.7e-5], qd: [2.3e-3, -1.9e-3, 6.1e-4] },
     }
 }
 
@@ -151,7 +148,15 @@ fn input_sensitivity_matches_finite_differences() {
 /// central differences along the tangent y + s f(y).
 fn energy_rate(model: &VibrationTable, y: &State, inputs: &Inputs) -> f64 {
     let f = model.derivatives(y, inputs);
-    let energy = |s: f64| model.outputs(&(y + f * s), inputs).energy;
+    // The foundation moves on with its rates (held: over 1e-5 s they change by nothing that
+    // matters to a first derivative).
+    let energy = |s: f64| {
+        let mut moved = *inputs;
+        for k in 0..3 {
+            moved.base.q[k] += inputs.base.qd[k] * s;
+        }
+        model.outputs(&(y + f * s), &moved).energy
+    };
     let central = |s: f64| (energy(s) - energy(-s)) / (2.0 * s);
     let s = 1e-5;
     (4.0 * central(s / 2.0) - central(s)) / 3.0
@@ -161,7 +166,7 @@ fn energy_rate(model: &VibrationTable, y: &State, inputs: &Inputs) -> f64 {
 fn power_balance_closes() {
     // The drive's power equals the dissipation plus the rate of change of the mechanical energy
     // (model-notes section 5). It holds for the consistent gravity, which has a potential.
-    let inputs = Inputs { m_ext: 3.7, ..Inputs::default() };
+    let fixed = Inputs { m_ext: 3.7, ..Inputs::default() };
     let states = [running_state(), {
         let mut y = running_state();
         y[idx::PHI2] = 2.1;
@@ -172,12 +177,15 @@ fn power_balance_closes() {
     let exact = Params { exact_kinematics: true, ..Params::default() };
     for p in [Params::default(), Params { external_torque: true, ..Params::default() }, exact] {
         let model = VibrationTable::new(p);
-        for y in &states {
+        for (y, inputs) in states.iter().flat_map(|y| [(y, fixed), (y, moving_inputs())]) {
             let out = model.outputs(y, &inputs);
             let losses: f64 = out.dissipation.iter().sum();
             let rate = energy_rate(&model, y, &inputs);
-            let scale = out.drive_power.abs() + losses;
-            let residual = (out.drive_power - losses - rate).abs() / scale;
+            // On a moving foundation the isolators also pass power to it: the force on it times
+            // its velocity (model-notes 3b: F_found = 2c stretch + 2mu stretch rate).
+            let to_foundation: f64 = (0..3).map(|k| out.foundation[k] * inputs.base.qd[k]).sum();
+            let scale = out.drive_power.abs() + losses + to_foundation.abs();
+            let residual = (out.drive_power - losses - to_foundation - rate).abs() / scale;
             // 1e-6 relative as model-notes section 5 asks; the differences are good to ~1e-10.
             assert!(residual < 1e-6, "power balance residual {residual:e} (P = {}, D = {losses})", out.drive_power);
         }
@@ -251,15 +259,15 @@ fn flat(o: &Outputs) -> Vec<f64> {
 /// and round-off ~1e-13 / 1e-3: agreement to 1e-8 of the output's scale is asked.
 #[test]
 fn output_directional_derivatives_match_extrapolated_differences() {
-    let nominal_inputs = [314.0, 1.0, 4.0];
+    let nominal_inputs = [314.0, 1.0, 4.0, 1e-4, 1e-4, 1e-4, 1e-2, 1e-2, 1e-2];
     for params in parameter_sets() {
         let model = VibrationTable::new(params);
         let y = running_state();
-        let inputs = Inputs { m_ext: 3.7, ..Inputs::default() };
+        let inputs = Inputs { m_ext: 3.7, ..moving_inputs() };
         let base = flat(&model.outputs(&y, &inputs));
-        for known in 0..N_STATES + 3 {
+        for known in 0..N_STATES + N_INPUTS {
             let mut dy = State::zeros();
-            let mut du = [0.0; 3];
+            let mut du = [0.0; N_INPUTS];
             let size = if known < N_STATES {
                 dy[known] = 1.0;
                 crate::simulation::NOMINALS[known].max(y[known].abs() * 1e-2)
@@ -269,9 +277,9 @@ fn output_directional_derivatives_match_extrapolated_differences() {
             };
             let at = |h: f64| {
                 let mut shifted = inputs;
-                shifted.supply.omega0 += h * du[0];
-                shifted.supply.u_supply += h * du[1];
-                shifted.m_ext += h * du[2];
+                for (k, d) in du.iter().enumerate() {
+                    shifted.set(k, inputs.get(k) + h * d);
+                }
                 flat(&model.outputs(&(y + dy * h), &shifted))
             };
             let central = |h: f64| -> Vec<f64> { at(h).iter().zip(at(-h)).map(|(p, m)| (p - m) / (2.0 * h)).collect() };
