@@ -206,6 +206,20 @@ ramped with <code>fmi2SetRealInputDerivatives</code> (order 1); a changed input 
 error history (the step size carries over).
 <code>m_load</code> and <code>k_load</code> are tunable: a load can be put on during the run.</p>
 
+<h2>On a moving foundation</h2>
+<p>The isolators stand on the foundation; a foundation or building model gives its motion under
+them through six inputs (start 0: the fixed foundation of the paper): <code>x_found</code>,
+<code>y_found</code>, <code>phi_found</code> and their rates <code>x_found_dot</code>, <code>y_found_dot</code>,
+<code>phi_found_dot</code> (absolute coordinates like x1, y1, phi1; the rates are the foundation model's,
+not differentiated here). The isolators act on the relative motion (model-notes 3b):</p>
+<pre>rhs1 += 2cx x0 + 2mux x0'        rhs2 += 2cy y0 + 2muy y0'        rhs3 += 2cy Hi3^2 phi0 + 2muy Hi3^2 phi0'
+F_found_x = 2cx (x1 - x0) + 2mux (x1' - x0')      F_found_y = 2cy (y1 - y0) + 2muy (y1' - y0')
+M_found   = 2cy Hi3^2 (phi1 - phi0) + 2muy Hi3^2 (phi1' - phi0')</pre>
+<p>Connect the foundation's x, y, phi and rates to these inputs and <code>F_found_x</code>,
+<code>F_found_y</code>, <code>M_found</code> to its load inputs. The loads depend on the base motion without
+delay (declared in ModelStructure); a foundation without mass that feeds its motion through
+directly closes an algebraic loop, which the master breaks by its communication step.</p>
+
 <h2>Solver</h2>
 <p>Adaptive Rosenbrock method, Rodas5P by default (order 5(4), 8 stages, dense output of order 4;
 Steinebach 2023), or Rodas4 / Rodas4P (Hairer and Wanner) with <code>solver_method</code> 1 / 2. Exact

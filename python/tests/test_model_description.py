@@ -123,14 +123,19 @@ def structure(md, section):
 
 
 def test_initial_unknowns_list_their_real_dependencies(md):
-    # Closed forms of model-notes section 3: the isolators' loads on the foundation are
-    # F_x = 2 (cx x1 + mux x1'), F_y = 2 (cy y1 + muy y1'), M = 2 Hi3^2 (cy phi1 + muy phi1'), and
+    # Closed forms of model-notes sections 3 and 3b: the isolators' loads on the (moving)
+    # foundation are F_x = 2 cx (x1 - x0) + 2 mux (x1' - x0'), F_y likewise in y,
+    # M = 2 Hi3^2 (cy (phi1 - phi0) + muy (phi1' - phi0')), and
     # the motor torque M = -2 Mmax psi Y with psi = u_supply omega_nom/omega0 (section 4b), or
     # M_ext with external_torque.
     initial = structure(md, "InitialUnknowns")
-    assert initial["F_found_x"] == {"x1", "x1_dot", "cx", "mux"}
-    assert initial["F_found_y"] == {"y1", "y1_dot", "cy", "muy"}
-    assert initial["M_found"] == {"phi1", "phi1_dot", "cy", "muy", "Hi3"}
+    assert initial["F_found_x"] == {"x1", "x1_dot", "x_found", "x_found_dot", "cx", "mux"}
+    assert initial["F_found_y"] == {"y1", "y1_dot", "y_found", "y_found_dot", "cy", "muy"}
+    assert initial["M_found"] == {"phi1", "phi1_dot", "phi_found", "phi_found_dot", "cy", "muy", "Hi3"}
+    # In Continuous-Time Mode the same, without the parameters (model-notes 3b: direct feedthrough).
+    outputs = structure(md, "Outputs")
+    assert outputs["F_found_x"] == {"x1", "x1_dot", "x_found", "x_found_dot"}
+    assert outputs["M_found"] == {"phi1", "phi1_dot", "phi_found", "phi_found_dot"}
     assert initial["M"] == {"flux_Y", "u_supply", "omega0", "omega_nom", "Mmax", "M_ext", "external_torque"}
     # Every unknown keeps at least its Continuous-Time dependencies.
     outputs = structure(md, "Outputs")

@@ -46,6 +46,14 @@ def _gravity_as_printed(p, m3, phi1, c2, phi3):
 
 def rhs_factory(**overrides):
     """Notes section 3 as printed there (small-angle kinematics only)."""
+    table = _table_factory(**overrides)
+    fixed = np.zeros(6)
+    return lambda t, y: table(y, fixed)
+
+
+def _table_factory(**overrides):
+    """The table of notes section 3 on a foundation moving with base = (x0, y0, phi0, x0', y0',
+    phi0'): notes 3b's terms added to rhs1..rhs3 as printed there."""
     p = _parameters(overrides)
     if p["exact_kinematics"]:
         raise ValueError("rhs_factory is the small-angle model; use rhs_lagrange")
@@ -54,10 +62,11 @@ def rhs_factory(**overrides):
     m23 = m2 + m3
     m = m1 + m23
 
-    def rhs(t, y):
+    def rhs(y, base):
         x1, y1, phi1, phi2, phi3 = y[0:5]
         dx1, dy1, dphi1, dphi2, dphi3 = y[5:10]
         X, Y = y[10], y[11]
+        x0, y0, phi0, dx0, dy0, dphi0 = base
         s2, c2 = np.sin(phi2), np.cos(phi2)
         M = np.zeros((5, 5))
         M[0, 0] = M[1, 1] = m
@@ -86,6 +95,10 @@ def rhs_factory(**overrides):
             torque - p["mu2"] * (dphi2 - dphi1) - p["mu3"] * (dphi2 - dphi3) + Fg2,
             -m3 * H23 * eps * w2 * c2 - p["mu3"] * (dphi3 - dphi2) - m3 * g * H23 * np.sin(phi3),
         ])
+        # Notes 3b: the foundation's motion.
+        r[0] += 2 * p["cx"] * x0 + 2 * p["mux"] * dx0
+        r[1] += 2 * p["cy"] * y0 + 2 * p["muy"] * dy0
+        r[2] += 2 * p["cy"] * Hi3 ** 2 * phi0 + 2 * p["muy"] * Hi3 ** 2 * dphi0
         qdd = np.linalg.solve(M, r)
         return np.concatenate([y[5:10], qdd, [dX, dY]])
 
@@ -150,5 +163,49 @@ def rhs_lagrange(**overrides):
             gravity[1] = 0.0
         qdd = np.linalg.solve(mass, forces + gravity - inertial)
         return np.concatenate([qd, qdd, [dX, dY]])
+
+    return rhs
+
+
+# ---- the table on a foundation block, as one system -------------------------------------------
+
+FOUNDATION = dict(M_f=2000.0, J_f=2000.0 * (1.5 ** 2 + 1.0 ** 2) / 12.0, k_soil=1.0e6, zeta=0.05,
+                  rocking_arm2=1.5 ** 2 / 12.0)
+
+
+def foundation_axes(f):
+    """(inertia, stiffness, damping) of the block's x, y and rocking axes: soil springs k_soil
+    (rocking k_soil * rocking_arm2) with damping ratio zeta."""
+    k_phi = f["k_soil"] * f["rocking_arm2"]
+    c = lambda inertia, k: 2.0 * f["zeta"] * np.sqrt(k * inertia)
+    return [(f["M_f"], f["k_soil"], c(f["M_f"], f["k_soil"])), (f["M_f"], f["k_soil"], c(f["M_f"], f["k_soil"])),
+            (f["J_f"], k_phi, c(f["J_f"], k_phi))]
+
+
+def isolator_loads(p, y, base):
+    """Notes 3b: forces and moment of the isolators on the foundation."""
+    x1, y1, phi1 = y[0:3]
+    dx1, dy1, dphi1 = y[5:8]
+    x0, y0, phi0, dx0, dy0, dphi0 = base
+    h2 = p["Hi3"] ** 2
+    return np.array([2 * p["cx"] * (x1 - x0) + 2 * p["mux"] * (dx1 - dx0),
+                     2 * p["cy"] * (y1 - y0) + 2 * p["muy"] * (dy1 - dy0),
+                     2 * p["cy"] * h2 * (phi1 - phi0) + 2 * p["muy"] * h2 * (dphi1 - dphi0)])
+
+
+def rhs_on_foundation(foundation=None, **overrides):
+    """The table (small-angle model, notes 3 and 3b) and the foundation block as one system of
+    18 states: the table's 12, then (x0, y0, phi0, x0', y0', phi0')."""
+    f = dict(FOUNDATION, **(foundation or {}))
+    p = _parameters(overrides)
+    table = _table_factory(**overrides)
+    axes = foundation_axes(f)
+
+    def rhs(t, z):
+        y, base = z[:12], z[12:18]
+        loads = isolator_loads(p, y, base)
+        acc = [(loads[k] - stiffness * base[k] - damping * base[3 + k]) / inertia
+               for k, (inertia, stiffness, damping) in enumerate(axes)]
+        return np.concatenate([table(y, base), base[3:6], acc])
 
     return rhs

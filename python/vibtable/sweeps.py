@@ -235,7 +235,12 @@ def sweep(fmu_path, parameters, outputs, client=None, *, stop_time=2.0, window=a
         results, missing = [None] * len(points), []
         for future in as_completed(futures):
             chunk = chunk_of[future.key]
-            outcomes = future.result() if future.status == "finished" else [(False, future.exception())] * len(chunk)
+            try:
+                # Waits if the result was lost with a worker after the task finished: the
+                # scheduler computes it again.
+                outcomes = future.result()
+            except Exception as e:  # the task itself failed (every point of its batch)
+                outcomes = [(False, f"{type(e).__name__}: {e}")] * len(chunk)
             for i, (ok, value) in zip(chunk, outcomes):
                 if ok:
                     results[i] = value
