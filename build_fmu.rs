@@ -261,12 +261,17 @@ fn run() -> Result<(), String> {
     let chosen = choose_platforms(&tools, opts.platforms.as_deref())?;
     let library = build_library(&root)?;
     let id = opts.model_identifier.as_str();
-    let xml = description::render();
-    let committed = root.join(description::COMMITTED_PATH);
-    if std::fs::read_to_string(&committed).ok().as_deref() != Some(xml.as_str()) {
-        std::fs::create_dir_all(committed.parent().unwrap()).map_err(|e| e.to_string())?;
-        std::fs::write(&committed, &xml).map_err(|e| e.to_string())?;
-        println!("updated {}", committed.display());
+    // The committed descriptions (FMI 2.0, and FMI 3.0 from the same variable table).
+    for (path, xml) in [
+        (description::COMMITTED_PATH, description::render()),
+        (description::COMMITTED_PATH_FMI3, description::render_fmi3()),
+    ] {
+        let committed = root.join(path);
+        if std::fs::read_to_string(&committed).ok().as_deref() != Some(xml.as_str()) {
+            std::fs::create_dir_all(committed.parent().unwrap()).map_err(|e| e.to_string())?;
+            std::fs::write(&committed, &xml).map_err(|e| e.to_string())?;
+            println!("updated {}", committed.display());
+        }
     }
     let readme_path = root.join("README.md");
     let readme = std::fs::read_to_string(&readme_path).map_err(|e| format!("reading README.md: {e}"))?;

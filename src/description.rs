@@ -156,6 +156,72 @@ impl Sparsity {
     }
 }
 
+/// The dependency structure of the variable table, for either version's <ModelStructure>.
+struct Structure<'a> {
+    vars: &'a [Variable],
+    sparsity: Sparsity,
+    /// The derivative variable of each state, in state order.
+    derivatives: Vec<&'a Variable>,
+}
+
+impl<'a> Structure<'a> {
+    fn new(vars: &'a [Variable]) -> Structure<'a> {
+        let derivatives = (0..crate::model::N_STATES)
+            .map(|i| {
+                let b = variables::derivative_of_state(i);
+                vars.iter().find(|w| variables::same_binding(&w.binding, &b)).expect("derivative in table")
+            })
+            .collect();
+        Structure { vars, sparsity: Sparsity::compute(), derivatives }
+    }
+
+    fn find(&self, wanted: impl Fn(&Binding) -> bool) -> &'a Variable {
+        self.vars.iter().find(|w| wanted(&w.binding)).expect("variable in table")
+    }
+
+    /// The states and inputs a variable depends on (Model Exchange reads the states,
+    /// Co-Simulation only the inputs of the same lists), without duplicates, in table order.
+    fn knowns(&self, v: &Variable) -> Vec<&'a Variable> {
+        let (states, inputs): (Vec<usize>, Vec<InputId>) = match v.binding {
+            Binding::State(i) => (vec![i], vec![]),
+            Binding::Derived(d) => self.sparsity.row(d),
+            _ => (vec![], vec![]),
+        };
+        let mut out: Vec<&Variable> = states
+            .into_iter()
+            .map(|i| self.find(|b| matches!(b, Binding::State(j) if *j == i)))
+            .chain(inputs.into_iter().map(|id| self.find(|b| matches!(b, Binding::Input(i) if *i == id))))
+            .collect();
+        self.sort(&mut out);
+        out
+    }
+
+    /// Calculated outputs and state derivatives: the unknowns of Initialization Mode.
+    fn initial_unknowns(&self) -> impl Iterator<Item = &'a Variable> + '_ {
+        self.vars.iter().filter(|v| {
+            v.initial == Some(Initial::Calculated)
+                && (v.causality == Causality::Output || self.derivatives.iter().any(|d| std::ptr::eq(*d, *v)))
+        })
+    }
+
+    /// At initialization a calculated output or state derivative depends on the start values of
+    /// the states it reads (initial="exact"), on the inputs it reads and on the model parameters
+    /// that change it: the same sparsity as in Continuous-Time Mode plus the parameters' probes.
+    fn initial_knowns(&self, v: &Variable) -> Vec<&'a Variable> {
+        let Binding::Derived(d) = v.binding else { unreachable!("a calculated unknown is derived") };
+        let mut out = self.knowns(v);
+        out.extend(self.sparsity.parameters_of(d));
+        self.sort(&mut out);
+        out
+    }
+
+    fn sort(&self, list: &mut Vec<&'a Variable>) {
+        let position = |v: &Variable| self.vars.iter().position(|w| std::ptr::eq(w, v)).unwrap();
+        list.sort_by_key(|v| position(v));
+        list.dedup_by(|a, b| std::ptr::eq(*a, *b));
+    }
+}
+
 fn num(v: f64) -> String {
     format!("{v}")
 }
@@ -189,6 +255,56 @@ impl Xml {
     fn close(&mut self, name: &str) {
         self.0.write_event(Event::End(BytesEnd::new(name))).expect("writing to memory");
     }
+}
+
+/// UnitDefinitions, LogCategories and DefaultExperiment: the same elements in FMI 2.0 and 3.0.
+fn write_common_sections(xml: &mut Xml, vars: &[Variable]) {
+    write_units(xml, vars, &[]);
+    write_log_categories_and_experiment(xml);
+}
+
+/// UnitDefinitions: every unit of a Real variable by its SI base units, with the given display
+/// units (unit, name, factor).
+fn write_units(xml: &mut Xml, vars: &[Variable], display: &[(&str, &str, f64)]) {
+    let mut units: Vec<&str> = vars.iter().filter(|v| v.ty == VarType::Real).map(|v| v.unit).collect();
+    units.push("s"); // the unit of time (FMI 3.0's independent variable)
+    units.sort();
+    units.dedup();
+    xml.open("UnitDefinitions", &[]);
+    for unit in units {
+        let exps = base_unit(unit).unwrap_or_else(|| panic!("unit {unit} has no base-unit definition"));
+        xml.open("Unit", &[("name", unit.into())]);
+        let attrs: Vec<(&str, String)> = ["kg", "m", "s", "rad"]
+            .iter()
+            .zip(exps)
+            .filter(|(_, e)| *e != 0)
+            .map(|(n, e)| (*n, e.to_string()))
+            .collect();
+        xml.empty("BaseUnit", &attrs);
+        for (_, name, factor) in display.iter().filter(|(u, _, _)| *u == unit) {
+            xml.empty("DisplayUnit", &[("name", name.to_string()), ("factor", num(*factor))]);
+        }
+        xml.close("Unit");
+    }
+    xml.close("UnitDefinitions");
+}
+
+fn write_log_categories_and_experiment(xml: &mut Xml) {
+    xml.open("LogCategories", &[]);
+    for (name, description) in LOG_CATEGORIES {
+        xml.empty("Category", &[("name", name.into()), ("description", description.into())]);
+    }
+    xml.close("LogCategories");
+
+    xml.empty(
+        "DefaultExperiment",
+        &[
+            ("startTime", "0".into()),
+            ("stopTime", "2".into()),
+            ("tolerance", num(crate::simulation::DEFAULT_TOLERANCE)),
+            ("stepSize", "0.001".into()),
+        ],
+    );
 }
 
 /// What may differ between the committed description and a packaged one.
@@ -262,39 +378,7 @@ pub fn render_with(opts: &RenderOptions) -> String {
         ],
     );
 
-    let mut units: Vec<&str> = vars.iter().filter(|v| v.ty == VarType::Real).map(|v| v.unit).collect();
-    units.sort();
-    units.dedup();
-    xml.open("UnitDefinitions", &[]);
-    for unit in units {
-        let exps = base_unit(unit).unwrap_or_else(|| panic!("unit {unit} has no base-unit definition"));
-        xml.open("Unit", &[("name", unit.into())]);
-        let attrs: Vec<(&str, String)> = ["kg", "m", "s", "rad"]
-            .iter()
-            .zip(exps)
-            .filter(|(_, e)| *e != 0)
-            .map(|(n, e)| (*n, e.to_string()))
-            .collect();
-        xml.empty("BaseUnit", &attrs);
-        xml.close("Unit");
-    }
-    xml.close("UnitDefinitions");
-
-    xml.open("LogCategories", &[]);
-    for (name, description) in LOG_CATEGORIES {
-        xml.empty("Category", &[("name", name.into()), ("description", description.into())]);
-    }
-    xml.close("LogCategories");
-
-    xml.empty(
-        "DefaultExperiment",
-        &[
-            ("startTime", "0".into()),
-            ("stopTime", "2".into()),
-            ("tolerance", num(crate::simulation::DEFAULT_TOLERANCE)),
-            ("stepSize", "0.001".into()),
-        ],
-    );
+    write_common_sections(&mut xml, vars);
 
     xml.open("ModelVariables", &[]);
     for v in vars {
@@ -337,28 +421,8 @@ pub fn render_with(opts: &RenderOptions) -> String {
     }
     xml.close("ModelVariables");
 
-    let input_index =
-        |id| index_of(vars.iter().find(|w| matches!(w.binding, Binding::Input(i) if i == id)).expect("input in table"));
-    let sparsity = Sparsity::compute();
-    let state_index = |i: usize| {
-        index_of(vars.iter().find(|w| matches!(w.binding, Binding::State(j) if j == i)).expect("state in table"))
-    };
-    // Knowns of a variable: (states, inputs) it depends on. Model Exchange reads the states;
-    // Co-Simulation reads only the inputs of the same lists.
-    let knowns = |v: &Variable| -> (Vec<usize>, Vec<usize>) {
-        let (states, inputs): (Vec<usize>, Vec<InputId>) = match v.binding {
-            Binding::State(i) => (vec![i], vec![]),
-            Binding::Derived(d) => sparsity.row(d),
-            _ => (vec![], vec![]),
-        };
-        let mut s: Vec<usize> = states.into_iter().map(state_index).collect();
-        let mut u: Vec<usize> = inputs.into_iter().map(input_index).collect();
-        s.sort_unstable();
-        s.dedup();
-        u.sort_unstable();
-        u.dedup();
-        (s, u)
-    };
+    let structure = Structure::new(vars);
+    let knowns = |v: &Variable| -> Vec<usize> { structure.knowns(v).into_iter().map(index_of).collect() };
     let unknown = |xml: &mut Xml, v: &Variable, deps: Vec<usize>| {
         let mut deps = deps;
         deps.sort_unstable();
@@ -370,39 +434,169 @@ pub fn render_with(opts: &RenderOptions) -> String {
         }
         xml.empty("Unknown", &attrs);
     };
-    let derivative_vars: Vec<&Variable> = (0..crate::model::N_STATES)
-        .map(|i| {
-            let b = variables::derivative_of_state(i);
-            vars.iter().find(|w| variables::same_binding(&w.binding, &b)).expect("derivative in table")
-        })
-        .collect();
     xml.open("ModelStructure", &[]);
     xml.open("Outputs", &[]);
     for v in vars.iter().filter(|v| v.causality == Causality::Output) {
-        let (s, u) = knowns(v);
-        unknown(&mut xml, v, s.into_iter().chain(u).collect());
+        unknown(&mut xml, v, knowns(v));
     }
     xml.close("Outputs");
     xml.open("Derivatives", &[]);
-    for v in &derivative_vars {
-        let (s, u) = knowns(v);
-        unknown(&mut xml, v, s.into_iter().chain(u).collect());
+    for v in &structure.derivatives {
+        unknown(&mut xml, v, knowns(v));
     }
     xml.close("Derivatives");
     // At initialization: a calculated output or state derivative depends on the start values of
     // the states it reads (initial="exact"), on the inputs it reads and on the model parameters
     // that change it: the same sparsity as in Continuous-Time Mode plus the parameters' probes.
     xml.open("InitialUnknowns", &[]);
-    for v in vars.iter().filter(|v| {
-        v.initial == Some(Initial::Calculated)
-            && (v.causality == Causality::Output || derivative_vars.iter().any(|d| std::ptr::eq(*d, *v)))
-    }) {
-        let (s, u) = knowns(v);
-        let Binding::Derived(d) = v.binding else { unreachable!("a calculated unknown is derived") };
-        let params = sparsity.parameters_of(d).into_iter().map(index_of);
-        unknown(&mut xml, v, s.into_iter().chain(u).chain(params).collect());
+    for v in structure.initial_unknowns() {
+        unknown(&mut xml, v, structure.initial_knowns(v).into_iter().map(index_of).collect());
     }
     xml.close("InitialUnknowns");
+    xml.close("ModelStructure");
+    xml.close("fmiModelDescription");
+    let mut text = String::from_utf8(xml.0.into_inner()).expect("XML is UTF-8");
+    text.push('\n');
+    text
+}
+
+/// Where the committed FMI 3.0 copy lives, relative to the crate root.
+pub const COMMITTED_PATH_FMI3: &str = "modelDescription/modelDescription-fmi3.xml";
+
+/// Display units offered in the FMI 3.0 description: (unit, display unit, factor), display
+/// value = factor * value (FMI 3.0 section 2.4.3).
+const DISPLAY_UNITS: [(&str, &str, f64); 3] =
+    [("m", "mm", 1e3), ("rad", "deg", 180.0 / std::f64::consts::PI), ("rad/s", "rpm", 30.0 / std::f64::consts::PI)];
+
+/// The committed FMI 3.0 modelDescription.xml: default model identifier, no generation time.
+pub fn render_fmi3() -> String {
+    render_fmi3_with(&RenderOptions { model_identifier: variables::MODEL_IDENTIFIER, generated_at: None })
+}
+
+/// The FMI 3.0 modelDescription.xml, from the same variable table as FMI 2.0's: the same
+/// variables (plus the independent `time`), Float64 value references as in FMI 2.0, the others
+/// unique ([`Variable::fmi3_vr`]), dependencies by value reference (FMI 3.0 section 2.4.8).
+pub fn render_fmi3_with(opts: &RenderOptions) -> String {
+    let vars = variables::variables();
+    let mut xml = Xml(Writer::new_with_indent(Vec::new(), b' ', 2));
+    xml.0.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None))).expect("writing to memory");
+    xml.open(
+        "fmiModelDescription",
+        &[
+            ("fmiVersion", "3.0".into()),
+            ("modelName", opts.model_identifier.into()),
+            ("instantiationToken", variables::guid().into()),
+            (
+                "description",
+                "Eccentric-pendulum vibration table (Lanets et al. 2020): 5-DOF mechanics, induction motor, \
+                 built-in Rosenbrock stepper"
+                    .into(),
+            ),
+            ("author", env!("CARGO_PKG_AUTHORS").into()),
+            ("version", env!("CARGO_PKG_VERSION").into()),
+            ("generationTool", format!("vibtable-fmu {} build_fmu", env!("CARGO_PKG_VERSION"))),
+            ("variableNamingConvention", "flat".into()),
+        ]
+        .into_iter()
+        .chain(opts.generated_at.map(|g| ("generationDateAndTime", g.to_string())))
+        .collect::<Vec<_>>(),
+    );
+    let common = [
+        ("modelIdentifier", opts.model_identifier.to_string()),
+        ("needsExecutionTool", "false".into()),
+        ("canBeInstantiatedOnlyOncePerProcess", "false".into()),
+        ("canGetAndSetFMUState", "true".into()),
+        ("canSerializeFMUState", "true".into()),
+        ("providesDirectionalDerivatives", "true".into()),
+        ("providesAdjointDerivatives", "true".into()),
+    ];
+    let me =
+        [("needsCompletedIntegratorStep", "false".to_string()), ("providesEvaluateDiscreteStates", "false".into())];
+    xml.empty("ModelExchange", &common.iter().cloned().chain(me).collect::<Vec<_>>());
+    let cs = [
+        ("canHandleVariableCommunicationStepSize", "true".to_string()),
+        ("maxOutputDerivativeOrder", "1".into()),
+        ("canInterpolateInputs", "true".into()),
+        // No Event Mode in Co-Simulation, no intermediate update (issue: not needed).
+        ("hasEventMode", "false".into()),
+        ("providesIntermediateUpdate", "false".into()),
+        ("mightReturnEarlyFromDoStep", "false".into()),
+        ("canReturnEarlyAfterIntermediateUpdate", "false".into()),
+    ];
+    xml.empty("CoSimulation", &common.iter().cloned().chain(cs).collect::<Vec<_>>());
+    write_units(&mut xml, vars, &DISPLAY_UNITS);
+    write_log_categories_and_experiment(&mut xml);
+
+    xml.open("ModelVariables", &[]);
+    xml.empty(
+        "Float64",
+        &[
+            ("name", "time".into()),
+            ("valueReference", variables::FMI3_TIME_VR.to_string()),
+            ("description", "Simulation time".into()),
+            ("causality", "independent".into()),
+            ("variability", "continuous".into()),
+            ("unit", "s".into()),
+        ],
+    );
+    for v in vars {
+        let mut attrs = vec![
+            ("name", v.name.to_string()),
+            ("valueReference", v.fmi3_vr().to_string()),
+            ("description", v.description.to_string()),
+            ("causality", v.causality.name().into()),
+            ("variability", v.variability.name().into()),
+        ];
+        if let Some(initial) = v.initial {
+            attrs.push(("initial", initial.name().into()));
+        }
+        if v.ty == VarType::Real {
+            attrs.push(("unit", v.unit.to_string()));
+            if let Some((_, display, _)) = DISPLAY_UNITS.iter().find(|(u, _, _)| *u == v.unit) {
+                attrs.push(("displayUnit", display.to_string()));
+            }
+            if let Some(i) = (0..crate::model::N_STATES)
+                .find(|&i| variables::same_binding(&variables::derivative_of_state(i), &v.binding))
+            {
+                let state = vars.iter().find(|w| matches!(w.binding, Binding::State(j) if j == i)).unwrap();
+                attrs.push(("derivative", state.fmi3_vr().to_string()));
+            }
+            if let Binding::State(i) = v.binding {
+                attrs.push(("nominal", num(crate::simulation::NOMINALS[i])));
+            }
+        }
+        if let Some(min) = v.min {
+            attrs.push(("min", num(min)));
+        }
+        if let Some(max) = v.max {
+            attrs.push(("max", num(max)));
+        }
+        if let Some(start) = v.start_text() {
+            attrs.push(("start", start));
+        }
+        xml.empty(v.fmi3_type(), &attrs);
+    }
+    xml.close("ModelVariables");
+
+    let structure = Structure::new(vars);
+    let unknown = |xml: &mut Xml, element: &str, v: &Variable, deps: Vec<&Variable>| {
+        let list: Vec<String> = deps.iter().map(|d| d.fmi3_vr().to_string()).collect();
+        let mut attrs = vec![("valueReference", v.fmi3_vr().to_string()), ("dependencies", list.join(" "))];
+        if !list.is_empty() {
+            attrs.push(("dependenciesKind", vec!["dependent"; list.len()].join(" ")));
+        }
+        xml.empty(element, &attrs);
+    };
+    xml.open("ModelStructure", &[]);
+    for v in vars.iter().filter(|v| v.causality == Causality::Output) {
+        unknown(&mut xml, "Output", v, structure.knowns(v));
+    }
+    for v in &structure.derivatives {
+        unknown(&mut xml, "ContinuousStateDerivative", v, structure.knowns(v));
+    }
+    for v in structure.initial_unknowns() {
+        unknown(&mut xml, "InitialUnknown", v, structure.initial_knowns(v));
+    }
     xml.close("ModelStructure");
     xml.close("fmiModelDescription");
     let mut text = String::from_utf8(xml.0.into_inner()).expect("XML is UTF-8");
@@ -450,6 +644,30 @@ mod tests {
             committed == render(),
             "{COMMITTED_PATH} is stale: run `cargo run --release --bin build_fmu` and commit the result"
         );
+    }
+
+    #[test]
+    fn committed_fmi3_model_description_is_current() {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(COMMITTED_PATH_FMI3);
+        let committed = std::fs::read_to_string(&path).unwrap_or_default();
+        assert!(
+            committed == render_fmi3(),
+            "{COMMITTED_PATH_FMI3} is stale: run `cargo run --release --bin build_fmu` and commit the result"
+        );
+    }
+
+    #[test]
+    fn fmi3_value_references_are_unique_and_the_float64_ones_are_fmi2s() {
+        // FMI 3.0 section 2.4.7.4: a value reference identifies one variable of any type.
+        let vars = variables::variables();
+        let mut seen: Vec<u32> = vars.iter().map(|v| v.fmi3_vr()).chain([variables::FMI3_TIME_VR]).collect();
+        seen.sort_unstable();
+        let before = seen.len();
+        seen.dedup();
+        assert_eq!(seen.len(), before, "duplicate FMI 3.0 value references");
+        for v in vars.iter().filter(|v| v.ty == VarType::Real) {
+            assert_eq!(v.fmi3_vr(), v.vr, "{}", v.name);
+        }
     }
 
     #[test]

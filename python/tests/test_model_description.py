@@ -142,3 +142,25 @@ def test_initial_unknowns_list_their_real_dependencies(md):
     for name, deps in initial.items():
         if name in outputs:
             assert outputs[name] <= deps, name
+
+
+def test_the_fmi3_description_is_valid_for_the_fmi3_schema_and_fmpy():
+    """modelDescription/modelDescription-fmi3.xml (rendered from the same variable table; the
+    FMI 3.0 archive that will carry it is the FMI 3.0 issue's): the FMI 3.0 XSD that fmpy ships,
+    and fmpy's checks (FMI 3.0 section 2.4.7: exactly one independent variable, value references
+    unique across all variables)."""
+    from fmpy import read_model_description
+    from fmpy.validation import validate_model_description
+
+    path = ROOT / "modelDescription" / "modelDescription-fmi3.xml"
+    md3 = read_model_description(str(path), validate=True)
+    assert md3.fmiVersion == "3.0"
+    assert validate_model_description(md3) == []
+    by_name = {v.name: v for v in md3.modelVariables}
+    assert by_name["time"].causality == "independent"
+    # The Float64 variables keep their FMI 2.0 value references (the issue's contract).
+    md2 = read_model_description(str(ROOT / "modelDescription" / "modelDescription.xml"))
+    for v in md2.modelVariables:
+        if v.type == "Real":
+            assert by_name[v.name].valueReference == v.valueReference, v.name
+            assert by_name[v.name].type == "Float64"

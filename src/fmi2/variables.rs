@@ -229,6 +229,8 @@ const VALUE_REFERENCES: &[(&str, u32)] = &[
     ("x_found_dot", 62),
     ("y_found_dot", 63),
     ("phi_found_dot", 64),
+    // 65: FMI3_TIME_VR, the FMI 3.0 independent variable `time` (not an FMI 2.0 variable).
+    // The next Real variable takes 66.
     ("solver_method", 0),
     ("gravity_as_printed", 0),
     ("external_torque", 1),
@@ -240,6 +242,37 @@ const VALUE_REFERENCES: &[(&str, u32)] = &[
     ("solver_jacobians", 4),
     ("solver_lu_decompositions", 5),
 ];
+
+/// FMI 3.0 value references are unique across all variables (FMI 3.0 section 2.4.7.4; fmpy's
+/// validation checks it), while FMI 2.0 numbers each type on its own. The Real (Float64)
+/// variables keep their FMI 2.0 numbers; the Integer ones take 1000 + theirs and the Boolean
+/// ones 2000 + theirs; the independent variable `time` (FMI 3.0 only) takes the next free Real
+/// number. Like the FMI 2.0 numbers, these never change once released.
+pub const FMI3_INTEGER_OFFSET: u32 = 1000;
+pub const FMI3_BOOLEAN_OFFSET: u32 = 2000;
+pub const FMI3_TIME_VR: u32 = 65;
+
+impl Variable {
+    /// This variable's value reference in the FMI 3.0 interface.
+    pub fn fmi3_vr(&self) -> u32 {
+        match self.ty {
+            VarType::Real => self.vr,
+            VarType::Integer => FMI3_INTEGER_OFFSET + self.vr,
+            VarType::Boolean => FMI3_BOOLEAN_OFFSET + self.vr,
+        }
+    }
+
+    /// The FMI 3.0 type element: Float64 for the model, Int32 for an Integer parameter, UInt64
+    /// for the stepper's counters, Boolean for the switches.
+    pub fn fmi3_type(&self) -> &'static str {
+        match (self.ty, self.binding) {
+            (VarType::Real, _) => "Float64",
+            (VarType::Integer, Binding::SolverStat(_)) => "UInt64",
+            (VarType::Integer, _) => "Int32",
+            (VarType::Boolean, _) => "Boolean",
+        }
+    }
+}
 
 fn value_reference(name: &str) -> u32 {
     match VALUE_REFERENCES.iter().find(|(n, _)| *n == name) {
