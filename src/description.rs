@@ -315,6 +315,34 @@ pub struct RenderOptions<'a> {
     pub generated_at: Option<&'a str>,
 }
 
+/// A new document with the root element open: the attributes both versions share, then the
+/// version's own (FMI 2.0's guid and event-indicator count, FMI 3.0's instantiationToken).
+fn open_description(opts: &RenderOptions, version: &str, token: (&str, String), extra: &[(&str, &str)]) -> Xml {
+    let mut xml = Xml(Writer::new_with_indent(Vec::new(), b' ', 2));
+    xml.0.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None))).expect("writing to memory");
+    let attrs: Vec<(&str, String)> = [
+        ("fmiVersion", version.to_string()),
+        ("modelName", opts.model_identifier.into()),
+        token,
+        (
+            "description",
+            "Eccentric-pendulum vibration table (Lanets et al. 2020): 5-DOF mechanics, induction motor, \
+             built-in Rosenbrock stepper"
+                .into(),
+        ),
+        ("author", env!("CARGO_PKG_AUTHORS").into()),
+        ("version", env!("CARGO_PKG_VERSION").into()),
+        ("generationTool", format!("vibtable-fmu {} build_fmu", env!("CARGO_PKG_VERSION"))),
+        ("variableNamingConvention", "flat".into()),
+    ]
+    .into_iter()
+    .chain(extra.iter().map(|(k, v)| (*k, v.to_string())))
+    .chain(opts.generated_at.map(|g| ("generationDateAndTime", g.to_string())))
+    .collect();
+    xml.open("fmiModelDescription", &attrs);
+    xml
+}
+
 /// The committed modelDescription.xml: default model identifier, no generation time.
 pub fn render() -> String {
     render_with(&RenderOptions { model_identifier: variables::MODEL_IDENTIFIER, generated_at: None })
@@ -324,30 +352,8 @@ pub fn render() -> String {
 pub fn render_with(opts: &RenderOptions) -> String {
     let vars = variables::variables();
     let index_of = |v: &Variable| vars.iter().position(|w| std::ptr::eq(w, v)).unwrap() + 1;
-    let mut xml = Xml(Writer::new_with_indent(Vec::new(), b' ', 2));
-    xml.0.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None))).expect("writing to memory");
-    xml.open(
-        "fmiModelDescription",
-        &[
-            ("fmiVersion", "2.0".into()),
-            ("modelName", opts.model_identifier.into()),
-            ("guid", variables::guid().into()),
-            (
-                "description",
-                "Eccentric-pendulum vibration table (Lanets et al. 2020): 5-DOF mechanics, induction motor, \
-                 built-in Rosenbrock stepper"
-                    .into(),
-            ),
-            ("author", env!("CARGO_PKG_AUTHORS").into()),
-            ("version", env!("CARGO_PKG_VERSION").into()),
-            ("generationTool", format!("vibtable-fmu {} build_fmu", env!("CARGO_PKG_VERSION"))),
-            ("variableNamingConvention", "flat".into()),
-            ("numberOfEventIndicators", "0".into()),
-        ]
-        .into_iter()
-        .chain(opts.generated_at.map(|g| ("generationDateAndTime", g.to_string())))
-        .collect::<Vec<_>>(),
-    );
+    let mut xml =
+        open_description(opts, "2.0", ("guid", variables::guid().into()), &[("numberOfEventIndicators", "0")]);
     xml.empty(
         "ModelExchange",
         &[
@@ -478,29 +484,7 @@ pub fn render_fmi3() -> String {
 /// unique ([`Variable::fmi3_vr`]), dependencies by value reference (FMI 3.0 section 2.4.8).
 pub fn render_fmi3_with(opts: &RenderOptions) -> String {
     let vars = variables::variables();
-    let mut xml = Xml(Writer::new_with_indent(Vec::new(), b' ', 2));
-    xml.0.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None))).expect("writing to memory");
-    xml.open(
-        "fmiModelDescription",
-        &[
-            ("fmiVersion", "3.0".into()),
-            ("modelName", opts.model_identifier.into()),
-            ("instantiationToken", variables::guid().into()),
-            (
-                "description",
-                "Eccentric-pendulum vibration table (Lanets et al. 2020): 5-DOF mechanics, induction motor, \
-                 built-in Rosenbrock stepper"
-                    .into(),
-            ),
-            ("author", env!("CARGO_PKG_AUTHORS").into()),
-            ("version", env!("CARGO_PKG_VERSION").into()),
-            ("generationTool", format!("vibtable-fmu {} build_fmu", env!("CARGO_PKG_VERSION"))),
-            ("variableNamingConvention", "flat".into()),
-        ]
-        .into_iter()
-        .chain(opts.generated_at.map(|g| ("generationDateAndTime", g.to_string())))
-        .collect::<Vec<_>>(),
-    );
+    let mut xml = open_description(opts, "3.0", ("instantiationToken", variables::guid().into()), &[]);
     let common = [
         ("modelIdentifier", opts.model_identifier.to_string()),
         ("needsExecutionTool", "false".into()),
