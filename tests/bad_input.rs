@@ -213,6 +213,16 @@ fn cases() -> Vec<Case> {
         case("input derivative NaN", Initialized, Error, "not finite", move |s| unsafe {
             (fns().set_real_input_derivatives)(s.component, &vr("omega0"), 1, &1, &f64::NAN)
         }),
+        // The foundation's motion (model-notes 3b) is checked like every input.
+        case("SetReal NaN base displacement", Initialized, Error, "not finite", move |s| {
+            s.set_real(&[real("y_found")], &[f64::NAN])
+        }),
+        case("SetReal -inf base rate before initialization", Instantiated, Error, "not finite", move |s| {
+            s.set_real(&[real("phi_found_dot")], &[f64::NEG_INFINITY])
+        }),
+        case("base input derivative +inf", Initialized, Error, "not finite", move |s| unsafe {
+            (fns().set_real_input_derivatives)(s.component, &vr("x_found"), 1, &1, &f64::INFINITY)
+        }),
         // ---- out-of-range and physically impossible parameters
         case("m1 = 0", Instantiated, Error, "m1 = 0 is outside", move |s| s.set_real(&[real("m1")], &[0.0])),
         case("m3 negative", Instantiated, Error, "m3 = -5", move |s| s.set_real(&[real("m3")], &[-5.0])),
