@@ -137,6 +137,12 @@ def test_a_cluster_started_by_hand_runs_the_sweep_like_the_local_one(cluster, lo
     table = vt.sweep(fmu_path, POINTS, OUTPUTS, client=client, progress=False)
     _same(table, local_table)
     assert table.attrs["workers"] == 2
+    # A second sweep finds the package on the workers and uploads nothing (an upload leaves a
+    # plugin on the scheduler for workers that join later; they must not pile up).
+    plugins = lambda: client.run_on_scheduler(lambda dask_scheduler: len(dask_scheduler.worker_plugins))
+    before = plugins()
+    _same(vt.sweep(fmu_path, POINTS[:4] + POINTS[4:], OUTPUTS, client=client, progress=False), local_table)
+    assert plugins() == before >= 1
     # Both workers took part (the scheduler spreads 30 tasks over 2 single-threaded workers).
     print(f"\ncluster of 2 workers: {table.attrs['throughput']:.1f} runs/s; local cluster "
           f"{local_table.attrs['throughput']:.1f} runs/s ({len(POINTS)} start-ups)")

@@ -161,6 +161,29 @@ def package_zip(directory):
     return path
 
 
+def _package_hash_probe():
+    """A function giving the hash of the sources of the `vibtable` its process would import
+    (None if it has none): the same on the client and a worker exactly when their code is. It
+    is made inside this function and imports what it needs itself, so cloudpickle sends it by
+    value and it runs on workers that lack the package."""
+
+    def package_hash():
+        import hashlib
+        import importlib.util
+        from importlib import resources
+
+        if importlib.util.find_spec("vibtable") is None:
+            return None
+        digest = hashlib.sha1()
+        files = sorted((f for f in resources.files("vibtable").iterdir() if f.name.endswith(".py")), key=lambda f: f.name)
+        for f in files:
+            digest.update(f.name.encode())
+            digest.update(f.read_bytes())
+        return digest.hexdigest()
+
+    return package_hash
+
+
 class _Progress:
     """A one-line progress bar on a terminal, a line per tenth otherwise; or a callable
     `progress(done, total)`."""
@@ -218,7 +241,10 @@ def sweep(fmu_path, parameters, outputs, client=None, *, stop_time=2.0, window=a
                                dashboard_address=None)
         client = Client(cluster)
     try:
-        if upload:
+        package_hash = _package_hash_probe()
+        if upload and any(h != package_hash() for h in client.run(package_hash).values()):
+            # Only where a worker lacks this package's code: each upload registers a plugin
+            # that stays on the scheduler (for workers that join later).
             with tempfile.TemporaryDirectory() as d:
                 client.upload_file(str(package_zip(d)))
         workers = len(client.scheduler_info()["workers"])
