@@ -244,6 +244,11 @@ fn read_snapshot(r: &mut Reader) -> Parse<Snapshot> {
     if !has_dense && segment_values().any(|v| v.to_bits() != 0) {
         return Err("an absent dense-output segment carries values".into());
     }
+    if last_h.is_none() && last_err.to_bits() != 0 {
+        // The writer saves 0 for the error of an absent last step: other bits would not survive
+        // a round trip (found by fuzzing).
+        return Err("an absent last step carries an error value".into());
+    }
     if !t.is_finite() || !t_comm.is_finite() || t_comm > t || !y.iter().chain(y_comm.iter()).all(|v| v.is_finite()) {
         return Err("the saved time or state is not finite".into());
     }
@@ -452,5 +457,10 @@ mod tests {
         let regression = include_bytes!("../../fuzz/seeds/deserialize/regression-absent-optional-with-value");
         let err = deserialize(&frame(&regression[1..])).unwrap_err();
         assert!(!err.contains("parameters") && !err.contains("version"), "{err}");
+        // A state the fuzzer found accepted but not round-tripping: the error of an absent last
+        // step set to a non-zero value. Refused now, for that reason.
+        let found = include_bytes!("../../fuzz/seeds/deserialize/regression-absent-last-step-with-error");
+        let err = deserialize(&frame(&found[1..])).unwrap_err();
+        assert!(err.contains("absent last step"), "{err}");
     }
 }
