@@ -174,3 +174,15 @@ def test_a_point_that_fails_is_named_not_dropped(fmu_path):
         vt.sweep(fmu_path, bad, OUTPUTS, progress=False)
     assert len(info.value.missing) == 1 and info.value.missing[0][0] == 3
     assert "m_load" in str(info.value)
+
+
+def test_names_that_are_not_the_fmus_are_refused_before_anything_runs(fmu_path):
+    with pytest.raises(ValueError, match="no such variable: omega_0"):
+        vt.sweep(fmu_path, {"omega_0": [300.0]}, OUTPUTS, progress=False)
+    with pytest.raises(ValueError, match="unknown outputs: y9"):
+        vt.sweep(fmu_path, {"omega0": 300.0}, ["y9_amplitude"], progress=False)
+    with pytest.raises(ValueError, match="not settable.*P_motor"):
+        vt.sweep(fmu_path, {"P_motor": 1.0}, OUTPUTS, progress=False)
+    # A single value is a list of one.
+    assert vt.sweeps.points_of({"omega0": 300.0, "eps": [1e-3, 2e-3]}) == [
+        {"omega0": 300.0, "eps": 1e-3}, {"omega0": 300.0, "eps": 2e-3}]

@@ -47,8 +47,34 @@ def points_of(parameters):
         return [dict(row) for row in parameters.to_dict("records")]
     if isinstance(parameters, dict):
         names = list(parameters)
-        return [dict(zip(names, values)) for values in itertools.product(*(parameters[n] for n in names))]
+        # A single value stands for a list of one.
+        lists = [v if isinstance(v, (list, tuple, range, np.ndarray)) else [v] for v in parameters.values()]
+        return [dict(zip(names, values)) for values in itertools.product(*lists)]
     return [dict(p) for p in parameters]
+
+
+def check_names(fmu_path, points, plan):
+    """Every start value and output must name a variable of the FMU that can take or give it;
+    said at once, on the client, instead of by every run on the workers."""
+    from fmpy import read_model_description
+
+    variables = {v.name: v for v in read_model_description(str(fmu_path)).modelVariables}
+    settable = {n for n, v in variables.items() if v.causality in ("parameter", "input")
+                or (v.initial == "exact" and v.variability == "continuous")}
+    wanted = sorted({n for p in points for n in p})
+    unknown = [n for n in wanted if n not in variables]
+    fixed = [n for n in wanted if n in variables and n not in settable]
+    missing_outputs = [n for n in plan["finals"] + plan["series"] if n not in variables]
+    problems = []
+    if unknown:
+        problems.append(f"no such variable: {', '.join(unknown)}")
+    if fixed:
+        problems.append(f"not settable (no parameter, input or state start value): {', '.join(fixed)}")
+    if missing_outputs:
+        figures = "shaft_speed, <variable>_amplitude, overload"
+        problems.append(f"unknown outputs: {', '.join(missing_outputs)} (neither a variable nor a figure: {figures})")
+    if problems:
+        raise ValueError(f"sweep of {pathlib.Path(fmu_path).name}: " + "; ".join(problems))
 
 
 def _plan(outputs, window, stop_time, sample_step):
@@ -227,13 +253,15 @@ def sweep(fmu_path, parameters, outputs, client=None, *, stop_time=2.0, window=a
     cost per task small against the runs and still balances the load).
 
     The DataFrame's `attrs` hold `wall_time` (s), `throughput` (runs/s) and `workers`. Raises
-    `SweepError` naming the points that failed; nothing is dropped silently.
+    `SweepError` naming the points that failed; nothing is dropped silently. Names that are not
+    the FMU's raise ValueError before anything runs.
     """
     import pandas as pd
     from dask.distributed import Client, LocalCluster, as_completed
 
     points = points_of(parameters)
     plan = _plan(outputs, window, stop_time, sample_step)
+    check_names(fmu_path, points, plan)
     fmu_bytes = pathlib.Path(fmu_path).read_bytes()
     cluster = None
     if client is None:
