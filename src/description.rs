@@ -257,12 +257,6 @@ impl Xml {
     }
 }
 
-/// UnitDefinitions, LogCategories and DefaultExperiment: the same elements in FMI 2.0 and 3.0.
-fn write_common_sections(xml: &mut Xml, vars: &[Variable]) {
-    write_units(xml, vars, &[]);
-    write_log_categories_and_experiment(xml);
-}
-
 /// UnitDefinitions: every unit of a Real variable by its SI base units, with the given display
 /// units (unit, name, factor).
 fn write_units(xml: &mut Xml, vars: &[Variable], display: &[(&str, &str, f64)]) {
@@ -289,6 +283,7 @@ fn write_units(xml: &mut Xml, vars: &[Variable], display: &[(&str, &str, f64)]) 
     xml.close("UnitDefinitions");
 }
 
+/// LogCategories and DefaultExperiment: the same elements in FMI 2.0 and 3.0.
 fn write_log_categories_and_experiment(xml: &mut Xml) {
     xml.open("LogCategories", &[]);
     for (name, description) in LOG_CATEGORIES {
@@ -384,7 +379,8 @@ pub fn render_with(opts: &RenderOptions) -> String {
         ],
     );
 
-    write_common_sections(&mut xml, vars);
+    write_units(&mut xml, vars, &[]);
+    write_log_categories_and_experiment(&mut xml);
 
     xml.open("ModelVariables", &[]);
     for v in vars {

@@ -324,11 +324,16 @@ fn gravity(p: &Params, trig: &Trig) -> Gravity {
     }
 }
 
-/// The isolators' stretch: the table's translation and rocking relative to the foundation's
-/// (model-notes 3b; coordinates absolute, so a fixed foundation is `base` at zero) and the rates.
+/// The table's translation and rocking (x1, y1, phi1 of `v`, coordinates or rates) relative to
+/// the foundation's (`base`, the same kind): what the isolators stretch by (model-notes 3b;
+/// coordinates absolute, so a fixed foundation is `base` at zero).
+fn relative(v: &Vec5, base: &[f64; 3]) -> [f64; 3] {
+    [v[X1] - base[0], v[Y1] - base[1], v[PHI1] - base[2]]
+}
+
+/// The isolators' stretch and its rate.
 fn isolator_stretch(q: &Vec5, qd: &Vec5, base: &Base) -> ([f64; 3], [f64; 3]) {
-    let rows = [X1, Y1, PHI1];
-    ([0, 1, 2].map(|k| q[rows[k]] - base.q[k]), [0, 1, 2].map(|k| qd[rows[k]] - base.qd[k]))
+    (relative(q, &base.q), relative(qd, &base.qd))
 }
 
 /// The applied generalised forces: isolators (on the motion relative to the foundation),
@@ -355,16 +360,15 @@ pub fn base_coefficients(p: &Params) -> [(usize, f64, f64); 3] {
 }
 
 fn applied_forces_jacobian(p: &Params, trig: &Trig) -> (Mat5, Mat5) {
-    let hi3_sq = p.Hi3 * p.Hi3;
     let grav = gravity(p, trig);
     let mut dq = Mat5::zeros();
     let mut dqd = Mat5::zeros();
-    dq[(X1, X1)] = -2.0 * p.cx;
-    dqd[(X1, X1)] = -2.0 * p.mux;
-    dq[(Y1, Y1)] = -2.0 * p.cy;
-    dqd[(Y1, Y1)] = -2.0 * p.muy;
-    dq[(PHI1, PHI1)] = -2.0 * p.cy * hi3_sq;
-    dqd[(PHI1, PHI1)] = -2.0 * p.muy * hi3_sq - p.mu2;
+    // The isolators act on the stretch q - base: by q, minus their coefficients by the base.
+    for (row, d_coordinate, d_rate) in base_coefficients(p) {
+        dq[(row, row)] = -d_coordinate;
+        dqd[(row, row)] = -d_rate;
+    }
+    dqd[(PHI1, PHI1)] -= p.mu2;
     dqd[(PHI1, PHI2)] = p.mu2;
     dqd[(PHI2, PHI2)] = -p.mu2 - p.mu3;
     dqd[(PHI2, PHI1)] = p.mu2;
@@ -439,7 +443,7 @@ pub fn forces_jacobian(p: &Params, terms: &MassTerms, q: &Vec5, qd: &Vec5) -> (M
 /// phi2 = 0 up to the constant m3 g eps sin 0).
 pub fn potential_energy(p: &Params, q: &Vec5, base: &Base) -> f64 {
     let m23 = p.m2 + p.m3;
-    let (r, _) = isolator_stretch(q, q, base);
+    let r = relative(q, &base.q);
     p.cx * r[0] * r[0]
         + p.cy * r[1] * r[1]
         + p.cy * p.Hi3 * p.Hi3 * r[2] * r[2]
@@ -452,7 +456,7 @@ pub fn potential_energy(p: &Params, q: &Vec5, base: &Base) -> f64 {
 /// foundation's coordinates it is minus the isolator terms.
 pub fn potential_gradient(p: &Params, q: &Vec5, base: &Base) -> Vec5 {
     let m23 = p.m2 + p.m3;
-    let (r, _) = isolator_stretch(q, q, base);
+    let r = relative(q, &base.q);
     Vec5::new(
         2.0 * p.cx * r[0],
         2.0 * p.cy * r[1],
@@ -471,7 +475,7 @@ pub fn kinetic_energy(p: &Params, q: &Vec5, qd: &Vec5) -> f64 {
 /// bearing shaft-pendulum), all in W and non-negative; the isolators on the rates relative to
 /// the foundation.
 pub fn dissipation(p: &Params, qd: &Vec5, base: &Base) -> [f64; 5] {
-    let (_, rd) = isolator_stretch(qd, qd, base);
+    let rd = relative(qd, &base.qd);
     let rel2 = qd[PHI2] - qd[PHI1];
     let rel3 = qd[PHI2] - qd[PHI3];
     [
@@ -486,8 +490,7 @@ pub fn dissipation(p: &Params, qd: &Vec5, base: &Base) -> [f64; 5] {
 /// Directional derivative of [`dissipation`] along a change `dqd` of the velocities and
 /// `dbase_rates` of the foundation's rates.
 pub fn dissipation_derivative(p: &Params, qd: &Vec5, dqd: &Vec5, base: &Base, dbase_rates: &[f64; 3]) -> [f64; 5] {
-    let (_, rd) = isolator_stretch(qd, qd, base);
-    let drd = [dqd[X1] - dbase_rates[0], dqd[Y1] - dbase_rates[1], dqd[PHI1] - dbase_rates[2]];
+    let (rd, drd) = (relative(qd, &base.qd), relative(dqd, dbase_rates));
     let (rel2, drel2) = (qd[PHI2] - qd[PHI1], dqd[PHI2] - dqd[PHI1]);
     let (rel3, drel3) = (qd[PHI2] - qd[PHI3], dqd[PHI2] - dqd[PHI3]);
     [

@@ -258,11 +258,11 @@ impl VibrationTable {
         }
         // The torque enters rhs4 only, through the flux state Y.
         let torque_dy = if p.external_torque { 0.0 } else { motor::torque_dy(p, &inputs.supply) };
+        let qdd = match f {
+            Some(f) => f.fixed_rows::<5>(5).into_owned(),
+            None => self.accelerations(y, self.shaft_torque(y, inputs), &inputs.base).0,
+        };
         if let Some(small) = &self.small_angle {
-            let qdd = match f {
-                Some(f) => f.fixed_rows::<5>(5).into_owned(),
-                None => self.accelerations(y, self.shaft_torque(y, inputs), &inputs.base).0,
-            };
             let rows = small.jacobian(p, &q, &qd, &qdd, torque_dy);
             jac.fixed_view_mut::<5, 10>(5, 0).copy_from(&rows.fixed_view::<5, 10>(0, 0));
             jac.fixed_view_mut::<5, 1>(5, idx::FLUX_Y).copy_from(&rows.fixed_view::<5, 1>(0, 10));
@@ -270,13 +270,6 @@ impl VibrationTable {
         }
         let terms = mechanics::mass_terms(p, &q);
         let chol = MassSolver::new(terms.m);
-        let qdd = match f {
-            Some(f) => f.fixed_rows::<5>(5).into_owned(),
-            None => {
-                let torque = self.shaft_torque(y, inputs);
-                chol.solve(&mechanics::forces_with(p, &terms, &q, &qd, torque, &inputs.base))
-            }
-        };
         let (mut dq, dqd) = mechanics::forces_jacobian(p, &terms, &q, &qd);
         for (k, &angle) in mechanics::ANGLES.iter().enumerate().filter(|(k, _)| terms.active[*k]) {
             let dmass_qdd = terms.d[k] * qdd;
@@ -294,7 +287,7 @@ impl VibrationTable {
         jac
     }
 
-    /// Derivative of f with respect to the inputs (omega0, u_supply, M_ext), column-wise.
+    /// Derivative of f with respect to the inputs (in the order of [`INPUT_NAMES`]), column-wise.
     /// Multiplied by the inputs' time derivatives it gives df/dt for interpolated inputs.
     pub fn input_sensitivity(&self, y: &State, inputs: &Inputs) -> SMatrix<f64, N_STATES, N_INPUTS> {
         let p = &self.params;
