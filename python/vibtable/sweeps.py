@@ -5,8 +5,8 @@
                            ["shaft_speed", "y1_amplitude", "overload", "M"])
 
 Workers get everything from the client: the FMU as bytes (scattered once to every worker) and,
-unless `upload=False`, this package as a zip (`Client.upload_file`, which also reaches workers
-that join later), so a worker started from any environment with fmpy, numpy and dask runs the
+unless `upload=False`, this package as a zip where a worker lacks its code (`Client.upload_file`,
+which also reaches workers that join later), so a worker started from any environment with fmpy, numpy and dask runs the
 sweep. Lost workers are Dask's business: it reschedules their tasks; a point that still fails is
 reported by name (`SweepError`), never dropped.
 """
@@ -90,6 +90,14 @@ def _plan(outputs, window, stop_time, sample_step):
             "stop_time": stop_time, "sample_step": sample_step}
 
 
+def _prepare(fmu_path, parameters, outputs, stop_time, window, sample_step):
+    """The points, the plan of a run (names checked against the FMU) and the FMU's bytes."""
+    points = points_of(parameters)
+    plan = _plan(outputs, window, stop_time, sample_step)
+    check_names(fmu_path, points, plan)
+    return points, plan, pathlib.Path(fmu_path).read_bytes()
+
+
 def _scratch_dir():
     try:
         from dask.distributed import get_worker
@@ -115,13 +123,10 @@ def _extract(fmu_bytes):
 
 def run_point(fmu_bytes, point, plan):
     """One run: set the point's start values, simulate to the stop time with samples over the
-    steady window, return {output: value}."""
+    steady window, return {output: value}. The names were checked on the client (`check_names`)."""
     from fmpy.fmi2 import FMU2Slave
 
     d, md, variables = _extract(fmu_bytes)
-    unknown = [n for n in list(point) + plan["finals"] + plan["series"] if n not in variables]
-    if unknown:
-        raise KeyError(f"not a variable of {md.modelName}: {', '.join(unknown)}")
     s = FMU2Slave(guid=md.guid, unzipDirectory=d, modelIdentifier=md.coSimulation.modelIdentifier,
                   instanceName="sweep")
     s.instantiate()
@@ -259,17 +264,14 @@ def sweep(fmu_path, parameters, outputs, client=None, *, stop_time=2.0, window=a
     import pandas as pd
     from dask.distributed import Client, LocalCluster, as_completed
 
-    points = points_of(parameters)
-    plan = _plan(outputs, window, stop_time, sample_step)
-    check_names(fmu_path, points, plan)
-    fmu_bytes = pathlib.Path(fmu_path).read_bytes()
+    points, plan, fmu_bytes = _prepare(fmu_path, parameters, outputs, stop_time, window, sample_step)
     cluster = None
     if client is None:
         cluster = LocalCluster(n_workers=os.cpu_count(), threads_per_worker=1, processes=True,
                                dashboard_address=None)
         client = Client(cluster)
     try:
-        package_hash = _package_hash_probe()
+        package_hash = _package_hash_probe() if upload else None
         if upload and any(h != package_hash() for h in client.run(package_hash).values()):
             # Only where a worker lacks this package's code: each upload registers a plugin
             # that stays on the scheduler (for workers that join later).
@@ -318,9 +320,7 @@ def run_locally(fmu_path, parameters, outputs, *, stop_time=2.0, window=analysis
     per-task overhead. Returns (DataFrame, wall time in s)."""
     import pandas as pd
 
-    points = points_of(parameters)
-    plan = _plan(outputs, window, stop_time, sample_step)
-    fmu_bytes = pathlib.Path(fmu_path).read_bytes()
+    points, plan, fmu_bytes = _prepare(fmu_path, parameters, outputs, stop_time, window, sample_step)
     _extract(fmu_bytes)
     t0 = time.perf_counter()
     rows = [{**p, **run_point(fmu_bytes, p, plan)} for p in points]
