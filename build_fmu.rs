@@ -21,7 +21,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 use vibtable::analysis::Figures;
 use vibtable::description;
-use vibtable::fmi2::variables::{self, Causality, MODEL_IDENTIFIER};
+use vibtable::instance::variables::{self, Causality, MODEL_IDENTIFIER};
 
 const USAGE: &str = "\
 build_fmu: build and package the vibration-table FMU, then run its main job
@@ -30,7 +30,8 @@ USAGE:
     cargo run --release --bin build_fmu -- [OPTIONS]
 
 OPTIONS:
-    --out <PATH>       where to write the .fmu (default: out/VibrationTable.fmu)
+    --out <PATH>       where to write the FMI 2.0 .fmu (default: out/VibrationTable.fmu); the FMI 3.0
+                       archive goes beside it as <stem>-fmi3.fmu
     --skip-main-job    package only; do not simulate the start-up
     --step <SECONDS>   communication step of the main job (default: 1e-4)
     --model-identifier <NAME>
@@ -40,9 +41,10 @@ OPTIONS:
                        installed; `bash scripts/setup_cross.sh` installs them)
     -h, --help         print this help
 
-The FMU holds modelDescription.xml, binaries/<platform>/<NAME>.{so,dll,dylib}, documentation/index.html and the
-reference result of the default experiment in extra/org.fmi-standard.fmi-ls-ref/. A cross-check
-style folder (out/crosscheck/...) is written beside it. SOURCE_DATE_EPOCH, when set, fixes
+The FMI 2.0 FMU holds modelDescription.xml, binaries/<platform>/<NAME>.{so,dll,dylib}, documentation/index.html and the
+reference result of the default experiment in extra/org.fmi-standard.fmi-ls-ref/. The FMI 3.0
+FMU (<stem>-fmi3.fmu) holds the same with the FMI 3.0 description and binaries/<arch>-<sys>/
+(x86_64-linux, x86_64-windows, x86_64-darwin, aarch64-darwin). A cross-check style folder (out/crosscheck/...) is written beside it. SOURCE_DATE_EPOCH, when set, fixes
 generationDateAndTime (reproducible builds).
 ";
 
@@ -288,12 +290,19 @@ fn run() -> Result<(), String> {
     let cross: Vec<Platform> = chosen.iter().copied().filter(|&p| p != Platform::Linux64).collect();
     let mut built = platforms::build_cross(&tools, &root, &target_dir(&root), &cross, id)?;
     if chosen.contains(&Platform::Linux64) {
-        built.insert(0, (Platform::Linux64, library.clone()));
+        let fmi3 = vec![(Platform::Linux64.fmi3_folders()[0].1, library.clone())];
+        built.insert(0, platforms::Built { platform: Platform::Linux64, fmi2: library.clone(), fmi3 });
     }
-    let mut binaries = vec![];
-    for (platform, path) in built {
-        let bytes = std::fs::read(&path).map_err(|e| format!("reading {}: {e}", path.display()))?;
-        binaries.push((format!("binaries/{}/{}", platform.folder(), platform.binary_name(id)), bytes));
+    let read = |path: &Path| std::fs::read(path).map_err(|e| format!("reading {}: {e}", path.display()));
+    // One shared library exports both standards' functions: the same file for linux64 and
+    // x86_64-linux, for win64 and x86_64-windows; macOS's FMI 3.0 folders take the thin slices.
+    let (mut binaries, mut binaries_fmi3) = (vec![], vec![]);
+    for b in &built {
+        let name = b.platform.binary_name(id);
+        binaries.push((format!("binaries/{}/{name}", b.platform.folder()), read(&b.fmi2)?));
+        for (folder, path) in &b.fmi3 {
+            binaries_fmi3.push((format!("binaries/{folder}/{name}"), read(path)?));
+        }
     }
     let (ref_csv, ref_opt) = reference_results(&Library::load(&library)?)?;
     let doc = vibtable::docs::index_html(id);
@@ -310,6 +319,20 @@ fn run() -> Result<(), String> {
     ]);
     write_zip(&opts.out, &entries)?;
     println!("FMU written: {}", opts.out.display());
+    // The FMI 3.0 archive: the same library, documentation and reference result, its own
+    // description and binary folders.
+    let packaged_xml_fmi3 = description::render_fmi3_with(&description::RenderOptions {
+        model_identifier: id,
+        generated_at: Some(&generated_at),
+    });
+    let out_fmi3 = fmi3_path(&opts.out);
+    let mut entries_fmi3: Vec<(String, &[u8])> = vec![("modelDescription.xml".into(), packaged_xml_fmi3.as_bytes())];
+    entries_fmi3.extend(binaries_fmi3.iter().map(|(name, bytes)| (name.clone(), bytes.as_slice())));
+    entries_fmi3.extend(
+        entries.iter().filter(|(name, _)| !name.starts_with("binaries/") && name != "modelDescription.xml").cloned(),
+    );
+    write_zip(&out_fmi3, &entries_fmi3)?;
+    println!("FMU written: {} (FMI 3.0)", out_fmi3.display());
     let doc_copy = opts.out.with_file_name("documentation").join("index.html");
     std::fs::create_dir_all(doc_copy.parent().unwrap()).map_err(|e| e.to_string())?;
     std::fs::write(&doc_copy, &doc).map_err(|e| e.to_string())?;
@@ -366,6 +389,12 @@ fn run() -> Result<(), String> {
     println!("\nFigures of model-notes section 5 (last {} s of the run):\n", vibtable::analysis::STEADY_WINDOW);
     print!("{}", figures.render_table());
     Ok(())
+}
+
+/// The FMI 3.0 archive beside the FMI 2.0 one: out/VibrationTable.fmu -> out/VibrationTable-fmi3.fmu.
+fn fmi3_path(fmi2: &Path) -> PathBuf {
+    let stem = fmi2.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "fmu".into());
+    fmi2.with_file_name(format!("{stem}-fmi3.fmu"))
 }
 
 fn main() {

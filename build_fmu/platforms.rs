@@ -46,6 +46,18 @@ impl Platform {
         }
     }
 
+    /// FMI 3.0's folders for this platform (FMI 3.0.2 section 2.5.1.4: `<arch>-<sys>`), each with
+    /// the Rust target whose library goes there: one per architecture, no universal binary.
+    pub fn fmi3_folders(self) -> &'static [(&'static str, &'static str)] {
+        match self {
+            Platform::Linux64 => &[("x86_64-unknown-linux-gnu", "x86_64-linux")],
+            Platform::Win64 => &[("x86_64-pc-windows-gnu", "x86_64-windows")],
+            Platform::Darwin64 => {
+                &[("x86_64-apple-darwin", "x86_64-darwin"), ("aarch64-apple-darwin", "aarch64-darwin")]
+            }
+        }
+    }
+
     /// The Rust targets whose libraries make up this platform's binary.
     pub fn targets(self) -> &'static [&'static str] {
         match self {
@@ -255,16 +267,24 @@ pub fn cross_cargo(tools: &CrossTools, root: &Path, target_dir: &Path, targets: 
     Ok(cmd)
 }
 
+/// One platform's binaries: the FMI 2.0 file (`binaries/<folder>/`, universal on macOS) and the
+/// FMI 3.0 files (`binaries/<arch>-<sys>/`, one per architecture).
+pub struct Built {
+    pub platform: Platform,
+    pub fmi2: PathBuf,
+    pub fmi3: Vec<(&'static str, PathBuf)>,
+}
+
 /// Build the release libraries of the cross `platforms` in one cargo invocation (the standard
 /// library of each target is built from source; one invocation keeps both cores busy);
-/// returns each platform's binary to package.
+/// returns each platform's binaries to package.
 pub fn build_cross(
     tools: &CrossTools,
     root: &Path,
     target_dir: &Path,
     platforms: &[Platform],
     id: &str,
-) -> Result<Vec<(Platform, PathBuf)>, String> {
+) -> Result<Vec<Built>, String> {
     let targets: Vec<&str> = platforms.iter().flat_map(|p| p.targets().iter().copied()).collect();
     if targets.is_empty() {
         return Ok(vec![]);
@@ -290,6 +310,7 @@ pub fn build_cross(
         let out = target_dir.join("fmu-binaries").join(platform.folder());
         std::fs::create_dir_all(&out).map_err(|e| e.to_string())?;
         let binary = out.join(platform.binary_name(id));
+        let mut fmi3 = vec![];
         if platform == Platform::Darwin64 {
             // Install name @rpath/<id>.dylib on each slice, then one universal file.
             let tool = tools.install_name_tool.as_ref().ok_or("no llvm-install-name-tool")?;
@@ -299,14 +320,17 @@ pub fn build_cross(
                 std::fs::copy(lib, &slice).map_err(|e| format!("copying {}: {e}", lib.display()))?;
                 let install_name = format!("@rpath/{}", platform.binary_name(id));
                 run(Command::new(tool).arg("-id").arg(install_name).arg(&slice), "llvm-install-name-tool -id")?;
+                let folder = platform.fmi3_folders().iter().find(|(t, _)| t == target).unwrap().1;
+                fmi3.push((folder, slice.clone()));
                 slices.push(slice);
             }
             let lipo = tools.lipo.as_ref().ok_or("no llvm-lipo")?;
             run(Command::new(lipo).arg("-create").args(&slices).arg("-output").arg(&binary), "llvm-lipo -create")?;
         } else {
             std::fs::copy(&built[0], &binary).map_err(|e| format!("copying {}: {e}", built[0].display()))?;
+            fmi3.push((platform.fmi3_folders()[0].1, binary.clone()));
         }
-        binaries.push((platform, binary));
+        binaries.push(Built { platform, fmi2: binary, fmi3 });
     }
     Ok(binaries)
 }

@@ -1,7 +1,7 @@
 //! modelDescription.xml, rendered from the table of variables.
 
-use crate::fmi2::instance::LOG_CATEGORIES;
-use crate::fmi2::variables::{self, Binding, Causality, Derived, Initial, InputId, VarType, Variable};
+use crate::instance::variables::{self, Binding, Causality, Derived, Initial, InputId, VarType, Variable};
+use crate::instance::LOG_CATEGORIES;
 use crate::model::{idx, Inputs, Params, State, VibrationTable, N_INPUTS, N_STATES};
 use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, Event};
 use quick_xml::Writer;
@@ -496,7 +496,6 @@ pub fn render_fmi3_with(opts: &RenderOptions) -> String {
     let cs = [
         ("canHandleVariableCommunicationStepSize", "true".to_string()),
         ("maxOutputDerivativeOrder", "1".into()),
-        ("canInterpolateInputs", "true".into()),
         // No Event Mode in Co-Simulation, no intermediate update (issue: not needed).
         ("hasEventMode", "false".into()),
         ("providesIntermediateUpdate", "false".into()),

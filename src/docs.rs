@@ -3,7 +3,7 @@
 //! the solver, and the start-up plot, all generated from the code's own tables and a run of the
 //! model, so the page cannot drift from the FMU it ships in.
 
-use crate::fmi2::variables;
+use crate::instance::variables;
 use crate::model::{idx, Inputs, State, VibrationTable};
 use crate::simulation::{Simulation, SolverSettings};
 

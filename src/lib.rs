@@ -30,9 +30,12 @@
 //! the tests and examples include them from there. The shipped library is the FMU and nothing else.
 
 pub mod analysis;
+mod boundary;
 pub mod description;
 pub mod docs;
 pub mod fmi2;
+pub mod fmi3;
+pub mod instance;
 pub mod model;
 pub mod simulation;
 pub mod solver;

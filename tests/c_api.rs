@@ -8,7 +8,7 @@ use common::*;
 use std::ffi::CStr;
 use vibtable::analysis::Figures;
 use vibtable::fmi2::types::{Fmi2Status, FMI2_COSIMULATION, FMI2_MODEL_EXCHANGE};
-use vibtable::fmi2::variables::guid;
+use vibtable::instance::variables::guid;
 use vibtable::model::{Inputs, Params, State, VibrationTable};
 
 /// Under valgrind (scripts/valgrind_c_abi.sh) the long numerical runs are left out: they go

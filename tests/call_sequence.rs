@@ -11,9 +11,9 @@ use common::importer::Slave;
 use common::*;
 use std::ffi::c_int;
 use std::ptr::{null, null_mut};
-use vibtable::fmi2::instance::states;
 use vibtable::fmi2::types::*;
-use vibtable::fmi2::variables::guid;
+use vibtable::instance::states;
+use vibtable::instance::variables::guid;
 
 type Call = fn(Fmi2Component) -> Fmi2Status;
 

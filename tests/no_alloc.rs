@@ -3,8 +3,7 @@
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
-use vibtable::fmi2::instance::Instance;
-use vibtable::fmi2::types::Fmi2CallbackFunctions;
+use vibtable::instance::{Api, Instance};
 use vibtable::model::{Inputs, State, VibrationTable};
 use vibtable::simulation::{Simulation, SolverSettings};
 
@@ -52,10 +51,10 @@ fn stepping_allocates_nothing() {
     assert!(sim.integrator.stats.accepted_steps > 900);
     assert_eq!(n, 0, "{n} allocations in {} steps", sim.integrator.stats.accepted_steps);
 
-    let mut inst = Instance::new("alloc".into(), Fmi2CallbackFunctions::none(), false, false);
+    let mut inst = Instance::new("alloc".into(), Api::Fmi2, None, false, false);
     assert!(inst.enter_initialization_mode().is_ok() && inst.exit_initialization_mode().is_ok());
-    let omega0 = vibtable::fmi2::variables::by_name("omega0").unwrap().vr;
-    let y1 = vibtable::fmi2::variables::by_name("y1_ddot").unwrap().vr;
+    let omega0 = vibtable::instance::variables::by_name("omega0").unwrap().vr;
+    let y1 = vibtable::instance::variables::by_name("y1_ddot").unwrap().vr;
     let mut out = [0.0];
     let n = allocations_during(|| {
         for k in 0..1000 {

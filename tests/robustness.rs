@@ -67,16 +67,16 @@ fn after_a_discard_the_master_restores_an_earlier_state_and_goes_on() {
             vibtable::model::State::zeros(),
         );
         sim.integrator.y[vibtable::model::idx::PHI2_DOT] = 1e160;
-        let snap = vibtable::fmi2::instance::Snapshot {
-            state: vibtable::fmi2::instance::states::STEP_COMPLETE,
+        let snap = vibtable::instance::Snapshot {
+            state: vibtable::instance::states::STEP_COMPLETE,
             tolerance_param: 1e-6,
             method: 0,
-            experiment: vibtable::fmi2::instance::Experiment { tolerance: None, start_time: 0.0, stop_time: None },
+            experiment: vibtable::instance::Experiment { tolerance: None, start_time: 0.0, stop_time: None },
             sim,
             terminate_requested: false,
             model_exchange: false,
         };
-        vibtable::fmi2::serialize::serialize(&snap)
+        vibtable::instance::serialize::serialize(&snap)
     };
     let mut st = null_mut();
     // SAFETY: bytes and slot valid; states freed once each.

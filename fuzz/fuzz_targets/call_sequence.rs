@@ -9,7 +9,7 @@ use std::ffi::{c_int, CString};
 use std::ptr::{null, null_mut};
 use vibtable::fmi2::functions::*;
 use vibtable::fmi2::types::*;
-use vibtable::fmi2::variables::guid;
+use vibtable::instance::variables::guid;
 
 /// Reads the fuzzer's bytes as numbers; zeros once they run out.
 struct Bytes<'a>(&'a [u8]);

@@ -5,7 +5,7 @@
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
-use vibtable::fmi2::serialize::{deserialize, frame, serialize};
+use vibtable::instance::serialize::{deserialize, frame, serialize};
 
 fuzz_target!(|data: &[u8]| {
     let Some((&mode, rest)) = data.split_first() else { return };

@@ -4,130 +4,58 @@
 //! its body inside `catch_unwind`, so that no panic crosses the C boundary: a panic answers
 //! fmi2Fatal and leaves the instance in the Fatal state.
 
-use super::instance::{masks, refuse, states, Answer, Instance, Refusal, Snapshot};
-use super::serialize;
 use super::types::*;
-use super::variables::{self, Binding, Causality, VarType};
-use std::collections::{HashMap, HashSet};
-use std::ffi::{c_char, c_int, CStr};
-use std::panic::{catch_unwind, AssertUnwindSafe};
-use std::sync::Mutex;
+use crate::boundary::{self, null_argument, slice, slice_mut, string, with_instance, Shown};
+use crate::instance::variables::{self, Binding, Causality, VarType};
+use crate::instance::{refuse, states, Answer, Api, Instance, LogSink, Refusal, Status};
+use std::ffi::{c_char, c_int};
 
-/// Addresses of the live instances. This is the one piece of process-wide state: it holds no
-/// model data, only which `fmi2Component` pointers are ours and alive, so that a stale or foreign
-/// pointer (a second fmi2FreeInstance, a call after it) is refused instead of dereferenced.
-static LIVE: Mutex<Option<HashSet<usize>>> = Mutex::new(None);
-
-fn registry<R>(f: impl FnOnce(&mut HashSet<usize>) -> R) -> R {
-    let mut guard = LIVE.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
-    f(guard.get_or_insert_with(HashSet::new))
-}
-
-fn is_live(c: Fmi2Component) -> bool {
-    !c.is_null() && registry(|set| set.contains(&(c as usize)))
-}
-
-/// Run `body` on the instance behind `c` if the call is allowed in its state. `args` describes
-/// the call's arguments for category logCalls (FMI 2.0.4 section 2.1.5): `format_args!` only
-/// records references, so a call costs nothing extra while the category is off.
-fn with_instance(
-    c: Fmi2Component,
-    function: &str,
-    mask: u32,
-    args: std::fmt::Arguments,
-    body: impl FnOnce(&mut Instance) -> Answer,
-) -> Fmi2Status {
-    if !is_live(c) {
-        // No instance, so no logger to tell: the status is all we can give.
-        return Fmi2Status::Error;
-    }
-    // SAFETY: `c` is in the registry, so it is a live `Box<Instance>` made by fmi2Instantiate;
-    // the importer uses each instance from one thread at a time (FMI 2.0, section 2.1.5).
-    let instance = unsafe { &mut *(c as *mut Instance) };
-    instance.log_call(|| format!("{function}({args})"));
-    if let Err(refusal) = instance.check_state(function, mask) {
-        instance.log_refusal(function, &refusal);
-        return refusal.status;
-    }
-    // A refused call changes nothing: whatever the body did to the instance's state before it
-    // found the reason to refuse is undone here, for every function at once. (Discard is not a
-    // refusal: a failed step moves to Step Failed on purpose.)
-    let before = instance.now;
-    match catch_unwind(AssertUnwindSafe(|| body(&mut *instance))) {
-        Ok(Ok(())) => Fmi2Status::Ok,
-        Ok(Err(refusal)) => {
-            if refusal.status == Fmi2Status::Error {
-                instance.now = before;
-            }
-            instance.log_refusal(function, &refusal);
-            refusal.status
-        }
-        Err(panic) => {
-            let what = panic
-                .downcast_ref::<&str>()
-                .map(|s| s.to_string())
-                .or_else(|| panic.downcast_ref::<String>().cloned())
-                .unwrap_or_else(|| "unknown panic".into());
-            instance.now.state = states::FATAL;
-            instance.log(Fmi2Status::Fatal, "logStatusError", &format!("{function}: internal error: {what}"));
-            Fmi2Status::Fatal
-        }
-    }
-}
-
-/// A slice from a C array; None when the pointer is null but elements are expected.
-///
-/// # Safety
-/// `ptr` must point to `n` valid elements when it is not null.
-unsafe fn slice<'a, T>(ptr: *const T, n: usize) -> Option<&'a [T]> {
-    if n == 0 {
-        Some(&[])
-    } else if ptr.is_null() {
-        None
-    } else {
-        // SAFETY: non-null and, by the caller's contract, n elements long.
-        Some(unsafe { std::slice::from_raw_parts(ptr, n) })
-    }
-}
-
-/// # Safety
-/// As for [`slice`], for writing.
-unsafe fn slice_mut<'a, T>(ptr: *mut T, n: usize) -> Option<&'a mut [T]> {
-    if n == 0 {
-        Some(&mut [])
-    } else if ptr.is_null() {
-        None
-    } else {
-        // SAFETY: non-null and, by the caller's contract, n elements long.
-        Some(unsafe { std::slice::from_raw_parts_mut(ptr, n) })
-    }
-}
-
-fn null_argument<T>(name: &str) -> Answer<T> {
-    refuse(format!("argument {name} is a null pointer"))
-}
-
-/// An importer's array for the call log: its elements, or NULL.
-struct Shown<'a, T>(Option<&'a [T]>);
-
-impl<T: std::fmt::Debug> std::fmt::Display for Shown<'_, T> {
-    fn fmt(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
-        match self.0 {
-            Some(items) => write!(f, "{items:?}"),
-            None => f.write_str("NULL"),
-        }
-    }
-}
-
-/// # Safety
-/// `s` is null or a NUL-terminated string.
-unsafe fn string(s: *const c_char) -> Option<String> {
-    if s.is_null() {
-        None
-    } else {
-        // SAFETY: non-null NUL-terminated string from the importer.
-        Some(unsafe { CStr::from_ptr(s) }.to_string_lossy().into_owned())
-    }
+/// Which states each FMI 2.0 function may be called in. Taken from the state machine of the standard
+/// (FMI 2.0.4, section 4.2.4, figure 10 and the table after it), as the Reference FMUs encode it.
+pub mod masks {
+    use crate::instance::states::*;
+    const ME: u32 = EVENT_MODE | CONTINUOUS_TIME_MODE;
+    pub const SET_DEBUG_LOGGING: u32 = INSTANTIATED
+        | INITIALIZATION_MODE
+        | ME
+        | STEP_COMPLETE
+        | STEP_IN_PROGRESS
+        | STEP_FAILED
+        | STEP_CANCELED
+        | TERMINATED
+        | ERROR;
+    pub const FREE_INSTANCE: u32 =
+        INSTANTIATED | INITIALIZATION_MODE | ME | STEP_COMPLETE | STEP_FAILED | STEP_CANCELED | TERMINATED | ERROR;
+    pub const SETUP_EXPERIMENT: u32 = INSTANTIATED;
+    pub const ENTER_INITIALIZATION_MODE: u32 = INSTANTIATED;
+    pub const EXIT_INITIALIZATION_MODE: u32 = INITIALIZATION_MODE;
+    pub const TERMINATE: u32 = ME | STEP_COMPLETE | STEP_FAILED;
+    pub const RESET: u32 = FREE_INSTANCE;
+    pub const GET_VALUES: u32 =
+        INITIALIZATION_MODE | ME | STEP_COMPLETE | STEP_FAILED | STEP_CANCELED | TERMINATED | ERROR;
+    pub const SET_REAL: u32 = INSTANTIATED | INITIALIZATION_MODE | ME | STEP_COMPLETE;
+    pub const SET_OTHER: u32 = INSTANTIATED | INITIALIZATION_MODE | EVENT_MODE | STEP_COMPLETE;
+    pub const FMU_STATE: u32 = FREE_INSTANCE;
+    pub const DIRECTIONAL_DERIVATIVE: u32 = GET_VALUES;
+    // Co-Simulation.
+    const CS: u32 = CO_SIMULATION_ONLY;
+    pub const SET_REAL_INPUT_DERIVATIVES: u32 = CS | INSTANTIATED | INITIALIZATION_MODE | STEP_COMPLETE;
+    pub const GET_REAL_OUTPUT_DERIVATIVES: u32 = CS | STEP_COMPLETE | STEP_FAILED | STEP_CANCELED | TERMINATED | ERROR;
+    pub const DO_STEP: u32 = CS | STEP_COMPLETE;
+    pub const CANCEL_STEP: u32 = CS | STEP_IN_PROGRESS;
+    pub const GET_STATUS: u32 = CS | STEP_COMPLETE | STEP_IN_PROGRESS | STEP_FAILED | TERMINATED;
+    // Model Exchange.
+    const MEO: u32 = MODEL_EXCHANGE_ONLY;
+    pub const ENTER_EVENT_MODE: u32 = MEO | ME;
+    pub const NEW_DISCRETE_STATES: u32 = MEO | EVENT_MODE;
+    pub const ENTER_CONTINUOUS_TIME_MODE: u32 = MEO | EVENT_MODE;
+    pub const COMPLETED_INTEGRATOR_STEP: u32 = MEO | CONTINUOUS_TIME_MODE;
+    pub const SET_TIME: u32 = MEO | ME;
+    pub const SET_CONTINUOUS_STATES: u32 = MEO | CONTINUOUS_TIME_MODE;
+    pub const GET_EVENT_INDICATORS: u32 = MEO | INITIALIZATION_MODE | ME | TERMINATED | ERROR;
+    pub const GET_CONTINUOUS_STATES: u32 = GET_EVENT_INDICATORS;
+    pub const GET_DERIVATIVES: u32 = MEO | ME | TERMINATED | ERROR;
+    pub const GET_NOMINALS: u32 = MEO | INSTANTIATED | ME | TERMINATED | ERROR;
 }
 
 // ---- inquiry ------------------------------------------------------------------------------
@@ -159,21 +87,18 @@ pub unsafe extern "C" fn fmi2Instantiate(
     if functions.is_null() {
         return std::ptr::null_mut();
     }
-    let result = catch_unwind(AssertUnwindSafe(|| {
+    let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
         // SAFETY: non-null, points to the importer's callback struct.
         let callbacks = unsafe { *functions };
         // SAFETY: null or NUL-terminated strings from the importer.
         let name = unsafe { string(instance_name) };
         let guid = unsafe { string(fmu_guid) };
         let model_exchange = fmu_type == FMI2_MODEL_EXCHANGE;
-        let instance = Instance::new(
-            name.clone().unwrap_or_else(|| "?".into()),
-            callbacks,
-            logging_on != FMI2_FALSE,
-            model_exchange,
-        );
+        let name_shown = name.clone().unwrap_or_else(|| "?".into());
+        let sink = log_sink(&callbacks, &name_shown);
+        let instance = Instance::new(name_shown, Api::Fmi2, sink, logging_on != FMI2_FALSE, model_exchange);
         let fail = |message: String| {
-            instance.log(Fmi2Status::Error, "logStatusError", &format!("fmi2Instantiate: {message}"));
+            instance.log(Status::Error, "logStatusError", &format!("fmi2Instantiate: {message}"));
             std::ptr::null_mut()
         };
         match name.as_deref() {
@@ -191,24 +116,29 @@ pub unsafe extern "C" fn fmi2Instantiate(
             return fail(format!("fmuType = {fmu_type} is not an fmi2Type"));
         }
         instance.log_call(|| format!("fmi2Instantiate: {}", instance.name));
-        let ptr = Box::into_raw(Box::new(instance)) as Fmi2Component;
-        registry(|set| set.insert(ptr as usize));
-        ptr
+        boundary::register(instance)
     }));
     result.unwrap_or(std::ptr::null_mut())
 }
 
+/// The importer's logger as the instance's sink. '%' is doubled because the logger is a
+/// printf-style function; no variadic arguments follow.
+fn log_sink(callbacks: &Fmi2CallbackFunctions, instance_name: &str) -> Option<LogSink> {
+    let logger = callbacks.logger?;
+    let environment = callbacks.component_environment;
+    let name = boundary::c_string(instance_name);
+    Some(Box::new(move |status, category, message| {
+        let category = boundary::c_string(category);
+        let message = boundary::c_string(&message.replace('%', "%%"));
+        // SAFETY: the importer gave us this logger with its environment pointer; the strings
+        // are valid NUL-terminated C strings that live until the call returns.
+        unsafe { logger(environment, name.as_ptr(), status as c_int, category.as_ptr(), message.as_ptr()) }
+    }))
+}
+
 #[no_mangle]
 pub extern "C" fn fmi2FreeInstance(c: Fmi2Component) {
-    // Freeing is allowed in any state (also Fatal), so that nothing leaks.
-    let removed = !c.is_null() && registry(|set| set.remove(&(c as usize)));
-    if removed {
-        // SAFETY: it was in the registry, so it is our Box<Instance>, now removed: dropped once.
-        let instance = unsafe { Box::from_raw(c as *mut Instance) };
-        instance.log_call(|| "fmi2FreeInstance".into());
-        free_states_of(c);
-        let _ = catch_unwind(AssertUnwindSafe(move || drop(instance)));
-    }
+    boundary::free(c, "fmi2FreeInstance");
 }
 
 // ---- set-up and life cycle ----------------------------------------------------------------
@@ -229,17 +159,7 @@ pub unsafe extern "C" fn fmi2SetDebugLogging(
         format_args!("loggingOn = {logging_on}, nCategories = {n_categories}"),
         |inst| {
             // SAFETY: n_categories entries by the standard's contract.
-            let Some(list) = (unsafe { slice(categories, n_categories) }) else {
-                return null_argument("categories");
-            };
-            let mut names = vec![];
-            for &p in list {
-                // SAFETY: each entry null or a C string.
-                match unsafe { string(p) } {
-                    Some(s) => names.push(s),
-                    None => return null_argument("categories[i]"),
-                }
-            }
+            let names = unsafe { boundary::categories(categories, n_categories) }?;
             inst.set_debug_logging(logging_on != FMI2_FALSE, &names)
         },
     )
@@ -359,22 +279,37 @@ macro_rules! setter {
 
 getter!(fmi2GetReal, Fmi2Real, get_real);
 getter!(fmi2GetInteger, Fmi2Integer, get_integer);
-getter!(fmi2GetBoolean, Fmi2Boolean, get_boolean);
+getter!(fmi2GetBoolean, Fmi2Boolean, get_fmi2_boolean);
 setter!(fmi2SetReal, Fmi2Real, masks::SET_REAL, set_real);
 setter!(fmi2SetInteger, Fmi2Integer, masks::SET_OTHER, set_integer);
-setter!(fmi2SetBoolean, Fmi2Boolean, masks::SET_OTHER, set_boolean);
+setter!(fmi2SetBoolean, Fmi2Boolean, masks::SET_OTHER, set_fmi2_boolean);
+
+/// fmi2Boolean is a C int: any non-zero value is true (fmi2TypesPlatform.h).
+trait Fmi2Booleans {
+    fn get_fmi2_boolean(&self, vrs: &[u32], values: &mut [Fmi2Boolean]) -> Answer;
+    fn set_fmi2_boolean(&mut self, vrs: &[u32], values: &[Fmi2Boolean]) -> Answer;
+}
+
+impl Fmi2Booleans for Instance {
+    fn get_fmi2_boolean(&self, vrs: &[u32], values: &mut [Fmi2Boolean]) -> Answer {
+        let mut flags = vec![false; values.len()];
+        self.get_boolean(vrs, &mut flags)?;
+        for (value, flag) in values.iter_mut().zip(flags) {
+            *value = if flag { FMI2_TRUE } else { FMI2_FALSE };
+        }
+        Ok(())
+    }
+
+    fn set_fmi2_boolean(&mut self, vrs: &[u32], values: &[Fmi2Boolean]) -> Answer {
+        let flags: Vec<bool> = values.iter().map(|&v| v != FMI2_FALSE).collect();
+        self.set_boolean(vrs, &flags)
+    }
+}
 
 /// The answer of fmi2GetString and fmi2SetString: the arrays must be there, and any value
 /// reference is unknown (the FMU has no String variables).
 fn no_string_variables(vrs: Option<&[Fmi2ValueReference]>, values_given: bool) -> Answer {
-    let Some(vrs) = vrs else { return null_argument("vr") };
-    if !values_given {
-        return null_argument("value");
-    }
-    match vrs.first() {
-        Some(v) => refuse(format!("unknown String value reference {v}: this FMU has no String variables")),
-        None => Ok(()),
-    }
+    boundary::none_of_these("String", vrs, values_given)
 }
 
 /// The FMU has no String variables: any value reference is unknown.
@@ -422,70 +357,15 @@ pub unsafe extern "C" fn fmi2SetString(
 }
 
 // ---- FMU state ----------------------------------------------------------------------------
-
-/// The live FMU states, by handle. A handle given to the importer is a number, not an address:
-/// it is never dereferenced, only looked up here, so a stale (freed) or foreign handle is simply
-/// not found and answered with fmi2Error. Handles come from a counter and are never reused in the
-/// process; they sit above 2^62, where no user-space pointer lives on the 64-bit targets, so a
-/// stray pointer cannot pass for one. Each state records the instance that made it; an
-/// instance's states are freed with it.
-struct StateRegistry {
-    next: u64,
-    live: HashMap<usize, (usize, Box<Snapshot>)>,
-}
-
-static STATES: Mutex<Option<StateRegistry>> = Mutex::new(None);
-
-const HANDLE_BASE: u64 = 0x4000_0000_0000_0000;
-
-fn states_registry<R>(f: impl FnOnce(&mut StateRegistry) -> R) -> R {
-    let mut guard = STATES.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
-    f(guard.get_or_insert_with(|| StateRegistry { next: 0, live: HashMap::new() }))
-}
-
-/// The snapshot behind a live handle.
-fn saved(handle: Fmi2FmuState) -> Answer<Snapshot> {
-    if handle.is_null() {
-        return null_argument("FMUstate");
-    }
-    states_registry(|r| r.live.get(&(handle as usize)).map(|(_, snap)| **snap))
-        .map_or_else(|| refuse("FMUstate is not a live state of this FMU (freed, or not made by it)"), Ok)
-}
-
-/// Store `snapshot` for instance `owner`: in the state `*slot` when that is a live state of the
-/// same instance (the importer hands one back for re-use, FMI 2.0.4 section 2.1.8), else in a new
-/// state whose handle goes to `*slot`. Whatever else the slot held is never dereferenced.
-fn store(owner: Fmi2Component, slot: &mut Fmi2FmuState, snapshot: Snapshot) {
-    states_registry(|r| {
-        if let Some((state_owner, snap)) = r.live.get_mut(&(*slot as usize)) {
-            if *state_owner == owner as usize {
-                **snap = snapshot;
-                return;
-            }
-        }
-        r.next += 1;
-        let handle = (HANDLE_BASE + r.next) as usize;
-        r.live.insert(handle, (owner as usize, Box::new(snapshot)));
-        *slot = handle as Fmi2FmuState;
-    })
-}
-
-/// Free every state instance `owner` made (at fmi2FreeInstance).
-fn free_states_of(owner: Fmi2Component) {
-    states_registry(|r| r.live.retain(|_, (state_owner, _)| *state_owner != owner as usize));
-}
+// The handles and their rules are shared with FMI 3.0 (`boundary`).
 
 /// # Safety
 /// `state` points to an `fmi2FMUstate` slot.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetFMUstate(c: Fmi2Component, state: *mut Fmi2FmuState) -> Fmi2Status {
     with_instance(c, "fmi2GetFMUstate", masks::FMU_STATE, format_args!("FMUstate slot = {state:?}"), |inst| {
-        if state.is_null() {
-            return null_argument("FMUstate");
-        }
-        // SAFETY: non-null slot from the importer; only its value is read, never followed.
-        store(c, unsafe { &mut *state }, inst.now);
-        Ok(())
+        // SAFETY: the slot as the importer gave it.
+        unsafe { boundary::get_state(c, inst, state) }
     })
 }
 
@@ -494,14 +374,7 @@ pub unsafe extern "C" fn fmi2GetFMUstate(c: Fmi2Component, state: *mut Fmi2FmuSt
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SetFMUstate(c: Fmi2Component, state: Fmi2FmuState) -> Fmi2Status {
     with_instance(c, "fmi2SetFMUstate", masks::FMU_STATE, format_args!("FMUstate = {state:?}"), |inst| {
-        let snapshot = saved(state)?;
-        if snapshot.model_exchange != inst.now.model_exchange {
-            return refuse(
-                "the FMU state belongs to an instance of the other interface (Model Exchange / Co-Simulation)",
-            );
-        }
-        inst.now = snapshot;
-        Ok(())
+        boundary::set_state(inst, state)
     })
 }
 
@@ -510,26 +383,8 @@ pub unsafe extern "C" fn fmi2SetFMUstate(c: Fmi2Component, state: Fmi2FmuState) 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2FreeFMUstate(c: Fmi2Component, state: *mut Fmi2FmuState) -> Fmi2Status {
     with_instance(c, "fmi2FreeFMUstate", masks::FMU_STATE, format_args!("FMUstate slot = {state:?}"), |_| {
-        if state.is_null() {
-            return null_argument("FMUstate");
-        }
-        // SAFETY: non-null slot from the importer.
-        let slot = unsafe { &mut *state };
-        if slot.is_null() {
-            // FMI 2.0.4 section 2.1.8: "If a null pointer is provided, the call is ignored".
-            return Ok(());
-        }
-        let handle = *slot as usize;
-        states_registry(|r| match r.live.get(&handle) {
-            None => refuse("FMUstate is not a live state of this FMU (freed already, or not made by it)"),
-            Some((owner, _)) if *owner != c as usize => refuse("FMUstate belongs to another instance"),
-            Some(_) => {
-                r.live.remove(&handle);
-                Ok(())
-            }
-        })?;
-        *slot = std::ptr::null_mut();
-        Ok(())
+        // SAFETY: the slot as the importer gave it.
+        unsafe { boundary::free_state(c, state) }
     })
 }
 
@@ -542,13 +397,8 @@ pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
     size: *mut usize,
 ) -> Fmi2Status {
     with_instance(c, "fmi2SerializedFMUstateSize", masks::FMU_STATE, format_args!("FMUstate = {state:?}"), |_| {
-        if size.is_null() {
-            return null_argument("size");
-        }
-        let snapshot = saved(state)?;
-        // SAFETY: non-null pointer to the importer's variable.
-        unsafe { *size = serialize::serialize(&snapshot).len() };
-        Ok(())
+        // SAFETY: the pointer as the importer gave it.
+        unsafe { boundary::serialized_size(state, size) }
     })
 }
 
@@ -561,27 +411,11 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(
     bytes: *mut Fmi2Byte,
     size: usize,
 ) -> Fmi2Status {
-    with_instance(
-        c,
-        "fmi2SerializeFMUstate",
-        masks::FMU_STATE,
-        format_args!("FMUstate = {state:?}, size = {size}"),
-        |_| {
-            let data = serialize::serialize(&saved(state)?);
-            if size != data.len() {
-                return refuse(format!(
-                    "size = {size}, but the serialized state has {} bytes (fmi2SerializedFMUstateSize)",
-                    data.len()
-                ));
-            }
-            // SAFETY: size bytes, by the standard's contract.
-            let Some(out) = (unsafe { slice_mut(bytes as *mut u8, size) }) else {
-                return null_argument("serializedState");
-            };
-            out.copy_from_slice(&data);
-            Ok(())
-        },
-    )
+    let args = format_args!("FMUstate = {state:?}, size = {size}");
+    with_instance(c, "fmi2SerializeFMUstate", masks::FMU_STATE, args, |_| {
+        // SAFETY: size bytes, by the standard's contract.
+        unsafe { boundary::serialize_state(state, bytes as *mut u8, size, "fmi2SerializedFMUstateSize") }
+    })
 }
 
 /// # Safety
@@ -593,25 +427,11 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
     size: usize,
     state: *mut Fmi2FmuState,
 ) -> Fmi2Status {
-    with_instance(
-        c,
-        "fmi2DeSerializeFMUstate",
-        masks::FMU_STATE,
-        format_args!("size = {size}, FMUstate slot = {state:?}"),
-        |_| {
-            if state.is_null() {
-                return null_argument("FMUstate");
-            }
-            // SAFETY: size bytes, by the standard's contract.
-            let Some(data) = (unsafe { slice(bytes as *const u8, size) }) else {
-                return null_argument("serializedState");
-            };
-            let snapshot = serialize::deserialize(data).or_else(|e| refuse(format!("refused: {e}")))?;
-            // SAFETY: non-null slot from the importer; only its value is read, never followed.
-            store(c, unsafe { &mut *state }, snapshot);
-            Ok(())
-        },
-    )
+    let args = format_args!("size = {size}, FMUstate slot = {state:?}");
+    with_instance(c, "fmi2DeSerializeFMUstate", masks::FMU_STATE, args, |_| {
+        // SAFETY: size bytes and a slot, by the standard's contract.
+        unsafe { boundary::deserialize_state(c, bytes as *const u8, size, state) }
+    })
 }
 
 /// # Safety
@@ -912,7 +732,7 @@ pub extern "C" fn fmi2CancelStep(c: Fmi2Component) -> Fmi2Status {
 
 fn not_available<T>(kind: c_int) -> Answer<T> {
     Err(Refusal {
-        status: Fmi2Status::Discard,
+        status: Status::Discard,
         message: format!("status kind {kind} is not available from this FMU (it never returns fmi2Pending)"),
     })
 }
@@ -1006,7 +826,8 @@ mod tests {
             fmi2Instantiate(c"panics".as_ptr(), FMI2_COSIMULATION, guid.as_ptr(), std::ptr::null(), &callbacks, 0, 0)
         };
         assert!(!c.is_null());
-        let status = with_instance(c, "test", masks::SET_DEBUG_LOGGING, format_args!(""), |_| panic!("boom"));
+        let status: Fmi2Status =
+            with_instance(c, "test", masks::SET_DEBUG_LOGGING, format_args!(""), |_| panic!("boom"));
         assert_eq!(status, Fmi2Status::Fatal);
         // SAFETY: c is live (in the registry) and used from this thread only.
         let state = unsafe { &*(c as *const Instance) }.now.state;
@@ -1014,6 +835,6 @@ mod tests {
         assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), Fmi2Status::Error);
         assert_eq!(fmi2Reset(c), Fmi2Status::Error);
         fmi2FreeInstance(c);
-        assert!(!is_live(c));
+        assert!(!boundary::is_live(c));
     }
 }

@@ -1,8 +1,5 @@
-//! The C boundary: FMI 2.0 types, the exported functions, the instance with its state machine,
-//! and the table of variables. All `unsafe` code of the FMU lives here.
+//! The FMI 2.0 C boundary: its C types and its exported functions, each a thin translation of C
+//! arguments into a call on the shared instance core ([`crate::instance`]).
 
 pub mod functions;
-pub mod instance;
-pub mod serialize;
 pub mod types;
-pub mod variables;

@@ -27,6 +27,19 @@ pub enum Fmi2Status {
     Pending = 5,
 }
 
+impl From<crate::instance::Status> for Fmi2Status {
+    fn from(status: crate::instance::Status) -> Self {
+        use crate::instance::Status;
+        match status {
+            Status::Ok => Fmi2Status::Ok,
+            Status::Warning => Fmi2Status::Warning,
+            Status::Discard => Fmi2Status::Discard,
+            Status::Error => Fmi2Status::Error,
+            Status::Fatal => Fmi2Status::Fatal,
+        }
+    }
+}
+
 impl Fmi2Status {
     pub fn name(self) -> &'static str {
         match self {

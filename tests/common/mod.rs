@@ -4,7 +4,7 @@
 
 use std::sync::OnceLock;
 use vibtable::fmi2::types::Fmi2Status;
-use vibtable::fmi2::variables::{self, guid};
+use vibtable::instance::variables::{self, guid};
 #[path = "../../build_fmu/importer.rs"]
 pub mod importer;
 #[path = "../../build_fmu/startup.rs"]

@@ -1,17 +1,57 @@
-//! One FMU instance: its call-sequence state machine, its logger and its values.
+//! The instance core shared by the FMI 2.0 and FMI 3.0 boundaries: one FMU instance with its
+//! call-sequence state, its logger and its values, the table of variables and the serialized
+//! FMU state.
 //!
-//! Everything here is safe Rust; the exported functions in `functions.rs` translate C arguments
-//! into the calls below. A refused call (illegal in the current state, bad arguments, bad values)
-//! answers fmi2Error with a logged reason and changes nothing, so the instance stays usable.
+//! Everything here is safe Rust; the exported functions of [`crate::fmi2`] and [`crate::fmi3`]
+//! translate C arguments into the calls below (the second standard is a thin layer, not a
+//! second instance). A refused call (illegal in the current state, bad arguments, bad values)
+//! answers Error with a logged reason and changes nothing, so the instance stays usable.
 
-use super::types::*;
-use super::variables::{self, Binding, Causality, Derived, InputId, VarType, Variability, Variable};
+pub mod serialize;
+pub mod variables;
+
 use crate::model::{Inputs, Outputs, State, VibrationTable};
 use crate::simulation::{Simulation, SolverSettings};
 use crate::solver::tableau;
-use std::ffi::CString;
+use variables::{Binding, Causality, Derived, InputId, VarType, Variability, Variable};
 
-/// Call-sequence states of FMI 2.0 Co-Simulation (standard, section 4.2.4), as bits.
+/// The status of a call. fmi2Status and fmi3Status give these five the same numbers
+/// (fmi2FunctionTypes.h, fmi3FunctionTypes.h), so each boundary converts by number.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+pub enum Status {
+    Ok = 0,
+    Warning = 1,
+    Discard = 2,
+    Error = 3,
+    Fatal = 4,
+}
+
+/// The interface an instance was made through: it decides the names in messages, how value
+/// references map to variables, and the two places where the standards differ in behaviour (a
+/// failed step, non-finite continuous states).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Api {
+    Fmi2,
+    Fmi3,
+}
+
+impl Api {
+    /// The standard's name of function `name` (without prefix): `ExitInitializationMode` ->
+    /// `fmi2ExitInitializationMode`.
+    pub fn call(self, name: &str) -> String {
+        match self {
+            Api::Fmi2 => format!("fmi2{name}"),
+            Api::Fmi3 => format!("fmi3{name}"),
+        }
+    }
+}
+
+/// Where the instance's messages go: (status, category, message), already filtered by the
+/// logging switches. Each boundary wraps its importer's callback in one.
+pub type LogSink = Box<dyn Fn(Status, &str, &str)>;
+
+/// Call-sequence states (FMI 2.0.4 sections 3.2.3 and 4.2.4; FMI 3.0.2 sections 2.3, 3.2 and
+/// 4.2), as bits. FMI 3.0's Step Mode is STEP_COMPLETE: the state between steps.
 pub mod states {
     pub const INSTANTIATED: u32 = 1 << 1;
     pub const INITIALIZATION_MODE: u32 = 1 << 2;
@@ -32,54 +72,6 @@ pub mod states {
     pub const MODEL_EXCHANGE_ONLY: u32 = 1 << 31;
 }
 
-/// Which states each function may be called in. Taken from the state machine of the standard
-/// (FMI 2.0.4, section 4.2.4, figure 10 and the table after it), as the Reference FMUs encode it.
-pub mod masks {
-    use super::states::*;
-    const ME: u32 = EVENT_MODE | CONTINUOUS_TIME_MODE;
-    pub const SET_DEBUG_LOGGING: u32 = INSTANTIATED
-        | INITIALIZATION_MODE
-        | ME
-        | STEP_COMPLETE
-        | STEP_IN_PROGRESS
-        | STEP_FAILED
-        | STEP_CANCELED
-        | TERMINATED
-        | ERROR;
-    pub const FREE_INSTANCE: u32 =
-        INSTANTIATED | INITIALIZATION_MODE | ME | STEP_COMPLETE | STEP_FAILED | STEP_CANCELED | TERMINATED | ERROR;
-    pub const SETUP_EXPERIMENT: u32 = INSTANTIATED;
-    pub const ENTER_INITIALIZATION_MODE: u32 = INSTANTIATED;
-    pub const EXIT_INITIALIZATION_MODE: u32 = INITIALIZATION_MODE;
-    pub const TERMINATE: u32 = ME | STEP_COMPLETE | STEP_FAILED;
-    pub const RESET: u32 = FREE_INSTANCE;
-    pub const GET_VALUES: u32 =
-        INITIALIZATION_MODE | ME | STEP_COMPLETE | STEP_FAILED | STEP_CANCELED | TERMINATED | ERROR;
-    pub const SET_REAL: u32 = INSTANTIATED | INITIALIZATION_MODE | ME | STEP_COMPLETE;
-    pub const SET_OTHER: u32 = INSTANTIATED | INITIALIZATION_MODE | EVENT_MODE | STEP_COMPLETE;
-    pub const FMU_STATE: u32 = FREE_INSTANCE;
-    pub const DIRECTIONAL_DERIVATIVE: u32 = GET_VALUES;
-    // Co-Simulation.
-    const CS: u32 = CO_SIMULATION_ONLY;
-    pub const SET_REAL_INPUT_DERIVATIVES: u32 = CS | INSTANTIATED | INITIALIZATION_MODE | STEP_COMPLETE;
-    pub const GET_REAL_OUTPUT_DERIVATIVES: u32 = CS | STEP_COMPLETE | STEP_FAILED | STEP_CANCELED | TERMINATED | ERROR;
-    pub const DO_STEP: u32 = CS | STEP_COMPLETE;
-    pub const CANCEL_STEP: u32 = CS | STEP_IN_PROGRESS;
-    pub const GET_STATUS: u32 = CS | STEP_COMPLETE | STEP_IN_PROGRESS | STEP_FAILED | TERMINATED;
-    // Model Exchange.
-    const MEO: u32 = MODEL_EXCHANGE_ONLY;
-    pub const ENTER_EVENT_MODE: u32 = MEO | ME;
-    pub const NEW_DISCRETE_STATES: u32 = MEO | EVENT_MODE;
-    pub const ENTER_CONTINUOUS_TIME_MODE: u32 = MEO | EVENT_MODE;
-    pub const COMPLETED_INTEGRATOR_STEP: u32 = MEO | CONTINUOUS_TIME_MODE;
-    pub const SET_TIME: u32 = MEO | ME;
-    pub const SET_CONTINUOUS_STATES: u32 = MEO | CONTINUOUS_TIME_MODE;
-    pub const GET_EVENT_INDICATORS: u32 = MEO | INITIALIZATION_MODE | ME | TERMINATED | ERROR;
-    pub const GET_CONTINUOUS_STATES: u32 = GET_EVENT_INDICATORS;
-    pub const GET_DERIVATIVES: u32 = MEO | ME | TERMINATED | ERROR;
-    pub const GET_NOMINALS: u32 = MEO | INSTANTIATED | ME | TERMINATED | ERROR;
-}
-
 /// Log categories offered in the modelDescription.xml.
 pub const LOG_CATEGORIES: [(&str, &str); 5] = [
     ("logStatusError", "Calls that return fmi2Error or fmi2Fatal"),
@@ -89,16 +81,46 @@ pub const LOG_CATEGORIES: [(&str, &str); 5] = [
     ("logSolver", "Work of the Rosenbrock stepper in each communication step"),
 ];
 
+/// An integer type of a getter or setter: FMI 2.0's Integer and FMI 3.0's Int32 (i32), FMI 3.0's
+/// UInt64 (u64).
+pub trait IntegerValue: Copy {
+    /// The FMI 3.0 type name a variable must have to be read or written as this type.
+    const FMI3_TYPE: &'static str;
+    /// A count or an index, saturated where the type is too narrow.
+    fn from_count(count: u64) -> Self;
+    fn as_i128(self) -> i128;
+}
+
+impl IntegerValue for i32 {
+    const FMI3_TYPE: &'static str = "Int32";
+    fn from_count(count: u64) -> Self {
+        count.min(i32::MAX as u64) as i32
+    }
+    fn as_i128(self) -> i128 {
+        self as i128
+    }
+}
+
+impl IntegerValue for u64 {
+    const FMI3_TYPE: &'static str = "UInt64";
+    fn from_count(count: u64) -> Self {
+        count
+    }
+    fn as_i128(self) -> i128 {
+        self as i128
+    }
+}
+
 /// A refused call: the status to answer and the reason to log.
 pub struct Refusal {
-    pub status: Fmi2Status,
+    pub status: Status,
     pub message: String,
 }
 
 pub type Answer<T = ()> = Result<T, Refusal>;
 
 pub fn refuse<T>(message: impl Into<String>) -> Answer<T> {
-    Err(Refusal { status: Fmi2Status::Error, message: message.into() })
+    Err(Refusal { status: Status::Error, message: message.into() })
 }
 
 /// Experiment set up by the master.
@@ -125,7 +147,8 @@ pub struct Snapshot {
 
 pub struct Instance {
     pub name: String,
-    callbacks: Fmi2CallbackFunctions,
+    pub api: Api,
+    logger: Option<LogSink>,
     logging_on: bool,
     categories: [bool; LOG_CATEGORIES.len()],
     pub now: Snapshot,
@@ -154,10 +177,11 @@ fn fresh_snapshot(model_exchange: bool) -> Snapshot {
 }
 
 impl Instance {
-    pub fn new(name: String, callbacks: Fmi2CallbackFunctions, logging_on: bool, model_exchange: bool) -> Self {
+    pub fn new(name: String, api: Api, logger: Option<LogSink>, logging_on: bool, model_exchange: bool) -> Self {
         Instance {
             name,
-            callbacks,
+            api,
+            logger,
             logging_on,
             categories: [logging_on; LOG_CATEGORIES.len()],
             now: fresh_snapshot(model_exchange),
@@ -166,38 +190,29 @@ impl Instance {
 
     // ---- logging -------------------------------------------------------------------------
 
-    /// Send a finished message to the importer's logger. '%' is doubled because the logger is a
-    /// printf-style function; no variadic arguments follow.
-    pub fn log(&self, status: Fmi2Status, category: &str, message: &str) {
-        let Some(logger) = self.callbacks.logger else {
+    /// Send a message to the importer's logger: problems always, debug messages only where
+    /// switched on.
+    pub fn log(&self, status: Status, category: &str, message: &str) {
+        let Some(sink) = &self.logger else {
             return;
         };
         let enabled = category_index(category).map(|i| self.categories[i]).unwrap_or(false);
-        // Problems are always reported; debug messages only when switched on.
-        if status == Fmi2Status::Ok && !(self.logging_on && enabled) {
+        if status == Status::Ok && !(self.logging_on && enabled) {
             return;
         }
-        let clean = |s: &str| CString::new(s.replace('\0', " ")).unwrap_or_default();
-        let name = clean(&self.name);
-        let cat = clean(category);
-        let msg = clean(&message.replace('%', "%%"));
-        // SAFETY: the importer gave us this logger with its environment pointer; the strings
-        // are valid NUL-terminated C strings that live until the call returns.
-        unsafe {
-            logger(self.callbacks.component_environment, name.as_ptr(), status as i32, cat.as_ptr(), msg.as_ptr())
-        };
+        sink(status, category, message);
     }
 
     pub fn log_call(&self, message: impl FnOnce() -> String) {
         if self.logging_on && self.categories[3] {
-            self.log(Fmi2Status::Ok, "logCalls", &message());
+            self.log(Status::Ok, "logCalls", &message());
         }
     }
 
     pub fn log_refusal(&self, function: &str, refusal: &Refusal) {
         let category = match refusal.status {
-            Fmi2Status::Discard => "logStatusDiscard",
-            Fmi2Status::Warning => "logStatusWarning",
+            Status::Discard => "logStatusDiscard",
+            Status::Warning => "logStatusWarning",
             _ => "logStatusError",
         };
         self.log(refusal.status, category, &format!("{function}: {}", refusal.message));
@@ -243,7 +258,10 @@ impl Instance {
         } else if self.now.state & mask != 0 {
             Ok(())
         } else {
-            refuse(format!("Illegal call sequence: {function} is not allowed in state {}", state_name(self.now.state)))
+            refuse(format!(
+                "Illegal call sequence: {function} is not allowed in state {}",
+                state_name(self.api, self.now.state)
+            ))
         }
     }
 
@@ -291,9 +309,15 @@ impl Instance {
             "initialized at t = {} with {} at tolerance {tolerance:e} ({})",
             s.experiment.start_time,
             settings.tableau.name,
-            if s.experiment.tolerance.is_some() { "from fmi2SetupExperiment" } else { "from parameter tolerance" }
+            if s.experiment.tolerance.is_none() {
+                "from parameter tolerance".to_string()
+            } else if self.api == Api::Fmi2 {
+                "from fmi2SetupExperiment".to_string()
+            } else {
+                "from fmi3EnterInitializationMode".to_string()
+            }
         );
-        self.log(Fmi2Status::Ok, "logSolver", &message);
+        self.log(Status::Ok, "logSolver", &message);
         Ok(())
     }
 
@@ -309,10 +333,33 @@ impl Instance {
 
     // ---- values --------------------------------------------------------------------------
 
+    /// The variable of type `ty` behind value reference `vr`, in this instance's interface.
+    /// In FMI 3.0 the value references are unique over all types and the getter's type must be
+    /// the variable's ([`Variable::fmi3_type`]: `fmi3` names that type, e.g. "UInt64").
     fn lookup(&self, ty: VarType, vr: u32) -> Answer<&'static Variable> {
-        match variables::find(ty, vr) {
-            Some(v) => Ok(v),
-            None => refuse(format!("unknown {ty:?} value reference {vr}")),
+        self.lookup_typed(ty, None, vr)
+    }
+
+    fn lookup_typed(&self, ty: VarType, fmi3: Option<&str>, vr: u32) -> Answer<&'static Variable> {
+        match self.api {
+            Api::Fmi2 => match variables::find(ty, vr) {
+                Some(v) => Ok(v),
+                None => refuse(format!("unknown {ty:?} value reference {vr}")),
+            },
+            Api::Fmi3 => {
+                let expected = fmi3.unwrap_or(match ty {
+                    VarType::Real => "Float64",
+                    VarType::Integer => "Int32",
+                    VarType::Boolean => "Boolean",
+                });
+                match variables::find_fmi3(vr) {
+                    None => refuse(format!("unknown value reference {vr}")),
+                    Some(v) if v.ty != ty || (fmi3.is_some() && v.fmi3_type() != expected) => {
+                        refuse(format!("value reference {vr} is {} of type {}, not {expected}", v.name, v.fmi3_type()))
+                    }
+                    Some(v) => Ok(v),
+                }
+            }
         }
     }
 
@@ -343,19 +390,22 @@ impl Instance {
                     let out = *outputs.get_or_insert_with(|| self.outputs());
                     self.derived_value(d, &out)
                 }
+                Binding::Time => self.now.sim.time(),
                 _ => return refuse(format!("{} is not a Real", var.name)),
             };
         }
         Ok(())
     }
 
-    pub fn get_integer(&self, vrs: &[u32], values: &mut [i32]) -> Answer {
+    /// Integer values as `T`: i32 for FMI 2.0's Integer (the counters saturate at i32::MAX)
+    /// and FMI 3.0's Int32, u64 for FMI 3.0's UInt64 counters.
+    pub fn get_integer<T: IntegerValue>(&self, vrs: &[u32], values: &mut [T]) -> Answer {
         for (vr, value) in vrs.iter().zip(values.iter_mut()) {
-            let var = self.lookup(VarType::Integer, *vr)?;
+            let var = self.lookup_typed(VarType::Integer, Some(T::FMI3_TYPE), *vr)?;
             let stats = &self.now.sim.integrator.stats;
-            let counter = |c: u64| c.min(i32::MAX as u64) as i32;
+            let counter = T::from_count;
             *value = match var.binding {
-                Binding::SolverMethod => self.now.method as i32,
+                Binding::SolverMethod => T::from_count(self.now.method as u64),
                 Binding::SolverStat(0) => counter(stats.accepted_steps),
                 Binding::SolverStat(1) => counter(stats.rejected_steps),
                 Binding::SolverStat(2) => counter(stats.rhs_evaluations),
@@ -367,7 +417,7 @@ impl Instance {
         Ok(())
     }
 
-    pub fn get_boolean(&self, vrs: &[u32], values: &mut [Fmi2Boolean]) -> Answer {
+    pub fn get_boolean(&self, vrs: &[u32], values: &mut [bool]) -> Answer {
         for (vr, value) in vrs.iter().zip(values.iter_mut()) {
             let var = self.lookup(VarType::Boolean, *vr)?;
             let b = match var.binding {
@@ -377,7 +427,7 @@ impl Instance {
                 Binding::InterpolateCommunicationPoints => self.now.sim.interpolate,
                 _ => return refuse(format!("{} is not a Boolean", var.name)),
             };
-            *value = if b { FMI2_TRUE } else { FMI2_FALSE };
+            *value = b;
         }
         Ok(())
     }
@@ -421,23 +471,39 @@ impl Instance {
     fn check_settable(&self, var: &Variable) -> Answer {
         match var.causality {
             Causality::Input => Ok(()),
+            Causality::Independent => refuse(format!(
+                "{} is the independent variable: it is set by fmi3EnterInitializationMode (startTime), fmi3DoStep \
+                 and fmi3SetTime, not by a setter",
+                var.name
+            )),
             // FMI 2.0.4 section 3.2.3: in Continuous-Time Mode only continuous inputs may be
             // set; a tunable parameter changes in Event Mode (or Step Complete in Co-Simulation).
             Causality::Parameter if var.variability == Variability::Tunable => {
                 if self.now.state == states::CONTINUOUS_TIME_MODE {
                     refuse(format!(
-                        "{} is a tunable parameter: in Continuous-Time Mode only continuous inputs can be set (call fmi2EnterEventMode first)",
-                        var.name
+                        "{} is a tunable parameter: in Continuous-Time Mode only continuous inputs can be set (call {} first)",
+                        var.name,
+                        self.api.call("EnterEventMode")
                     ))
                 } else {
                     Ok(())
                 }
             }
+            // FMI 3.0.2 section 3.2.1 (Continuous-Time Mode) and 2.3.6 (Event Mode): the
+            // importer may set continuous-time states with fmi3SetFloat64 as well.
+            _ if matches!(var.binding, Binding::State(_))
+                && self.api == Api::Fmi3
+                && self.now.model_exchange
+                && self.now.state & (states::EVENT_MODE | states::CONTINUOUS_TIME_MODE) != 0 =>
+            {
+                Ok(())
+            }
             _ if var.start.is_none() => refuse(format!("{} is calculated by the FMU and cannot be set", var.name)),
             _ if !self.initializing() => refuse(format!(
-                "{} is a fixed {} and can only be set before fmi2ExitInitializationMode",
+                "{} is a fixed {} and can only be set before {}",
                 var.name,
-                if var.causality == Causality::Parameter { "parameter" } else { "start value" }
+                if var.causality == Causality::Parameter { "parameter" } else { "start value" },
+                self.api.call("ExitInitializationMode")
             )),
             _ => Ok(()),
         }
@@ -496,14 +562,15 @@ impl Instance {
         Ok(())
     }
 
-    pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Answer {
+    pub fn set_integer<T: IntegerValue>(&mut self, vrs: &[u32], values: &[T]) -> Answer {
         let mut next = self.now;
-        for (vr, &value) in vrs.iter().zip(values) {
-            let var = self.lookup(VarType::Integer, *vr)?;
+        for (vr, value) in vrs.iter().zip(values) {
+            let var = self.lookup_typed(VarType::Integer, Some(T::FMI3_TYPE), *vr)?;
+            let value = value.as_i128();
             self.check_settable(var)?;
             match var.binding {
                 Binding::SolverMethod => {
-                    if value < 0 || value as usize >= tableau::ALL.len() {
+                    if value < 0 || value >= tableau::ALL.len() as i128 {
                         return refuse(format!("solver_method = {value} is not one of 0..={}", tableau::ALL.len() - 1));
                     }
                     next.method = value as usize;
@@ -515,12 +582,12 @@ impl Instance {
         Ok(())
     }
 
-    pub fn set_boolean(&mut self, vrs: &[u32], values: &[Fmi2Boolean]) -> Answer {
+    pub fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> Answer {
         let mut next = self.now;
         for (vr, &value) in vrs.iter().zip(values) {
             let var = self.lookup(VarType::Boolean, *vr)?;
             self.check_settable(var)?;
-            let b = value != FMI2_FALSE;
+            let b = value;
             match var.binding {
                 Binding::GravityAsPrinted => next.sim.model.update_params(|p| p.gravity_as_printed = b),
                 Binding::ExternalTorque => next.sim.model.update_params(|p| p.external_torque = b),
@@ -561,12 +628,13 @@ impl Instance {
             }
         }
         let before = self.now.sim.integrator.stats;
+        let snapshot_before = self.now;
         match self.now.sim.advance_to(target) {
             Ok(()) => {
                 if self.logging_on && self.categories[4] {
                     let s = self.now.sim.integrator.stats;
                     self.log(
-                        Fmi2Status::Ok,
+                        Status::Ok,
                         "logSolver",
                         &format!(
                             "t = {target}: {} steps ({} rejected), {} f evaluations, next h = {:e}",
@@ -579,16 +647,29 @@ impl Instance {
                 }
                 Ok(())
             }
-            Err(e) => {
+            Err(e) if self.api == Api::Fmi2 => {
                 // The stepper cannot go on from here: the slave asks to terminate
                 // (fmi2GetBooleanStatus(fmi2Terminated)); restoring an earlier state clears it.
                 self.now.state = states::STEP_FAILED;
                 self.now.terminate_requested = true;
                 Err(Refusal {
-                    status: Fmi2Status::Discard,
+                    status: Status::Discard,
                     message: format!(
                         "{e}; the FMU stopped at t = {} (fmi2LastSuccessfulTime); restore an earlier FMU state to go on",
                         self.now.sim.time()
+                    ),
+                })
+            }
+            Err(e) => {
+                // FMI 3.0.2 section 4.2.1 (fmi3DoStep) and 2.2.3 (fmi3Discard): Discard means
+                // "the FMU is in the same state as before the call" and the computation may go
+                // on, e.g. with a shorter step. There is no Step Failed state in FMI 3.0.
+                self.now = snapshot_before;
+                Err(Refusal {
+                    status: Status::Discard,
+                    message: format!(
+                        "{e}; nothing was done: the FMU is back at t = {t} as before the call (a shorter \
+                         step, other inputs or an earlier FMU state can go on)"
                     ),
                 })
             }
@@ -622,7 +703,11 @@ impl Instance {
     pub fn set_continuous_states(&mut self, x: &[f64]) -> Answer {
         Self::check_length("x", x.len())?;
         if let Some(i) = x.iter().position(|v| !v.is_finite()) {
-            return refuse(format!("state {} = {} is not finite", crate::model::STATE_NAMES[i], x[i]));
+            let message = format!("state {} = {} is not finite", crate::model::STATE_NAMES[i], x[i]);
+            // FMI 3.0.2 section 3.2.1 (fmi3SetContinuousStates): "fmi3Discard should be
+            // returned if the FMU rejects any of the state values"; nothing is stored either way.
+            let status = if self.api == Api::Fmi3 { Status::Discard } else { Status::Error };
+            return Err(Refusal { status, message });
         }
         for (i, &v) in x.iter().enumerate() {
             self.now.sim.set_state(i, v);
@@ -703,8 +788,46 @@ impl Instance {
     }
 }
 
-pub fn state_name(state: u32) -> &'static str {
+impl Instance {
+    /// The adjoint derivative (FMI 3.0.2 section 2.2.11): `sensitivity[j] = sum_i seed[i] *
+    /// d unknown_i / d known_j`, the transpose of the same exact Jacobian that
+    /// [`Instance::directional_derivative`] applies, one column per known.
+    pub fn adjoint_derivative(&self, unknowns: &[u32], knowns: &[u32], seed: &[f64], out: &mut [f64]) -> Answer {
+        if let Some(i) = seed.iter().position(|v| !v.is_finite()) {
+            return refuse(format!("seed[{i}] = {} is not finite", seed[i]));
+        }
+        let mut column = vec![0.0; unknowns.len()];
+        for (j, known) in knowns.iter().enumerate() {
+            self.directional_derivative(unknowns, std::slice::from_ref(known), &[1.0], &mut column)?;
+            out[j] = seed.iter().zip(&column).map(|(s, c)| s * c).sum();
+        }
+        Ok(())
+    }
+
+    /// May this instance take `snapshot` (fmiXSetFMUState)? It must come from the same
+    /// interface type (Model Exchange / Co-Simulation) and be in a state this standard has: an
+    /// FMI 2.0 state saved in Step Failed (a state FMI 3.0 does not know) does not restore into an
+    /// FMI 3.0 instance.
+    pub fn check_snapshot(&self, snapshot: &Snapshot) -> Answer {
+        if snapshot.model_exchange != self.now.model_exchange {
+            return refuse(
+                "the FMU state belongs to an instance of the other interface (Model Exchange / Co-Simulation)",
+            );
+        }
+        let fmi2_only = states::STEP_FAILED | states::STEP_CANCELED | states::STEP_IN_PROGRESS;
+        if self.api == Api::Fmi3 && snapshot.state & fmi2_only != 0 {
+            return refuse(format!(
+                "the FMU state was saved in FMI 2.0's state {}, which FMI 3.0 does not have",
+                state_name(Api::Fmi2, snapshot.state)
+            ));
+        }
+        Ok(())
+    }
+}
+
+pub fn state_name(api: Api, state: u32) -> &'static str {
     match state {
+        states::STEP_COMPLETE if api == Api::Fmi3 => "StepMode",
         states::INSTANTIATED => "Instantiated",
         states::INITIALIZATION_MODE => "InitializationMode",
         states::STEP_COMPLETE => "StepComplete",
@@ -725,7 +848,7 @@ mod tests {
     use super::*;
 
     fn running() -> Instance {
-        let mut inst = Instance::new("t".into(), Fmi2CallbackFunctions::none(), false, false);
+        let mut inst = Instance::new("t".into(), Api::Fmi2, None, false, false);
         assert!(inst.enter_initialization_mode().is_ok() && inst.exit_initialization_mode().is_ok());
         assert!(inst.do_step(0.0, 0.05).is_ok());
         inst

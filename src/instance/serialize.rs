@@ -9,7 +9,7 @@
 //! memory (time, state, next step size, controller history, counters, dense-output segment).
 //! A state saved in one process restores in another and steps on bit for bit.
 
-use super::instance::{states, Experiment, Snapshot};
+use super::{states, Experiment, Snapshot};
 use crate::model::{Inputs, Params, VibrationTable, N_INPUTS, N_STATES, PARAMETERS};
 use crate::simulation::Simulation;
 use crate::solver::{tableau, DenseSegment, Rosenbrock, Stats, Tolerances};

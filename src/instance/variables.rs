@@ -17,6 +17,8 @@ pub enum Causality {
     Input,
     Output,
     Local,
+    /// FMI 3.0's `time` only.
+    Independent,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -67,6 +69,7 @@ impl Causality {
             Causality::Input => "input",
             Causality::Output => "output",
             Causality::Local => "local",
+            Causality::Independent => "independent",
         }
     }
 }
@@ -139,6 +142,8 @@ pub enum Binding {
     SolverStat(usize),
     Input(InputId),
     Derived(Derived),
+    /// The independent variable of FMI 3.0 (`time`): read only.
+    Time,
 }
 
 #[derive(Debug, Clone)]
@@ -272,6 +277,40 @@ impl Variable {
             (VarType::Boolean, _) => "Boolean",
         }
     }
+}
+
+/// The FMI 3.0 independent variable `time` (FMI 3.0.2 section 2.4.7.4: exactly one variable
+/// has causality independent). Not an FMI 2.0 variable, so not in [`variables`] (the FMI 2.0
+/// XML and GUID do not see it); [`crate::description::render_fmi3`] writes it first.
+pub static FMI3_TIME: Variable = Variable {
+    name: "time",
+    vr: FMI3_TIME_VR,
+    ty: VarType::Real,
+    causality: Causality::Independent,
+    variability: Variability::Continuous,
+    initial: None,
+    binding: Binding::Time,
+    unit: "s",
+    description: "Simulation time",
+    start: None,
+    min: None,
+    max: None,
+};
+
+/// The variable behind an FMI 3.0 value reference: the inverse of [`Variable::fmi3_vr`]
+/// (Real value references stay below [`FMI3_INTEGER_OFFSET`]).
+pub fn find_fmi3(vr: u32) -> Option<&'static Variable> {
+    if vr == FMI3_TIME_VR {
+        return Some(&FMI3_TIME);
+    }
+    let (ty, local) = if vr >= FMI3_BOOLEAN_OFFSET {
+        (VarType::Boolean, vr - FMI3_BOOLEAN_OFFSET)
+    } else if vr >= FMI3_INTEGER_OFFSET {
+        (VarType::Integer, vr - FMI3_INTEGER_OFFSET)
+    } else {
+        (VarType::Real, vr)
+    };
+    find(ty, local)
 }
 
 fn value_reference(name: &str) -> u32 {

@@ -1,0 +1,362 @@
+//! What the FMI 2.0 and FMI 3.0 C boundaries share: the registry of live instances, the one
+//! guarded way into an instance (`with_instance`: pointer check, call log, call-sequence check,
+//! all-or-nothing on refusal, no panic across the boundary), C arrays and strings, and the FMU
+//! states with their handles. Together with `fmi2/functions.rs` and `fmi3/functions.rs` this is
+//! the only place of the crate with `unsafe` code.
+
+use crate::instance::{refuse, states, Answer};
+use crate::instance::{serialize, Instance, Snapshot, Status};
+use std::collections::{HashMap, HashSet};
+use std::ffi::{c_char, c_void, CStr, CString};
+use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::sync::Mutex;
+
+/// An instance pointer as both standards pass it (fmi2Component, fmi3Instance).
+pub type Handle = *mut c_void;
+
+/// Addresses of the live instances. This is the one piece of process-wide state: it holds no
+/// model data, only which instance pointers are ours and alive, so that a stale or foreign
+/// pointer (a second free, a call after it, an FMI 2.0 pointer handed to nothing) is refused
+/// instead of dereferenced.
+static LIVE: Mutex<Option<HashSet<usize>>> = Mutex::new(None);
+
+fn registry<R>(f: impl FnOnce(&mut HashSet<usize>) -> R) -> R {
+    let mut guard = LIVE.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
+    f(guard.get_or_insert_with(HashSet::new))
+}
+
+pub fn is_live(c: Handle) -> bool {
+    !c.is_null() && registry(|set| set.contains(&(c as usize)))
+}
+
+/// Hand a new instance to the importer.
+pub fn register(instance: Instance) -> Handle {
+    let ptr = Box::into_raw(Box::new(instance)) as Handle;
+    registry(|set| set.insert(ptr as usize));
+    ptr
+}
+
+/// Free the instance behind `c` (and every FMU state it made); a null, stale or foreign pointer
+/// is ignored. Allowed in every state, Fatal too, so that nothing leaks.
+pub fn free(c: Handle, function: &str) {
+    let removed = !c.is_null() && registry(|set| set.remove(&(c as usize)));
+    if removed {
+        // SAFETY: it was in the registry, so it is our Box<Instance>, now removed: dropped once.
+        let instance = unsafe { Box::from_raw(c as *mut Instance) };
+        instance.log_call(|| function.to_string());
+        free_states_of(c);
+        let _ = catch_unwind(AssertUnwindSafe(move || drop(instance)));
+    }
+}
+
+/// Run `body` on the instance behind `c` if the call is allowed in its state. `args` describes
+/// the call's arguments for category logCalls: `format_args!` only records references, so a
+/// call costs nothing extra while the category is off. The answer converts into the caller's
+/// status type (fmi2Status, fmi3Status).
+pub fn with_instance<S: From<Status>>(
+    c: Handle,
+    function: &str,
+    mask: u32,
+    args: std::fmt::Arguments,
+    body: impl FnOnce(&mut Instance) -> Answer,
+) -> S {
+    S::from(guarded(c, function, mask, args, body))
+}
+
+fn guarded(
+    c: Handle,
+    function: &str,
+    mask: u32,
+    args: std::fmt::Arguments,
+    body: impl FnOnce(&mut Instance) -> Answer,
+) -> Status {
+    if !is_live(c) {
+        // No instance, so no logger to tell: the status is all we can give.
+        return Status::Error;
+    }
+    // SAFETY: `c` is in the registry, so it is a live `Box<Instance>` made by an instantiate
+    // function; the importer uses each instance from one thread at a time (FMI 2.0.4 section
+    // 2.1.5, FMI 3.0.2 section 2.2.4).
+    let instance = unsafe { &mut *(c as *mut Instance) };
+    instance.log_call(|| format!("{function}({args})"));
+    if let Err(refusal) = instance.check_state(function, mask) {
+        instance.log_refusal(function, &refusal);
+        return refusal.status;
+    }
+    // A refused call changes nothing: whatever the body did to the instance's state before it
+    // found the reason to refuse is undone here, for every function at once. (Discard is not a
+    // refusal: a failed FMI 2.0 step moves to Step Failed on purpose.)
+    let before = instance.now;
+    match catch_unwind(AssertUnwindSafe(|| body(&mut *instance))) {
+        Ok(Ok(())) => Status::Ok,
+        Ok(Err(refusal)) => {
+            if refusal.status == Status::Error {
+                instance.now = before;
+            }
+            instance.log_refusal(function, &refusal);
+            refusal.status
+        }
+        Err(panic) => {
+            let what = panic
+                .downcast_ref::<&str>()
+                .map(|s| s.to_string())
+                .or_else(|| panic.downcast_ref::<String>().cloned())
+                .unwrap_or_else(|| "unknown panic".into());
+            instance.now.state = states::FATAL;
+            instance.log(Status::Fatal, "logStatusError", &format!("{function}: internal error: {what}"));
+            Status::Fatal
+        }
+    }
+}
+
+/// Run an instantiate function's body without letting a panic cross the boundary.
+pub fn instantiating(body: impl FnOnce() -> Handle) -> Handle {
+    catch_unwind(AssertUnwindSafe(body)).unwrap_or(std::ptr::null_mut())
+}
+
+// ---- C arrays and strings -----------------------------------------------------------------
+
+/// A slice from a C array; None when the pointer is null but elements are expected.
+///
+/// # Safety
+/// `ptr` must point to `n` valid elements when it is not null.
+pub unsafe fn slice<'a, T>(ptr: *const T, n: usize) -> Option<&'a [T]> {
+    if n == 0 {
+        Some(&[])
+    } else if ptr.is_null() {
+        None
+    } else {
+        // SAFETY: non-null and, by the caller's contract, n elements long.
+        Some(unsafe { std::slice::from_raw_parts(ptr, n) })
+    }
+}
+
+/// # Safety
+/// As for [`slice`], for writing.
+pub unsafe fn slice_mut<'a, T>(ptr: *mut T, n: usize) -> Option<&'a mut [T]> {
+    if n == 0 {
+        Some(&mut [])
+    } else if ptr.is_null() {
+        None
+    } else {
+        // SAFETY: non-null and, by the caller's contract, n elements long.
+        Some(unsafe { std::slice::from_raw_parts_mut(ptr, n) })
+    }
+}
+
+pub fn null_argument<T>(name: &str) -> Answer<T> {
+    refuse(format!("argument {name} is a null pointer"))
+}
+
+/// # Safety
+/// `s` is null or a NUL-terminated string.
+pub unsafe fn string(s: *const c_char) -> Option<String> {
+    if s.is_null() {
+        None
+    } else {
+        // SAFETY: non-null NUL-terminated string from the importer.
+        Some(unsafe { CStr::from_ptr(s) }.to_string_lossy().into_owned())
+    }
+}
+
+/// A C string for a callback: interior NULs become spaces.
+pub fn c_string(s: &str) -> CString {
+    CString::new(s.replace('\0', " ")).unwrap_or_default()
+}
+
+/// The categories of fmiXSetDebugLogging as strings.
+///
+/// # Safety
+/// `categories` points to `n` entries when not null, each null or a C string.
+pub unsafe fn categories(categories: *const *const c_char, n: usize) -> Answer<Vec<String>> {
+    // SAFETY: n entries by the standard's contract.
+    let Some(list) = (unsafe { slice(categories, n) }) else {
+        return null_argument("categories");
+    };
+    let mut names = vec![];
+    for &p in list {
+        // SAFETY: each entry null or a C string.
+        match unsafe { string(p) } {
+            Some(s) => names.push(s),
+            None => return null_argument("categories[i]"),
+        }
+    }
+    Ok(names)
+}
+
+/// An importer's array for the call log: its elements, or NULL.
+pub struct Shown<'a, T>(pub Option<&'a [T]>);
+
+impl<T: std::fmt::Debug> std::fmt::Display for Shown<'_, T> {
+    fn fmt(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+        match self.0 {
+            Some(items) => write!(f, "{items:?}"),
+            None => f.write_str("NULL"),
+        }
+    }
+}
+
+// ---- FMU states ---------------------------------------------------------------------------
+
+/// The live FMU states, by handle. A handle given to the importer is a number, not an address:
+/// it is never dereferenced, only looked up here, so a stale (freed) or foreign handle is simply
+/// not found and answered with Error. Handles come from a counter and are never reused in the
+/// process; they sit above 2^62, where no user-space pointer lives on the 64-bit targets, so a
+/// stray pointer cannot pass for one. Each state records the instance that made it; an
+/// instance's states are freed with it. Both standards' states live here, with the same rules.
+struct StateRegistry {
+    next: u64,
+    live: HashMap<usize, (usize, Box<Snapshot>)>,
+}
+
+static STATES: Mutex<Option<StateRegistry>> = Mutex::new(None);
+
+const HANDLE_BASE: u64 = 0x4000_0000_0000_0000;
+
+fn states_registry<R>(f: impl FnOnce(&mut StateRegistry) -> R) -> R {
+    let mut guard = STATES.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
+    f(guard.get_or_insert_with(|| StateRegistry { next: 0, live: HashMap::new() }))
+}
+
+/// The snapshot behind a live handle.
+fn saved(handle: *mut c_void) -> Answer<Snapshot> {
+    if handle.is_null() {
+        return null_argument("FMUState");
+    }
+    states_registry(|r| r.live.get(&(handle as usize)).map(|(_, snap)| **snap))
+        .map_or_else(|| refuse("FMUState is not a live state of this FMU (freed, or not made by it)"), Ok)
+}
+
+/// Store `snapshot` for instance `owner`: in the state `*slot` when that is a live state of the
+/// same instance (the importer hands one back for re-use, FMI 2.0.4 section 2.1.8, FMI 3.0.2
+/// section 2.2.6.4), else in a new state whose handle goes to `*slot`. Whatever else the slot held
+/// is never dereferenced.
+fn store(owner: Handle, slot: &mut *mut c_void, snapshot: Snapshot) {
+    states_registry(|r| {
+        if let Some((state_owner, snap)) = r.live.get_mut(&(*slot as usize)) {
+            if *state_owner == owner as usize {
+                **snap = snapshot;
+                return;
+            }
+        }
+        r.next += 1;
+        let handle = (HANDLE_BASE + r.next) as usize;
+        r.live.insert(handle, (owner as usize, Box::new(snapshot)));
+        *slot = handle as *mut c_void;
+    })
+}
+
+/// Free every state instance `owner` made (when it is freed).
+fn free_states_of(owner: Handle) {
+    states_registry(|r| r.live.retain(|_, (state_owner, _)| *state_owner != owner as usize));
+}
+
+/// fmiXGetFMUState.
+///
+/// # Safety
+/// `slot` is null or points to a state slot.
+pub unsafe fn get_state(c: Handle, inst: &Instance, slot: *mut *mut c_void) -> Answer {
+    if slot.is_null() {
+        return null_argument("FMUState");
+    }
+    // SAFETY: non-null slot from the importer; only its value is read, never followed.
+    store(c, unsafe { &mut *slot }, inst.now);
+    Ok(())
+}
+
+/// fmiXSetFMUState.
+pub fn set_state(inst: &mut Instance, handle: *mut c_void) -> Answer {
+    let snapshot = saved(handle)?;
+    inst.check_snapshot(&snapshot)?;
+    inst.now = snapshot;
+    Ok(())
+}
+
+/// fmiXFreeFMUState.
+///
+/// # Safety
+/// `slot` is null or points to a state slot.
+pub unsafe fn free_state(c: Handle, slot: *mut *mut c_void) -> Answer {
+    if slot.is_null() {
+        return null_argument("FMUState");
+    }
+    // SAFETY: non-null slot from the importer.
+    let slot = unsafe { &mut *slot };
+    if slot.is_null() {
+        // FMI 2.0.4 section 2.1.8, FMI 3.0.2 section 2.2.6.4: a null state is ignored.
+        return Ok(());
+    }
+    let handle = *slot as usize;
+    states_registry(|r| match r.live.get(&handle) {
+        None => refuse("FMUState is not a live state of this FMU (freed already, or not made by it)"),
+        Some((owner, _)) if *owner != c as usize => refuse("FMUState belongs to another instance"),
+        Some(_) => {
+            r.live.remove(&handle);
+            Ok(())
+        }
+    })?;
+    *slot = std::ptr::null_mut();
+    Ok(())
+}
+
+/// fmiXSerializedFMUStateSize.
+///
+/// # Safety
+/// `size` is null or points to a writable size.
+pub unsafe fn serialized_size(handle: *mut c_void, size: *mut usize) -> Answer {
+    if size.is_null() {
+        return null_argument("size");
+    }
+    let snapshot = saved(handle)?;
+    // SAFETY: non-null pointer to the importer's variable.
+    unsafe { *size = serialize::serialize(&snapshot).len() };
+    Ok(())
+}
+
+/// fmiXSerializeFMUState; `size_function` names the standard's size inquiry for the message.
+///
+/// # Safety
+/// `bytes` points to `size` writable bytes when not null.
+pub unsafe fn serialize_state(handle: *mut c_void, bytes: *mut u8, size: usize, size_function: &str) -> Answer {
+    let data = serialize::serialize(&saved(handle)?);
+    if size != data.len() {
+        return refuse(format!("size = {size}, but the serialized state has {} bytes ({size_function})", data.len()));
+    }
+    // SAFETY: size bytes, by the standard's contract.
+    let Some(out) = (unsafe { slice_mut(bytes, size) }) else {
+        return null_argument("serializedState");
+    };
+    out.copy_from_slice(&data);
+    Ok(())
+}
+
+/// fmiXDeserializeFMUState.
+///
+/// # Safety
+/// `bytes` points to `size` bytes when not null; `slot` is null or points to a state slot.
+pub unsafe fn deserialize_state(c: Handle, bytes: *const u8, size: usize, slot: *mut *mut c_void) -> Answer {
+    if slot.is_null() {
+        return null_argument("FMUState");
+    }
+    // SAFETY: size bytes, by the standard's contract.
+    let Some(data) = (unsafe { slice(bytes, size) }) else {
+        return null_argument("serializedState");
+    };
+    let snapshot = serialize::deserialize(data).or_else(|e| refuse(format!("refused: {e}")))?;
+    // SAFETY: non-null slot from the importer; only its value is read, never followed.
+    store(c, unsafe { &mut *slot }, snapshot);
+    Ok(())
+}
+
+/// Refusal for a function whose subject the FMU does not have (String, Binary, clock, ... variables):
+/// the arrays must be there, and any value reference is unknown.
+pub fn none_of_these(what: &str, vrs: Option<&[u32]>, values_given: bool) -> Answer {
+    let Some(vrs) = vrs else { return null_argument("valueReferences") };
+    if !values_given {
+        return null_argument("values");
+    }
+    match vrs.first() {
+        Some(v) => refuse(format!("unknown {what} value reference {v}: this FMU has no {what} variables")),
+        None => Ok(()),
+    }
+}

@@ -1,0 +1,50 @@
+//! The C types of the FMI 3.0 API (fmi3PlatformTypes.h, fmi3FunctionTypes.h of FMI 3.0.2).
+
+use std::ffi::{c_char, c_int, c_void};
+
+pub type Fmi3Instance = *mut c_void;
+pub type Fmi3InstanceEnvironment = *mut c_void;
+pub type Fmi3FmuState = *mut c_void;
+pub type Fmi3ValueReference = u32;
+pub type Fmi3Float64 = f64;
+pub type Fmi3String = *const c_char;
+pub type Fmi3Byte = u8;
+pub type Fmi3Binary = *const u8;
+/// fmi3Boolean and fmi3Clock are C99 `bool`. They are read as bytes, so that a value other
+/// than 0 or 1 from the importer is "true", not undefined behaviour.
+pub type Fmi3Boolean = u8;
+pub type Fmi3Clock = u8;
+
+pub const FMI3_TRUE: Fmi3Boolean = 1;
+pub const FMI3_FALSE: Fmi3Boolean = 0;
+
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+pub enum Fmi3Status {
+    Ok = 0,
+    Warning = 1,
+    Discard = 2,
+    Error = 3,
+    Fatal = 4,
+}
+
+impl From<crate::instance::Status> for Fmi3Status {
+    fn from(status: crate::instance::Status) -> Self {
+        use crate::instance::Status;
+        match status {
+            Status::Ok => Fmi3Status::Ok,
+            Status::Warning => Fmi3Status::Warning,
+            Status::Discard => Fmi3Status::Discard,
+            Status::Error => Fmi3Status::Error,
+            Status::Fatal => Fmi3Status::Fatal,
+        }
+    }
+}
+
+/// fmi3LogMessageCallback: not variadic (unlike FMI 2.0's logger), no instance name. The
+/// status is the fmi3Status enum, an int in C.
+pub type Fmi3LogMessageCallback = unsafe extern "C" fn(Fmi3InstanceEnvironment, c_int, Fmi3String, Fmi3String);
+
+/// The callbacks this FMU never calls (intermediate update, clock update, preemption locks):
+/// taken as opaque pointers.
+pub type Fmi3UnusedCallback = *const c_void;
