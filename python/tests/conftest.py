@@ -13,3 +13,12 @@ def fmu_path():
     if not path.exists():
         pytest.fail(f"{path} is missing: run `cargo run --release --bin build_fmu -- --skip-main-job` first")
     return str(path)
+
+
+@pytest.fixture(scope="session")
+def fmu3_path(fmu_path):
+    """The FMI 3.0 archive build_fmu writes beside the FMI 2.0 one."""
+    path = pathlib.Path(fmu_path).with_name(pathlib.Path(fmu_path).stem + "-fmi3.fmu")
+    if not path.exists():
+        pytest.fail(f"{path} is missing: build_fmu writes it beside {fmu_path}")
+    return str(path)

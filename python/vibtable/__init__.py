@@ -11,10 +11,10 @@
 from . import analysis, cosim, paths, scenarios, sweeps
 from .analysis import harmonic_amplitude, steady_figures
 from .cosim import System, build_companion, run_cosim, run_fmpy, write_csv
-from .paths import OUT, ROOT, TABLE_FMU
+from .paths import OUT, ROOT, TABLE_FMU, TABLE_FMU3
 from .sweeps import SweepError, run_locally, sweep
 
 __version__ = "0.1.0"
 __all__ = ["analysis", "cosim", "paths", "scenarios", "sweeps", "harmonic_amplitude", "steady_figures", "System",
-           "build_companion", "run_cosim", "run_fmpy", "write_csv", "OUT", "ROOT", "TABLE_FMU", "SweepError",
+           "build_companion", "run_cosim", "run_fmpy", "write_csv", "OUT", "ROOT", "TABLE_FMU", "TABLE_FMU3", "SweepError",
            "run_locally", "sweep"]

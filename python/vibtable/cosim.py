@@ -1,7 +1,7 @@
 """Co-simulation of the vibration-table FMU with other FMUs, through two masters:
 
-- `run_fmpy`: a fixed-step master loop on fmpy's `FMU2Slave` (Jacobi coupling: every slave
-  reads the outputs of the previous communication point);
+- `run_fmpy`: a fixed-step master loop on fmpy's `FMU2Slave` or `FMU3Slave` (by each FMU's
+  fmiVersion; Jacobi coupling: every slave reads the outputs of the previous communication point);
 - `run_cosim`: the Open Simulation Platform's libcosim (through libcosimpy), with its fixed-step
   algorithm, connections, and an override manipulator for the scheduled changes.
 
@@ -52,38 +52,65 @@ def _events_at(events, t, step):
     return [e for e in events if abs(e[0] - t) < 0.5 * step]
 
 
-def run_fmpy(system, step, stop):
-    """Fixed-step Jacobi master on fmpy's FMU2Slave. Returns {"time": ..., "inst.var": ...}."""
-    from fmpy import extract
-    from fmpy.fmi2 import FMU2Slave
+class _FmpySlave:
+    """One FMU in the fmpy master: fmpy's FMU2Slave or FMU3Slave, by the FMU's fmiVersion, behind
+    the few calls the loop needs (FMI 3.0 has typed getters and setters and sets the experiment
+    up when entering Initialization Mode)."""
 
-    slaves, variables, dirs = {}, {}, []
-    for name, path in system.fmus.items():
-        md, vars_ = _variables(path)
-        unzip = extract(str(path))
-        dirs.append(unzip)
-        s = FMU2Slave(guid=md.guid, unzipDirectory=unzip, modelIdentifier=md.coSimulation.modelIdentifier,
-                      instanceName=name)
-        s.instantiate()
-        s.setupExperiment(startTime=0.0)
-        slaves[name], variables[name] = s, vars_
+    def __init__(self, path, name):
+        from fmpy import extract
+        from fmpy.fmi2 import FMU2Slave
+        from fmpy.fmi3 import FMU3Slave
 
-    def set_value(inst, var, value):
-        v = variables[inst][var]
+        self.md, self.variables = _variables(path)
+        self.unzip = extract(str(path))
+        self.fmi3 = self.md.fmiVersion.startswith("3")
+        kind = FMU3Slave if self.fmi3 else FMU2Slave
+        # fmpy passes FMI 3.0's instantiationToken as `guid` too.
+        self.fmu = kind(guid=self.md.guid, unzipDirectory=self.unzip,
+                        modelIdentifier=self.md.coSimulation.modelIdentifier, instanceName=name)
+        self.fmu.instantiate()
+        if not self.fmi3:
+            self.fmu.setupExperiment(startTime=0.0)
+
+    def set(self, var, value):
+        v = self.variables[var]
         if v.type == "Boolean":
-            slaves[inst].setBoolean([v.valueReference], [bool(value)])
+            self.fmu.setBoolean([v.valueReference], [bool(value)])
+        elif self.fmi3:
+            self.fmu.setFloat64([v.valueReference], [float(value)])
         else:
-            slaves[inst].setReal([v.valueReference], [float(value)])
+            self.fmu.setReal([v.valueReference], [float(value)])
 
-    def get_value(inst, var):
-        return slaves[inst].getReal([variables[inst][var].valueReference])[0]
+    def get(self, var):
+        vr = [self.variables[var].valueReference]
+        return (self.fmu.getFloat64(vr) if self.fmi3 else self.fmu.getReal(vr))[0]
 
+    def initialize(self):
+        if self.fmi3:
+            self.fmu.enterInitializationMode(startTime=0.0)
+        else:
+            self.fmu.enterInitializationMode()
+        self.fmu.exitInitializationMode()
+
+    def do_step(self, t, step):
+        self.fmu.doStep(currentCommunicationPoint=t, communicationStepSize=step)
+
+    def close(self):
+        self.fmu.terminate()
+        self.fmu.freeInstance()
+        shutil.rmtree(self.unzip, ignore_errors=True)
+
+
+def run_fmpy(system, step, stop):
+    """Fixed-step Jacobi master on fmpy's FMU2Slave / FMU3Slave (each FMU by its fmiVersion).
+    Returns {"time": ..., "inst.var": ...}."""
+    slaves = {name: _FmpySlave(path, name) for name, path in system.fmus.items()}
     for inst, values in system.start.items():
         for var, value in values.items():
-            set_value(inst, var, value)
+            slaves[inst].set(var, value)
     for s in slaves.values():
-        s.enterInitializationMode()
-        s.exitInitializationMode()
+        s.initialize()
     n = int(round(stop / step))
     out = {"time": np.arange(n + 1) * step}
     for inst, var in system.record:
@@ -91,20 +118,17 @@ def run_fmpy(system, step, stop):
     for k in range(n + 1):
         t = k * step
         for _, inst, var, value in _events_at(system.events, t, step):
-            set_value(inst, var, value)
-        values = [get_value(src, sv) for src, sv, _, _ in system.connections]
+            slaves[inst].set(var, value)
+        values = [slaves[src].get(sv) for src, sv, _, _ in system.connections]
         for (_, _, dst, dv), value in zip(system.connections, values):
-            set_value(dst, dv, value)
+            slaves[dst].set(dv, value)
         for inst, var in system.record:
-            out[f"{inst}.{var}"][k] = get_value(inst, var)
+            out[f"{inst}.{var}"][k] = slaves[inst].get(var)
         if k < n:
             for s in slaves.values():
-                s.doStep(currentCommunicationPoint=t, communicationStepSize=step)
+                s.do_step(t, step)
     for s in slaves.values():
-        s.terminate()
-        s.freeInstance()
-    for d in dirs:
-        shutil.rmtree(d, ignore_errors=True)
+        s.close()
     return out
 
 

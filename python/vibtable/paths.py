@@ -6,5 +6,7 @@ import pathlib
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 OUT = ROOT / "out"
 TABLE_FMU = OUT / "VibrationTable.fmu"
+# The same FMU as FMI 3.0 (build_fmu writes both).
+TABLE_FMU3 = OUT / "VibrationTable-fmi3.fmu"
 COMPANIONS = ROOT / "python" / "fmus"
 EXAMPLES_OUT = OUT / "examples"
