@@ -1,6 +1,6 @@
-"""Every binary in the archive (issue 9): it exports exactly the FMI 2.0 functions of its
-interfaces and nothing else (no Rust symbols), and depends only on the platform's system
-libraries. Read with LLVM's object tools (Debian's llvm, installed by scripts/setup_cross.sh), an
+"""Every binary in both archives (issues 9 and 13): it exports exactly the FMI 2.0 and FMI 3.0
+functions (one library serves both standards) and nothing else (no Rust symbols), and depends
+only on the platform's system libraries. Read with LLVM's object tools (Debian's llvm, installed by scripts/setup_cross.sh), an
 implementation independent of the compiler and linker that made the binaries."""
 
 import re
@@ -24,6 +24,26 @@ CO_SIMULATION = """fmi2SetRealInputDerivatives fmi2GetRealOutputDerivatives fmi2
 fmi2GetStatus fmi2GetRealStatus fmi2GetIntegerStatus fmi2GetBooleanStatus
 fmi2GetStringStatus""".split()
 FMI2 = set(COMMON + MODEL_EXCHANGE + CO_SIMULATION)
+# FMI 3.0.2, fmi3FunctionTypes.h: every function type of the header (the FMU implements Model
+# Exchange and Co-Simulation and answers the others, Scheduled Execution included, with a
+# refusal).
+FMI3 = set("""fmi3GetVersion fmi3SetDebugLogging fmi3InstantiateModelExchange fmi3InstantiateCoSimulation
+fmi3InstantiateScheduledExecution fmi3FreeInstance fmi3EnterInitializationMode fmi3ExitInitializationMode
+fmi3EnterEventMode fmi3Terminate fmi3Reset fmi3GetFloat32 fmi3GetFloat64 fmi3GetInt8 fmi3GetUInt8
+fmi3GetInt16 fmi3GetUInt16 fmi3GetInt32 fmi3GetUInt32 fmi3GetInt64 fmi3GetUInt64 fmi3GetBoolean
+fmi3GetString fmi3GetBinary fmi3GetClock fmi3SetFloat32 fmi3SetFloat64 fmi3SetInt8 fmi3SetUInt8
+fmi3SetInt16 fmi3SetUInt16 fmi3SetInt32 fmi3SetUInt32 fmi3SetInt64 fmi3SetUInt64 fmi3SetBoolean
+fmi3SetString fmi3SetBinary fmi3SetClock fmi3GetNumberOfVariableDependencies fmi3GetVariableDependencies
+fmi3GetFMUState fmi3SetFMUState fmi3FreeFMUState fmi3SerializedFMUStateSize fmi3SerializeFMUState
+fmi3DeserializeFMUState fmi3GetDirectionalDerivative fmi3GetAdjointDerivative fmi3EnterConfigurationMode
+fmi3ExitConfigurationMode fmi3GetIntervalDecimal fmi3GetIntervalFraction fmi3GetShiftDecimal
+fmi3GetShiftFraction fmi3SetIntervalDecimal fmi3SetIntervalFraction fmi3SetShiftDecimal
+fmi3SetShiftFraction fmi3EvaluateDiscreteStates fmi3UpdateDiscreteStates fmi3EnterContinuousTimeMode
+fmi3CompletedIntegratorStep fmi3SetTime fmi3SetContinuousStates fmi3GetContinuousStateDerivatives
+fmi3GetEventIndicators fmi3GetContinuousStates fmi3GetNominalsOfContinuousStates
+fmi3GetNumberOfEventIndicators fmi3GetNumberOfContinuousStates fmi3EnterStepMode
+fmi3GetOutputDerivatives fmi3DoStep fmi3ActivateModelPartition""".split())
+EXPORTED = FMI2 | FMI3
 
 # System libraries each platform provides on every supported version.
 SYSTEM = {
@@ -42,18 +62,26 @@ def run(*args):
     return subprocess.run(args, check=True, capture_output=True, text=True).stdout
 
 
-@pytest.fixture(scope="module")
-def binaries(fmu_path, tmp_path_factory):
+def _binaries(fmu, out):
     if not all(TOOLS.values()):
         pytest.fail(f"LLVM object tools missing ({TOOLS}): run bash scripts/setup_cross.sh")
-    out = tmp_path_factory.mktemp("binaries")
     found = {}
-    with zipfile.ZipFile(fmu_path) as z:
+    with zipfile.ZipFile(fmu) as z:
         for name in z.namelist():
             parts = name.split("/")
             if parts[0] == "binaries" and len(parts) == 3 and parts[2]:
                 found[parts[1]] = z.extract(name, out)
     return found
+
+
+@pytest.fixture(scope="module")
+def binaries(fmu_path, tmp_path_factory):
+    return _binaries(fmu_path, tmp_path_factory.mktemp("binaries"))
+
+
+@pytest.fixture(scope="module")
+def binaries_fmi3(fmu3_path, tmp_path_factory):
+    return _binaries(fmu3_path, tmp_path_factory.mktemp("binaries3"))
 
 
 def test_the_archive_carries_every_desktop_platform(binaries):
@@ -62,7 +90,11 @@ def test_the_archive_carries_every_desktop_platform(binaries):
 
 
 def exports_and_dependencies(platform, path):
-    """(exported names, needed libraries) per architecture slice."""
+    """(exported names, needed libraries) per architecture slice (for FMI 3.0's thin macOS
+    binaries `platform` is x86_64-darwin or aarch64-darwin: one slice)."""
+    if platform in ("x86_64-darwin", "aarch64-darwin"):
+        arch = {"x86_64-darwin": "x86_64", "aarch64-darwin": "arm64"}[platform]
+        return {arch: _macho_slice(path, arch)}
     if platform == "linux64":
         names = run(TOOLS["llvm-nm"], "-D", "--defined-only", "--format=just-symbols", path).split()
         needed = re.findall(r"NEEDED\s+Shared library: \[([^\]]+)\]", run(TOOLS["llvm-readobj"], "--dynamic-table", path))
@@ -71,28 +103,62 @@ def exports_and_dependencies(platform, path):
         names = re.findall(r"^\s*Name: (\S+)$", run(TOOLS["llvm-readobj"], "--coff-exports", path), re.M)
         needed = re.findall(r"Import \{\s*Name: (\S+)", run(TOOLS["llvm-readobj"], "--coff-imports", path))
         return {"x86_64": (set(names), needed)}
-    slices = {}
-    for arch in ("x86_64", "arm64"):
-        names = run(TOOLS["llvm-nm"], "-gU", "--format=just-symbols", f"--arch={arch}", path).split()
-        used = run(TOOLS["llvm-objdump"], "--macho", "--dylibs-used", f"--arch={arch}", path)
-        needed = [line.split(" (")[0].strip() for line in used.splitlines()[1:] if line.strip()]
-        # Mach-O C symbols carry a leading underscore.
-        slices[arch] = ({n[1:] if n.startswith("_") else n for n in names}, needed)
+    return {arch: _macho_slice(path, arch) for arch in ("x86_64", "arm64")}
+
+
+def _macho_slice(path, arch):
+    names = run(TOOLS["llvm-nm"], "-gU", "--format=just-symbols", f"--arch={arch}", path).split()
+    used = run(TOOLS["llvm-objdump"], "--macho", "--dylibs-used", f"--arch={arch}", path)
+    needed = [line.split(" (")[0].strip() for line in used.splitlines()[1:] if line.strip()]
+    # Mach-O C symbols carry a leading underscore.
+    return {n[1:] if n.startswith("_") else n for n in names}, needed
+
+
+def check_exports_and_dependencies(platform, path, system):
+    slices = exports_and_dependencies(platform, path)
+    for arch, (names, needed) in slices.items():
+        assert names == EXPORTED, (f"{platform}/{arch}: extra {sorted(names - EXPORTED)[:10]}, "
+                                   f"missing {sorted(EXPORTED - names)}")
+        assert needed, f"{platform}/{arch}: no dependencies read"
+        for lib in needed:
+            if lib.startswith("@rpath/"):
+                continue  # a macOS binary's own install name, listed first by --dylibs-used
+            assert SYSTEM[system].match(lib), f"{platform}/{arch} depends on {lib}"
     return slices
 
 
 @pytest.mark.parametrize("platform", ["linux64", "win64", "darwin64"])
-def test_exports_exactly_the_fmi2_functions_and_needs_only_system_libraries(binaries, platform):
-    slices = exports_and_dependencies(platform, binaries[platform])
+def test_exports_exactly_the_fmi_functions_and_needs_only_system_libraries(binaries, platform):
+    slices = check_exports_and_dependencies(platform, binaries[platform], platform)
     if platform == "darwin64":
         assert sorted(slices) == ["arm64", "x86_64"], "universal binary with both slices"
-    for arch, (names, needed) in slices.items():
-        assert names == FMI2, f"{platform}/{arch}: extra {sorted(names - FMI2)[:10]}, missing {sorted(FMI2 - names)}"
-        assert needed, f"{platform}/{arch}: no dependencies read"
-        for lib in needed:
-            if platform == "darwin64" and lib.startswith("@rpath/"):
-                continue  # its own install name, listed first by --dylibs-used
-            assert SYSTEM[platform].match(lib), f"{platform}/{arch} depends on {lib}"
+
+
+# FMI 3.0.2 section 2.5.1.4: binaries/<arch>-<sys>/, and which FMI 2.0 platform's system
+# libraries each may use.
+FMI3_FOLDERS = {"x86_64-linux": "linux64", "x86_64-windows": "win64", "x86_64-darwin": "darwin64",
+                "aarch64-darwin": "darwin64"}
+
+
+def test_the_fmi3_archive_carries_the_four_platform_tuples(binaries_fmi3, binaries):
+    assert sorted(binaries_fmi3) == sorted(FMI3_FOLDERS)
+    # One library for both standards: Linux and Windows carry the very same file in both archives.
+    for folder in ("x86_64-linux", "x86_64-windows"):
+        fmi2 = binaries[FMI3_FOLDERS[folder]]
+        with open(binaries_fmi3[folder], "rb") as a, open(fmi2, "rb") as b:
+            assert a.read() == b.read(), folder
+
+
+@pytest.mark.parametrize("folder", sorted(FMI3_FOLDERS))
+def test_fmi3_binaries_export_the_fmi_functions_and_need_only_system_libraries(binaries_fmi3, folder):
+    check_exports_and_dependencies(folder, binaries_fmi3[folder], FMI3_FOLDERS[folder])
+    if folder.endswith("darwin"):
+        # A thin binary of its own architecture, named by rpath like the universal one.
+        arch = "arm64" if folder.startswith("aarch64") else "x86_64"
+        header = run(TOOLS["llvm-objdump"], "--macho", "--private-header", binaries_fmi3[folder])
+        assert ("ARM64" if arch == "arm64" else "X86_64") in header, header
+        ident = run(TOOLS["llvm-objdump"], "--macho", "--dylib-id", binaries_fmi3[folder]).split()
+        assert ident[-1] == "@rpath/VibrationTable.dylib"
 
 
 def test_darwin_binary_names_itself_by_rpath_and_states_its_minimum_macos(binaries):

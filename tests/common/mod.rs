@@ -5,6 +5,7 @@
 use std::sync::OnceLock;
 use vibtable::fmi2::types::Fmi2Status;
 use vibtable::instance::variables::{self, guid};
+pub mod fmi3;
 #[path = "../../build_fmu/importer.rs"]
 pub mod importer;
 #[path = "../../build_fmu/startup.rs"]
