@@ -14,7 +14,7 @@ cross=(env RUSTC=/usr/bin/rustc RUSTC_BOOTSTRAP=1 /usr/bin/cargo)
 
 echo "== Windows: unit and C-ABI tests under Wine"
 "${cross[@]}" test --profile cross-test -Zbuild-std=std,panic_unwind --target "$target" --no-fail-fast --lib \
-  --test c_api --test bad_input --test call_sequence --test robustness --test no_alloc
+  --test c_api --test bad_input --test call_sequence --test robustness --test no_alloc --test fmi3
 
 echo "== Linux <-> Windows: start-up figures and serialized FMU states"
 exchange="$root/target/exchange"

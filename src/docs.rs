@@ -226,7 +226,8 @@ Steinebach 2023), or Rodas4 / Rodas4P (Hairer and Wanner) with <code>solver_meth
 Jacobian of the mechanics and the motor; the time-derivative term carries ramped inputs. Error
 control per component with weights tol (nominal + |y|), nominals at the amplitudes of the running
 table; the shaft angle is weighted absolutely (tol &times; 1 rad), since it grows without bound.
-The tolerance comes from fmi2SetupExperiment, else the parameter <code>tolerance</code> (1e-6). Steps land
+The tolerance comes from fmi2SetupExperiment (FMI 3.0: fmi3EnterInitializationMode), else the
+parameter <code>tolerance</code> (1e-6). Steps land
 exactly on every communication point and the step size carries over; with
 <code>interpolate_communication_points</code> the stepper takes its natural steps and answers at
 communication points from its dense output. The counters <code>solver_*</code> report its work.</p>
@@ -236,6 +237,31 @@ communication points from its dense output. The counters <code>solver_*</code> r
 this model when the FMU was packaged. Steady operation: shaft speed 300.19 rad/s, vertical
 amplitude 0.3225 mm, horizontal 0.0949 mm, rocking 2.166e-4 rad, overload 2.96 g.</p>
 {plot}
+
+<h2>FMI 2.0 and FMI 3.0</h2>
+<p>The same library, instance core and stepper ship in two archives: <code>VibrationTable.fmu</code>
+(FMI 2.0: <code>binaries/linux64</code>, <code>win64</code>, <code>darwin64</code>) and
+<code>VibrationTable-fmi3.fmu</code> (FMI 3.0: <code>binaries/x86_64-linux</code>, <code>x86_64-windows</code>,
+<code>x86_64-darwin</code>, <code>aarch64-darwin</code>), both with Co-Simulation and Model Exchange; their
+results agree bit for bit. Take FMI 3.0 where the tool reads it; FMI 2.0 for older tools and where
+the master ramps inputs (FMI 3.0 has no input derivatives).</p>
+<table><tr><th>FMI 2.0</th><th>FMI 3.0</th></tr>
+<tr><td>fmi2Instantiate</td><td>fmi3InstantiateCoSimulation (eventModeUsed false, no intermediate variables) / fmi3InstantiateModelExchange</td></tr>
+<tr><td>fmi2SetupExperiment + fmi2EnterInitializationMode</td><td>fmi3EnterInitializationMode (tolerance, start and stop time)</td></tr>
+<tr><td>fmi2GetReal / fmi2SetReal</td><td>fmi3GetFloat64 / fmi3SetFloat64 (same value references; <code>time</code> is 65)</td></tr>
+<tr><td>fmi2GetInteger / fmi2SetInteger</td><td>fmi3GetInt32 (<code>solver_method</code>), fmi3GetUInt64 (the counters): value reference + 1000</td></tr>
+<tr><td>fmi2GetBoolean / fmi2SetBoolean</td><td>fmi3GetBoolean / fmi3SetBoolean: value reference + 2000</td></tr>
+<tr><td>fmi2DoStep; fmi2GetRealStatus(fmi2LastSuccessfulTime)</td><td>fmi3DoStep with its out-arguments; a failed step is fmi3Discard with the FMU as before the call</td></tr>
+<tr><td>fmi2SetRealInputDerivatives</td><td>none in FMI 3.0: inputs are held over a step</td></tr>
+<tr><td>fmi2GetRealOutputDerivatives</td><td>fmi3GetOutputDerivatives (order 1)</td></tr>
+<tr><td>fmi2GetDirectionalDerivative</td><td>fmi3GetDirectionalDerivative, fmi3GetAdjointDerivative (its transpose)</td></tr>
+<tr><td>fmi2GetFMUstate ... fmi2DeSerializeFMUstate</td><td>fmi3GetFMUState ... fmi3DeserializeFMUState (the same bytes)</td></tr>
+<tr><td>fmi2NewDiscreteStates, fmi2GetDerivatives</td><td>fmi3UpdateDiscreteStates, fmi3GetContinuousStateDerivatives</td></tr>
+</table>
+<p>Not offered in FMI 3.0 (answered with fmi3Error and the reason): Scheduled Execution (its
+instantiation returns NULL), Event Mode in Co-Simulation (<code>hasEventMode="false"</code>),
+intermediate update, Configuration Mode (no structural parameters), clocks, and variable
+dependencies at run time (they are in the model description).</p>
 
 <h2>Variables</h2>
 <table><tr><th>name</th><th>causality</th><th>variability</th><th>unit</th><th>start</th><th>description</th></tr>
@@ -261,7 +287,13 @@ mod tests {
     #[test]
     fn page_has_the_sections_and_every_variable() {
         let page = index_html("VibrationTable");
-        for heading in ["<h2>The machine</h2>", "<h2>Equations</h2>", "<h2>Solver</h2>", "<h2>Variables</h2>"] {
+        for heading in [
+            "<h2>The machine</h2>",
+            "<h2>Equations</h2>",
+            "<h2>Solver</h2>",
+            "<h2>FMI 2.0 and FMI 3.0</h2>",
+            "<h2>Variables</h2>",
+        ] {
             assert!(page.contains(heading), "{heading}");
         }
         for v in variables::variables() {

@@ -151,7 +151,8 @@ def test_the_fmi3_archive_carries_the_four_platform_tuples(binaries_fmi3, binari
 
 @pytest.mark.parametrize("folder", sorted(FMI3_FOLDERS))
 def test_fmi3_binaries_export_the_fmi_functions_and_need_only_system_libraries(binaries_fmi3, folder):
-    check_exports_and_dependencies(folder, binaries_fmi3[folder], FMI3_FOLDERS[folder])
+    kind = folder if folder.endswith("darwin") else FMI3_FOLDERS[folder]  # the file format to read
+    check_exports_and_dependencies(kind, binaries_fmi3[folder], FMI3_FOLDERS[folder])
     if folder.endswith("darwin"):
         # A thin binary of its own architecture, named by rpath like the universal one.
         arch = "arm64" if folder.startswith("aarch64") else "x86_64"

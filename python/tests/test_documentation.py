@@ -14,7 +14,7 @@ from fmpy import simulate_fmu
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 HEADINGS = ["The machine", "Equations", "Corrections to the paper", "Motor, supply and external drives", "Solver",
-            "Start-up from rest", "Variables", "Reference results"]
+            "Start-up from rest", "FMI 2.0 and FMI 3.0", "Variables", "Reference results"]
 CHROMIUM_FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
                   "--disable-background-networking", "--disable-component-update", "--disable-sync"]
 

@@ -208,3 +208,9 @@ impl Drop for Instance3 {
         fmi3!("fmi3FreeInstance": fn(Handle); self.ptr);
     }
 }
+
+/// An exported function by name, as a typed pointer (for loops where the lookup would count).
+pub fn symbol<T: Copy>(name: &str) -> T {
+    // SAFETY: the caller names the symbol with its fmi3FunctionTypes.h signature as `T`.
+    *unsafe { library3().get::<T>(name.as_bytes()) }.expect(name)
+}
