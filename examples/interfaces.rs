@@ -1,10 +1,11 @@
 //! FMI 2.0 against FMI 3.0 on the same library, through the C API (no Python in the loop): the
 //! 2 s start-up at communication steps of 1e-3 and 1e-4 s (each step: DoStep, then ten outputs
 //! read), and Model Exchange evaluations (set the 12 states, get their derivatives), both
-//! interfaces interleaved, best of 5. Prints wall times, the FMI 3.0 / FMI 2.0 ratio and the
+//! interfaces interleaved (each first in every other round), best of 6. Prints wall times, the FMI 3.0 / FMI 2.0 ratio and the
 //! largest difference of the results (the same core: expected 0).
 //!
 //! cargo build --release --lib && cargo run --release --example interfaces
+//! bash scripts/interfaces_instructions.sh   (instruction counts of one run each, callgrind)
 
 #![allow(dead_code)]
 
@@ -26,7 +27,7 @@ use vibtable::fmi3::types::Fmi3Status;
 use vibtable::instance::variables::{by_name, guid};
 
 const OUTPUTS: [&str; 10] = ["x1", "y1", "phi1", "phi2", "phi3", "phi2_dot", "M", "y1_ddot", "F_found_y", "P_motor"];
-const REPEATS: usize = 5;
+const REPEATS: usize = 6;
 
 fn fmi2_run(lib: &Library, step: f64) -> (f64, Vec<f64>) {
     let s = Slave::instantiate(lib, "fmi2", guid(), false).expect("instantiate");
@@ -123,15 +124,29 @@ fn main() {
     let exe = std::env::current_exe().unwrap();
     let path = built_library_near(&exe).expect("build the library first: cargo build --release --lib");
     let lib = Library::load(&path).expect("load");
+    // `--once fmi2|fmi3`: one Co-Simulation run at 1e-4 s only, for an instruction count
+    // (scripts/interfaces_instructions.sh runs both under callgrind).
+    let args: Vec<String> = std::env::args().collect();
+    if let Some(i) = args.iter().position(|a| a == "--once") {
+        let (_, values) =
+            if args.get(i + 1).map(String::as_str) == Some("fmi3") { fmi3_run(1e-4) } else { fmi2_run(&lib, 1e-4) };
+        println!("{values:?}");
+        return;
+    }
     println!("FMI 2.0 against FMI 3.0, one library ({}), best of {REPEATS}, interleaved\n", path.display());
     println!("| run | FMI 2.0 | FMI 3.0 | FMI 3.0 / FMI 2.0 | largest difference |");
     println!("|---|---|---|---|---|");
     for step in [1e-3, 1e-4] {
         let (mut t2, mut t3) = (f64::INFINITY, f64::INFINITY);
         let mut diff = 0.0f64;
-        for _ in 0..REPEATS {
-            let (a, v2) = fmi2_run(&lib, step);
-            let (b, v3) = fmi3_run(step);
+        for repeat in 0..REPEATS {
+            // Alternate which goes first, so that neither always runs on a warmer cache.
+            let ((a, v2), (b, v3)) = if repeat % 2 == 0 {
+                (fmi2_run(&lib, step), fmi3_run(step))
+            } else {
+                let third = fmi3_run(step);
+                (fmi2_run(&lib, step), third)
+            };
             t2 = t2.min(a);
             t3 = t3.min(b);
             diff = v2.iter().zip(&v3).map(|(x, y)| (x - y).abs()).fold(diff, f64::max);
@@ -146,9 +161,13 @@ fn main() {
     }
     let (mut t2, mut t3) = (f64::INFINITY, f64::INFINITY);
     let mut diff = 0.0f64;
-    for _ in 0..REPEATS {
-        let (a, s2) = fmi2_evaluations(&lib);
-        let (b, s3) = fmi3_evaluations();
+    for repeat in 0..REPEATS {
+        let ((a, s2), (b, s3)) = if repeat % 2 == 0 {
+            (fmi2_evaluations(&lib), fmi3_evaluations())
+        } else {
+            let third = fmi3_evaluations();
+            (fmi2_evaluations(&lib), third)
+        };
         t2 = t2.min(a);
         t3 = t3.min(b);
         diff = diff.max((s2 - s3).abs());

@@ -84,13 +84,16 @@ fn guarded(
         return refusal.status;
     }
     // A refused call changes nothing: whatever the body did to the instance's state before it
-    // found the reason to refuse is undone here, for every function at once. (Discard is not a
-    // refusal: a failed FMI 2.0 step moves to Step Failed on purpose.)
+    // found the reason to refuse is undone here, for every function at once. FMI 3.0's Discard
+    // means the same ("the FMU is in the same state as before the call", FMI 3.0.2 section
+    // 2.2.3); FMI 2.0's does not: a failed FMI 2.0 step moves to Step Failed on purpose.
     let before = instance.now;
     match catch_unwind(AssertUnwindSafe(|| body(&mut *instance))) {
         Ok(Ok(())) => Status::Ok,
         Ok(Err(refusal)) => {
-            if refusal.status == Status::Error {
+            let undone = refusal.status == Status::Error
+                || (refusal.status == Status::Discard && instance.api == crate::instance::Api::Fmi3);
+            if undone {
                 instance.now = before;
             }
             instance.log_refusal(function, &refusal);

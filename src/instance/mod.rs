@@ -628,7 +628,6 @@ impl Instance {
             }
         }
         let before = self.now.sim.integrator.stats;
-        let snapshot_before = self.now;
         match self.now.sim.advance_to(target) {
             Ok(()) => {
                 if self.logging_on && self.categories[4] {
@@ -663,8 +662,8 @@ impl Instance {
             Err(e) => {
                 // FMI 3.0.2 section 4.2.1 (fmi3DoStep) and 2.2.3 (fmi3Discard): Discard means
                 // "the FMU is in the same state as before the call" and the computation may go
-                // on, e.g. with a shorter step. There is no Step Failed state in FMI 3.0.
-                self.now = snapshot_before;
+                // on, e.g. with a shorter step. There is no Step Failed state in FMI 3.0. The
+                // boundary puts the instance back for every FMI 3.0 Discard (`boundary.rs`).
                 Err(Refusal {
                     status: Status::Discard,
                     message: format!(
