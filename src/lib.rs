@@ -1,8 +1,8 @@
-//! # vibtable: the eccentric-pendulum vibration table as an FMI 2.0 FMU
+//! # vibtable: the eccentric-pendulum vibration table as an FMI 2.0 and FMI 3.0 FMU
 //!
 //! The crate compiles to a C-ABI shared library (`cdylib`) that exports every FMI 2.0 function
-//! of the common, Co-Simulation and Model Exchange sets, and to an `rlib` that the packager
-//! (`build_fmu.rs`), the tests and the benchmarks use.
+//! of the common, Co-Simulation and Model Exchange sets and every FMI 3.0 function, and to an
+//! `rlib` that the packager (`build_fmu.rs`), the tests and the benchmarks use.
 //!
 //! Data flows one way: importer -> exported function -> instance (state, inputs) -> solver ->
 //! model.
@@ -15,10 +15,12 @@
 //!   knows nothing of vibration tables.
 //! - [`simulation`]: the model as an ODE system with held or ramped inputs, the per-component
 //!   tolerances, and one running simulation with its communication time.
-//! - [`fmi2`]: the C boundary and all of its `unsafe`: the C types, the exported functions, the
-//!   instance with its call-sequence state machine and logger, the table of variables (the single
-//!   source of truth for value references, get/set dispatch, the XML and the docs) and the
-//!   serialized FMU state.
+//! - [`instance`]: the instance core both C boundaries share: the call-sequence state, the
+//!   values, the logger sink, the table of variables (the single source of truth for value
+//!   references, get/set dispatch, both XMLs and the docs) and the serialized FMU state.
+//! - `boundary` (private), [`fmi2`], [`fmi3`]: the C boundaries and all of the crate's `unsafe`:
+//!   the registry of live instances and FMU states and the one guarded entry (shared), then each
+//!   standard's C types and exported functions, thin translations onto the core.
 //! - [`description`]: modelDescription.xml rendered from the table of variables, with the
 //!   ModelStructure dependencies found from the model's Jacobian.
 //! - [`docs`]: the FMU's documentation page (sketch, equations, variables, start-up plot).

@@ -2,7 +2,7 @@
 //! Model Exchange and Co-Simulation on the shared instance core.
 //!
 //! Each function is a thin translation of its C arguments into a call on
-//! [`crate::instance::Instance`] through [`boundary::with_instance`] (pointer check, call log,
+//! [`crate::instance::Instance`] through `boundary::with_instance` (pointer check, call log,
 //! call-sequence mask, all-or-nothing, no panic across the boundary). What the FMU does not have
 //! (Scheduled Execution, Event Mode in Co-Simulation, Configuration Mode, clocks, String, Binary
 //! and the narrow numeric types) is answered with fmi3Error and a logged reason.

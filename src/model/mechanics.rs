@@ -130,7 +130,7 @@ const REST: [usize; 4] = [X1, Y1, PHI1, PHI3];
 /// `M x = r` with one constant 4 x 4 product and a scalar Schur complement
 /// `d - u^T A^-1 u = d - (alpha s^2 + 2 beta s c + gamma c^2)`, no factorisation per call; and
 /// the velocity terms reduce to `c_REST = phi2'^2 du/dphi2`, `c_phi2 = 0` (from
-/// [`inertial_forces`] with `dM/dphi2 = e2 g^T + g e2^T`, `g = du/dphi2`: the `g phi2'^2` term
+/// `inertial_forces` with `dM/dphi2 = e2 g^T + g e2^T`, `g = du/dphi2`: the `g phi2'^2` term
 /// stays and the two `e2 (g . q') phi2'` terms cancel).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SmallAngleMass {
