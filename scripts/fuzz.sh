@@ -11,7 +11,7 @@ cd "$root"
 seconds="${1:-60}"
 shift || true
 targets=("$@")
-[ ${#targets[@]} -gt 0 ] || targets=(deserialize call_sequence)
+[ ${#targets[@]} -gt 0 ] || targets=(deserialize call_sequence call_sequence_fmi3)
 
 if ! cargo fuzz --version >/dev/null 2>&1; then
   echo "installing cargo-fuzz (crates.io)"
