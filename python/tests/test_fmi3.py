@@ -89,3 +89,13 @@ def test_coupling_with_the_table_on_fmi3_matches_fmi2(fmu3_path, fmu_path, scena
         ref = vt.analysis.run_figures(vt.run_fmpy(scenarios.builtin_motor(table=fmu3_path), 1e-4, 2.0))
         got = vt.analysis.run_figures(r3)
         assert abs(got["shaft_speed"] / ref["shaft_speed"] - 1) < 2e-3
+
+
+def test_a_sweep_on_the_fmi3_archive_equals_the_fmi2_archives(fmu3_path, fmu_path):
+    # vibtable.sweep's runs (here in the bare loop that is its peer) load either archive.
+    parameters = {"m_load": [0.0, 150.0], "solver_method": [0, 2], "exact_kinematics": [False]}
+    outputs = ["shaft_speed", "y1_amplitude", "overload"]
+    r3, _ = vt.run_locally(fmu3_path, parameters, outputs, stop_time=1.0)
+    r2, _ = vt.run_locally(fmu_path, parameters, outputs, stop_time=1.0)
+    assert len(r3) == 4
+    assert r3.equals(r2), (r3, r2)

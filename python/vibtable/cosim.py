@@ -52,60 +52,73 @@ def _events_at(events, t, step):
     return [e for e in events if abs(e[0] - t) < 0.5 * step]
 
 
-class _FmpySlave:
-    """One FMU in the fmpy master: fmpy's FMU2Slave or FMU3Slave, by the FMU's fmiVersion, behind
-    the few calls the loop needs (FMI 3.0 has typed getters and setters and sets the experiment
-    up when entering Initialization Mode)."""
+class FmpySlave:
+    """One Co-Simulation FMU on fmpy: its FMU2Slave or FMU3Slave, by the FMU's fmiVersion,
+    behind the few calls the masters and the sweeps need (FMI 3.0 has typed getters and setters
+    and sets the experiment up when entering Initialization Mode). `from_path` unpacks the FMU
+    (and `close` removes it); the sweeps pass a directory they unpacked once."""
 
-    def __init__(self, path, name):
-        from fmpy import extract
+    def __init__(self, md, variables, unzip, name, owned=False):
         from fmpy.fmi2 import FMU2Slave
         from fmpy.fmi3 import FMU3Slave
 
-        self.md, self.variables = _variables(path)
-        self.unzip = extract(str(path))
-        self.fmi3 = self.md.fmiVersion.startswith("3")
+        self.md, self.variables, self.unzip, self.owned = md, variables, unzip, owned
+        self.fmi3 = md.fmiVersion.startswith("3")
         kind = FMU3Slave if self.fmi3 else FMU2Slave
         # fmpy passes FMI 3.0's instantiationToken as `guid` too.
-        self.fmu = kind(guid=self.md.guid, unzipDirectory=self.unzip,
-                        modelIdentifier=self.md.coSimulation.modelIdentifier, instanceName=name)
+        self.fmu = kind(guid=md.guid, unzipDirectory=unzip, modelIdentifier=md.coSimulation.modelIdentifier,
+                        instanceName=name)
         self.fmu.instantiate()
-        if not self.fmi3:
-            self.fmu.setupExperiment(startTime=0.0)
+
+    @classmethod
+    def from_path(cls, path, name):
+        from fmpy import extract
+        md, variables = _variables(path)
+        return cls(md, variables, extract(str(path)), name, owned=True)
 
     def set(self, var, value):
         v = self.variables[var]
         if v.type == "Boolean":
             self.fmu.setBoolean([v.valueReference], [bool(value)])
-        elif self.fmi3:
-            self.fmu.setFloat64([v.valueReference], [float(value)])
+        elif v.type in ("Integer", "Int32"):
+            (self.fmu.setInt32 if self.fmi3 else self.fmu.setInteger)([v.valueReference], [int(value)])
         else:
-            self.fmu.setReal([v.valueReference], [float(value)])
+            (self.fmu.setFloat64 if self.fmi3 else self.fmu.setReal)([v.valueReference], [float(value)])
+
+    def get_reals(self, vrs):
+        return (self.fmu.getFloat64 if self.fmi3 else self.fmu.getReal)(vrs)
 
     def get(self, var):
-        vr = [self.variables[var].valueReference]
-        return (self.fmu.getFloat64(vr) if self.fmi3 else self.fmu.getReal(vr))[0]
+        return self.get_reals([self.variables[var].valueReference])[0]
 
-    def initialize(self):
+    def initialize(self, stop_time=None):
         if self.fmi3:
-            self.fmu.enterInitializationMode(startTime=0.0)
+            self.fmu.enterInitializationMode(startTime=0.0, stopTime=stop_time)
         else:
+            self.fmu.setupExperiment(startTime=0.0, stopTime=stop_time)
             self.fmu.enterInitializationMode()
         self.fmu.exitInitializationMode()
 
     def do_step(self, t, step):
         self.fmu.doStep(currentCommunicationPoint=t, communicationStepSize=step)
 
-    def close(self):
+    def terminate(self):
         self.fmu.terminate()
+
+    def free(self):
         self.fmu.freeInstance()
-        shutil.rmtree(self.unzip, ignore_errors=True)
+        if self.owned:
+            shutil.rmtree(self.unzip, ignore_errors=True)
+
+    def close(self):
+        self.terminate()
+        self.free()
 
 
 def run_fmpy(system, step, stop):
     """Fixed-step Jacobi master on fmpy's FMU2Slave / FMU3Slave (each FMU by its fmiVersion).
     Returns {"time": ..., "inst.var": ...}."""
-    slaves = {name: _FmpySlave(path, name) for name, path in system.fmus.items()}
+    slaves = {name: FmpySlave.from_path(path, name) for name, path in system.fmus.items()}
     for inst, values in system.start.items():
         for var, value in values.items():
             slaves[inst].set(var, value)

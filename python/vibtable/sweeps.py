@@ -124,44 +124,35 @@ def _extract(fmu_bytes):
 def run_point(fmu_bytes, point, plan):
     """One run: set the point's start values, simulate to the stop time with samples over the
     steady window, return {output: value}. The names were checked on the client (`check_names`)."""
-    from fmpy.fmi2 import FMU2Slave
+    from .cosim import FmpySlave
 
     d, md, variables = _extract(fmu_bytes)
-    s = FMU2Slave(guid=md.guid, unzipDirectory=d, modelIdentifier=md.coSimulation.modelIdentifier,
-                  instanceName="sweep")
-    s.instantiate()
+    # FMI 2.0 or FMI 3.0, by the archive's modelDescription.xml.
+    s = FmpySlave(md, variables, d, "sweep")
     try:
         for name, value in point.items():
-            v = variables[name]
-            if v.type == "Boolean":
-                s.setBoolean([v.valueReference], [bool(value)])
-            elif v.type == "Integer":
-                s.setInteger([v.valueReference], [int(value)])
-            else:
-                s.setReal([v.valueReference], [float(value)])
+            s.set(name, value)
         if "interpolate_communication_points" in variables and "interpolate_communication_points" not in point:
             # The sampling steps are far shorter than the integrator's: let it step past them.
-            s.setBoolean([variables["interpolate_communication_points"].valueReference], [True])
+            s.set("interpolate_communication_points", True)
         stop, window, dt = plan["stop_time"], plan["window"], plan["sample_step"]
-        s.setupExperiment(startTime=0.0, stopTime=stop)
-        s.enterInitializationMode()
-        s.exitInitializationMode()
+        s.initialize(stop_time=stop)
         t_from = stop - window
         n = int(round(window / dt))
         times = t_from + dt * np.arange(n + 1)
         times[-1] = stop
         vrs = [variables[name].valueReference for name in plan["series"]]
         samples = np.empty((n + 1, len(vrs)))
-        s.doStep(currentCommunicationPoint=0.0, communicationStepSize=t_from)
-        samples[0] = s.getReal(vrs)
+        s.do_step(0.0, t_from)
+        samples[0] = s.get_reals(vrs)
         for k in range(n):
-            s.doStep(currentCommunicationPoint=times[k], communicationStepSize=times[k + 1] - times[k])
-            samples[k + 1] = s.getReal(vrs)
+            s.do_step(times[k], times[k + 1] - times[k])
+            samples[k + 1] = s.get_reals(vrs)
         figures = analysis.steady_figures(times, dict(zip(plan["series"], samples.T)), window)
-        finals = dict(zip(plan["finals"], s.getReal([variables[n].valueReference for n in plan["finals"]])))
+        finals = dict(zip(plan["finals"], s.get_reals([variables[n].valueReference for n in plan["finals"]])))
         s.terminate()
     finally:
-        s.freeInstance()
+        s.free()
     return {name: float(figures[name] if name in figures else finals[name]) for name in plan["outputs"]}
 
 
