@@ -62,9 +62,9 @@
     </Unit>
   </UnitDefinitions>
   <LogCategories>
-    <Category name="logStatusError" description="Calls that return fmi2Error or fmi2Fatal"/>
-    <Category name="logStatusWarning" description="Calls that return fmi2Warning"/>
-    <Category name="logStatusDiscard" description="Steps that return fmi2Discard"/>
+    <Category name="logStatusError" description="Calls that return Error or Fatal"/>
+    <Category name="logStatusWarning" description="Calls that return Warning"/>
+    <Category name="logStatusDiscard" description="Calls that return Discard (a step the stepper cannot complete)"/>
     <Category name="logCalls" description="Every call into the FMU, with its arguments"/>
     <Category name="logSolver" description="Work of the Rosenbrock stepper in each communication step"/>
   </LogCategories>

@@ -74,9 +74,9 @@ pub mod states {
 
 /// Log categories offered in the modelDescription.xml.
 pub const LOG_CATEGORIES: [(&str, &str); 5] = [
-    ("logStatusError", "Calls that return fmi2Error or fmi2Fatal"),
-    ("logStatusWarning", "Calls that return fmi2Warning"),
-    ("logStatusDiscard", "Steps that return fmi2Discard"),
+    ("logStatusError", "Calls that return Error or Fatal"),
+    ("logStatusWarning", "Calls that return Warning"),
+    ("logStatusDiscard", "Calls that return Discard (a step the stepper cannot complete)"),
     ("logCalls", "Every call into the FMU, with its arguments"),
     ("logSolver", "Work of the Rosenbrock stepper in each communication step"),
 ];
