@@ -146,7 +146,7 @@ def test_initial_unknowns_list_their_real_dependencies(md):
 
 def test_the_fmi3_description_is_valid_for_the_fmi3_schema_and_fmpy():
     """modelDescription/modelDescription-fmi3.xml (rendered from the same variable table; the
-    FMI 3.0 archive that will carry it is the FMI 3.0 issue's): the FMI 3.0 XSD that fmpy ships,
+    FMI 3.0 archive carries it with its generation time): the FMI 3.0 XSD that fmpy ships,
     and fmpy's checks (FMI 3.0 section 2.4.7: exactly one independent variable, value references
     unique across all variables)."""
     from fmpy import read_model_description
@@ -164,3 +164,31 @@ def test_the_fmi3_description_is_valid_for_the_fmi3_schema_and_fmpy():
         if v.type == "Real":
             assert by_name[v.name].valueReference == v.valueReference, v.name
             assert by_name[v.name].type == "Float64"
+
+
+def test_fmi3_value_references_follow_the_released_fmi2_ones(fmu3_path):
+    """The FMI 3.0 value references, in the committed XML and in the archive, as the released
+    FMI 2.0 table (tests/released_value_references.csv) maps them: Real keeps its number, Integer
+    takes 1000 + it, Boolean 2000 + it; `time` is 65. Every FMI 2.0 variable is there with the
+    same causality and variability."""
+    offset = {"Real": 0, "Integer": 1000, "Boolean": 2000}
+    rows = [
+        line.split(",")
+        for line in (ROOT / "tests" / "released_value_references.csv").read_text().splitlines()
+        if line and not line.startswith("#") and not line.startswith("name,")
+    ]
+    with zipfile.ZipFile(fmu3_path) as z:
+        packaged = ET.fromstring(z.read("modelDescription.xml"))
+    committed = ET.parse(ROOT / "modelDescription" / "modelDescription-fmi3.xml").getroot()
+    fmi2 = {sv.get("name"): sv for sv in ET.parse(ROOT / "modelDescription" / "modelDescription.xml").getroot().find("ModelVariables")}
+    for md3 in (committed, packaged):
+        by_name = {v.get("name"): v for v in md3.find("ModelVariables")}
+        assert by_name["time"].get("valueReference") == "65" and by_name["time"].get("causality") == "independent"
+        for name, ty, vr in rows:
+            assert int(by_name[name].get("valueReference")) == offset[ty] + int(vr), name
+        assert set(by_name) == set(fmi2) | {"time"}
+        for name, sv in fmi2.items():
+            for attribute in ("causality", "variability"):
+                assert by_name[name].get(attribute) == sv.get(attribute), (name, attribute)
+        vrs = [v.get("valueReference") for v in md3.find("ModelVariables")]
+        assert len(vrs) == len(set(vrs))
