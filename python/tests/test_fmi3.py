@@ -73,9 +73,13 @@ def test_model_exchange_with_cvode_agrees_with_the_fmi2_archive(fmu_path, fmu3_p
     assert err3 < 3e-5
 
 
-@pytest.mark.parametrize("scenario", ["external_drive", "frequency_control"])
+@pytest.mark.parametrize("scenario", ["external_drive", "frequency_control", "start_stop", "on_foundation"])
 def test_coupling_with_the_table_on_fmi3_matches_fmi2(fmu3_path, fmu_path, scenario):
+    # Every scenario of vibtable.scenarios, each for long enough to pass its events (the supply
+    # switched off at 0.5 s, the controller's first corrections, the foundation's response).
     build = getattr(scenarios, scenario)
+    if scenario == "start_stop":
+        build = lambda table: scenarios.start_stop(table=table, off_time=0.5)  # noqa: E731
     stop = 2.0 if scenario == "external_drive" else 1.0
     r3 = vt.run_fmpy(build(table=fmu3_path), 1e-3, stop)
     r2 = vt.run_fmpy(build(table=fmu_path), 1e-3, stop)
