@@ -103,3 +103,10 @@ def test_a_sweep_on_the_fmi3_archive_equals_the_fmi2_archives(fmu3_path, fmu_pat
     r2, _ = vt.run_locally(fmu_path, parameters, outputs, stop_time=1.0)
     assert len(r3) == 4
     assert r3.equals(r2), (r3, r2)
+
+
+def test_libcosim_is_refused_an_fmi3_archive_with_a_reason_not_a_crash(fmu3_path):
+    # libcosim (libcosimpy 0.0.6) loads FMI 1.0 and 2.0 only; given the FMI 3.0 archive it
+    # reports "Unsupported FMI version" and libcosimpy would crash on the missing slave.
+    with pytest.raises(ValueError, match="libcosim loads FMI 1.0 and 2.0"):
+        vt.run_cosim(scenarios.builtin_motor(table=fmu3_path), 1e-3, 0.01)

@@ -18,7 +18,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .paths import COMPANIONS, OUT
+from .paths import COMPANIONS, OUT, TABLE_FMU
 
 
 @dataclass
@@ -153,13 +153,20 @@ def run_cosim(system, step, stop):
     from libcosimpy.CosimObserver import CosimObserver
     from libcosimpy.CosimSlave import CosimLocalSlave
 
+    descriptions = {name: _variables(path) for name, path in system.fmus.items()}
+    for name, (md, _) in descriptions.items():
+        if not md.fmiVersion.startswith(("1.", "2.")):
+            # libcosim answers "Unsupported FMI version" and libcosimpy 0.0.6 then hands its
+            # NULL slave on, which crashes the process: refuse here, with what to do instead.
+            raise ValueError(f"{name}: libcosim loads FMI 1.0 and 2.0 FMUs, not FMI {md.fmiVersion}; use the "
+                             f"FMI 2.0 archive ({TABLE_FMU.name}) with libcosim, or run_fmpy for FMI 3.0")
     log_output_level(CosimLogLevel.ERROR)
     ticks = int(round(step * 1e9))
     ex = CosimExecution.from_step_size(step_size=ticks)
     index, variables = {}, {}
     for name, path in system.fmus.items():
         index[name] = ex.add_local_slave(CosimLocalSlave(fmu_path=str(path), instance_name=name))
-        variables[name] = _variables(path)[1]
+        variables[name] = descriptions[name][1]
     for inst, values in system.start.items():
         for var, value in values.items():
             v = variables[inst][var]
