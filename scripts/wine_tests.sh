@@ -12,6 +12,16 @@ cd "$root"
 target=x86_64-pc-windows-gnu
 cross=(env RUSTC=/usr/bin/rustc RUSTC_BOOTSTRAP=1 /usr/bin/cargo)
 
+# One wineserver for the whole run (persistent until this script ends) instead of one started
+# and stopped around each test program: a program starting while the previous one's server shuts
+# down loses its connection ("wine client error: recvmsg: Connection reset by peer").
+export WINEPREFIX="${WINEPREFIX:-$root/target/wine/prefix}"
+mkdir -p "$WINEPREFIX"
+wineserver=/usr/lib/wine/wineserver64
+[ -x "$wineserver" ] || wineserver="$(command -v wineserver)"
+"$wineserver" -p
+trap '"$wineserver" -k 2>/dev/null || true' EXIT
+
 echo "== Windows: unit and C-ABI tests under Wine"
 "${cross[@]}" test --profile cross-test -Zbuild-std=std,panic_unwind --target "$target" --no-fail-fast --lib \
   --test c_api --test bad_input --test call_sequence --test robustness --test no_alloc --test fmi3

@@ -94,6 +94,7 @@ fn me_instance() -> (Fmi2Component, Box<LogSink>) {
 
 #[test]
 fn model_exchange_bad_input_is_refused_and_the_instance_goes_on() {
+    let _instances = common::shared();
     let (c, sink) = me_instance();
     let last = || sink.messages.lock().unwrap().last().map(|m| m.text.clone()).unwrap_or_default();
     // SAFETY: a live ME instance and arrays of the stated sizes.
@@ -413,6 +414,7 @@ unsafe fn serialized(s: &Slave) -> Vec<u8> {
 
 #[test]
 fn catalogue_of_bad_input() {
+    let _instances = common::shared();
     let cases = cases();
     assert!(cases.len() >= 40, "{} cases", cases.len());
     let mut failures = vec![];
@@ -464,6 +466,7 @@ fn instantiate_raw(
 
 #[test]
 fn refused_instantiations_return_null_and_say_why() {
+    let _instances = common::shared();
     // (what, instanceName, fmuType, guid(), callbacks given, expected message)
     type Attempt<'a> = (&'a str, Option<&'a str>, c_int, Option<&'a str>, bool, &'a str);
     let cases: [Attempt; 6] = [
@@ -492,6 +495,8 @@ fn refused_instantiations_return_null_and_say_why() {
 
 #[test]
 fn freed_null_and_foreign_components_are_refused_without_crashing() {
+    // Alone in this binary: it calls functions on a freed pointer (see `common::exclusive`).
+    let _instances = common::exclusive();
     let s = slave();
     let c = s.component;
     drop(s); // fmi2FreeInstance
@@ -520,6 +525,7 @@ fn freed_null_and_foreign_components_are_refused_without_crashing() {
 /// instance as it was, and it goes on.
 #[test]
 fn supply_is_checked_as_a_whole_at_initialization_and_over_the_ramp() {
+    let _instances = common::shared();
     let both = [vr("omega0"), vr("u_supply")];
     // V/f at 24 Hz in one call: psi = 1.
     let s = initialized(&[], None);

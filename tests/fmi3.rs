@@ -105,6 +105,7 @@ const HEADER_FUNCTIONS: [&str; 83] = [
 
 #[test]
 fn the_library_exports_every_fmi3_function_and_the_fmi2_ones() {
+    let _instances = common::shared();
     let missing: Vec<&str> = HEADER_FUNCTIONS
         .iter()
         .copied()
@@ -311,6 +312,7 @@ fn in_state(model_exchange: bool, state: &str) -> Instance3 {
 
 #[test]
 fn every_function_in_every_state_follows_the_fmi3_state_machine() {
+    let _instances = common::shared();
     let scenarios: Vec<(bool, &str)> =
         ALIVE_CS.split_whitespace().map(|s| (false, s)).chain(ALIVE_ME.split_whitespace().map(|s| (true, s))).collect();
     let (mut forbidden, mut allowed, mut failures) = (0, 0, vec![]);
@@ -365,6 +367,7 @@ fn instantiate_cs(name: &str, token: &str, event_mode_used: u8, n_intermediate: 
 
 #[test]
 fn instantiation_refusals_return_null_with_a_logged_reason() {
+    let _instances = common::shared();
     let guid = variables::guid();
     for (name, token, event_mode, n_intermediate, expect) in [
         ("ok", "{00000000-0000-0000-0000-000000000000}", 0, 0, "instantiationToken"),
@@ -538,6 +541,7 @@ fn cases() -> Vec<Case> {
 
 #[test]
 fn catalogue_of_bad_input_is_refused_with_a_reason_and_changes_nothing() {
+    let _instances = common::shared();
     let mut failures = vec![];
     for (what, call, expected, fragment) in cases() {
         let s = Instance3::co_simulation(false).initialized(&[]);
@@ -561,6 +565,7 @@ fn catalogue_of_bad_input_is_refused_with_a_reason_and_changes_nothing() {
 
 #[test]
 fn the_stop_time_is_an_error_a_failed_step_is_a_discard_that_leaves_the_fmu_as_it_was() {
+    let _instances = common::shared();
     // FMI 3.0.2 section 2.3.2: computing past stopTime is fmi3Error.
     let s = Instance3::co_simulation(false);
     assert_eq!(s.enter_initialization_mode(None, 0.0, Some(0.01)), Fmi3Status::Ok);
@@ -585,6 +590,7 @@ fn the_stop_time_is_an_error_a_failed_step_is_a_discard_that_leaves_the_fmu_as_i
 
 #[test]
 fn model_exchange_rejects_non_finite_states_with_discard_and_wrong_lengths_with_error() {
+    let _instances = common::shared();
     let s = in_state(true, "continuousTimeMode");
     let before = s.serialized_state().unwrap();
     let mut x = [0.0; 12];
@@ -604,6 +610,7 @@ fn model_exchange_rejects_non_finite_states_with_discard_and_wrong_lengths_with_
 
 #[test]
 fn booleans_are_bytes_and_counters_are_uint64() {
+    let _instances = common::shared();
     let s = Instance3::co_simulation(false);
     // A C bool other than 0 or 1 (undefined in C, possible through a cast) is read as true.
     let vr = [vr3("exact_kinematics")];
@@ -627,6 +634,8 @@ fn booleans_are_bytes_and_counters_are_uint64() {
 
 #[test]
 fn calls_on_a_freed_or_foreign_pointer_are_errors() {
+    // Alone in this binary: it calls functions on a freed pointer (see `common::exclusive`).
+    let _instances = common::exclusive();
     let s = Instance3::co_simulation(false);
     let dangling = s.ptr;
     drop(s);
@@ -644,6 +653,7 @@ const COMPARED: [&str; 8] = ["x1", "y1", "phi1", "phi2", "phi3", "phi2_dot", "M"
 
 #[test]
 fn serialized_state_restores_in_a_fresh_instance_and_continues_bit_for_bit() {
+    let _instances = common::shared();
     let h = 1e-3;
     // The uninterrupted run takes the same communication points (0.2 + k h, not k h).
     let whole = Instance3::co_simulation(false).initialized(&[]);
@@ -663,6 +673,7 @@ fn serialized_state_restores_in_a_fresh_instance_and_continues_bit_for_bit() {
 
 #[test]
 fn a_state_saved_through_fmi2_restores_through_fmi3_with_the_same_byte_layout() {
+    let _instances = common::shared();
     let h = 1e-3;
     let fmi2 = common::initialized(&[], None);
     common::advance(&fmi2, 0.0, 0.1, h);
@@ -702,6 +713,7 @@ fn states_and_derivatives() -> (Vec<u32>, Vec<u32>) {
 
 #[test]
 fn directional_and_adjoint_derivatives_match_central_differences_of_the_derivatives() {
+    let _instances = common::shared();
     let s = in_state(true, "continuousTimeMode");
     let n = vibtable::model::N_STATES;
     // A state away from rest: shaft turning, pendulum swung, table displaced, flux built up.
@@ -768,6 +780,7 @@ fn directional_and_adjoint_derivatives_match_central_differences_of_the_derivati
 
 #[test]
 fn output_derivatives_are_the_time_derivatives_of_the_outputs() {
+    let _instances = common::shared();
     let s = Instance3::co_simulation(false).initialized(&[]);
     s.advance(0.0, 0.3, 1e-3);
     // d phi2/dt = phi2_dot and d y1/dt = y1_dot: the closed form of a state's derivative.
@@ -781,6 +794,7 @@ fn output_derivatives_are_the_time_derivatives_of_the_outputs() {
 
 #[test]
 fn log_messages_reach_log_message_with_their_categories() {
+    let _instances = common::shared();
     let s = Instance3::co_simulation(true).initialized(&[]);
     let cat = CString::new("logSolver").unwrap();
     let cats = [cat.as_ptr()];

@@ -2,7 +2,7 @@
 
 #![allow(dead_code)]
 
-use std::sync::OnceLock;
+use std::sync::{OnceLock, RwLock, RwLockReadGuard, RwLockWriteGuard};
 use vibtable::fmi2::types::Fmi2Status;
 use vibtable::instance::variables::{self, guid};
 pub mod fmi3;
@@ -57,4 +57,18 @@ pub fn advance(s: &Slave, t0: f64, t1: f64, h: f64) {
         let status = s.do_step(t0 + k as f64 * h, h);
         assert_eq!(status, Fmi2Status::Ok, "step {k}: {}", s.last_message());
     }
+}
+
+/// A test that calls functions on a freed instance pointer runs alone in its binary: the freed
+/// address may be handed to the instance another test thread makes next (`cargo test` runs a
+/// binary's tests as threads of one process, as under Wine), and the call would then reach that
+/// instance. Every other test of such a binary holds the shared side.
+static INSTANCES: RwLock<()> = RwLock::new(());
+
+pub fn shared() -> RwLockReadGuard<'static, ()> {
+    INSTANCES.read().unwrap_or_else(|poisoned| poisoned.into_inner())
+}
+
+pub fn exclusive() -> RwLockWriteGuard<'static, ()> {
+    INSTANCES.write().unwrap_or_else(|poisoned| poisoned.into_inner())
 }
