@@ -279,32 +279,10 @@ macro_rules! setter {
 
 getter!(fmi2GetReal, Fmi2Real, get_real);
 getter!(fmi2GetInteger, Fmi2Integer, get_integer);
-getter!(fmi2GetBoolean, Fmi2Boolean, get_fmi2_boolean);
+getter!(fmi2GetBoolean, Fmi2Boolean, get_boolean);
 setter!(fmi2SetReal, Fmi2Real, masks::SET_REAL, set_real);
 setter!(fmi2SetInteger, Fmi2Integer, masks::SET_OTHER, set_integer);
-setter!(fmi2SetBoolean, Fmi2Boolean, masks::SET_OTHER, set_fmi2_boolean);
-
-/// fmi2Boolean is a C int: any non-zero value is true (fmi2TypesPlatform.h).
-trait Fmi2Booleans {
-    fn get_fmi2_boolean(&self, vrs: &[u32], values: &mut [Fmi2Boolean]) -> Answer;
-    fn set_fmi2_boolean(&mut self, vrs: &[u32], values: &[Fmi2Boolean]) -> Answer;
-}
-
-impl Fmi2Booleans for Instance {
-    fn get_fmi2_boolean(&self, vrs: &[u32], values: &mut [Fmi2Boolean]) -> Answer {
-        let mut flags = vec![false; values.len()];
-        self.get_boolean(vrs, &mut flags)?;
-        for (value, flag) in values.iter_mut().zip(flags) {
-            *value = if flag { FMI2_TRUE } else { FMI2_FALSE };
-        }
-        Ok(())
-    }
-
-    fn set_fmi2_boolean(&mut self, vrs: &[u32], values: &[Fmi2Boolean]) -> Answer {
-        let flags: Vec<bool> = values.iter().map(|&v| v != FMI2_FALSE).collect();
-        self.set_boolean(vrs, &flags)
-    }
-}
+setter!(fmi2SetBoolean, Fmi2Boolean, masks::SET_OTHER, set_boolean);
 
 /// The answer of fmi2GetString and fmi2SetString: the arrays must be there, and any value
 /// reference is unknown (the FMU has no String variables).

@@ -338,28 +338,6 @@ pub extern "C" fn fmi3Reset(instance: Fmi3Instance) -> Fmi3Status {
 
 // ---- getting and setting values -----------------------------------------------------------
 
-/// fmi3Boolean arrays to and from the instance's bools.
-trait Fmi3Booleans {
-    fn get_fmi3_boolean(&self, vrs: &[u32], values: &mut [Fmi3Boolean]) -> Answer;
-    fn set_fmi3_boolean(&mut self, vrs: &[u32], values: &[Fmi3Boolean]) -> Answer;
-}
-
-impl Fmi3Booleans for Instance {
-    fn get_fmi3_boolean(&self, vrs: &[u32], values: &mut [Fmi3Boolean]) -> Answer {
-        let mut flags = vec![false; values.len()];
-        self.get_boolean(vrs, &mut flags)?;
-        for (value, f) in values.iter_mut().zip(flags) {
-            *value = if f { FMI3_TRUE } else { FMI3_FALSE };
-        }
-        Ok(())
-    }
-
-    fn set_fmi3_boolean(&mut self, vrs: &[u32], values: &[Fmi3Boolean]) -> Answer {
-        let flags: Vec<bool> = values.iter().map(|&v| flag(v)).collect();
-        self.set_boolean(vrs, &flags)
-    }
-}
-
 macro_rules! getter {
     ($fname:ident, $ty:ty, $method:ident) => {
         /// # Safety
@@ -428,11 +406,11 @@ macro_rules! setter {
 getter!(fmi3GetFloat64, f64, get_real);
 getter!(fmi3GetInt32, i32, get_integer);
 getter!(fmi3GetUInt64, u64, get_integer);
-getter!(fmi3GetBoolean, Fmi3Boolean, get_fmi3_boolean);
+getter!(fmi3GetBoolean, Fmi3Boolean, get_boolean);
 setter!(fmi3SetFloat64, f64, masks::SET_FLOAT64, set_real);
 setter!(fmi3SetInt32, i32, masks::SET_OTHER, set_integer);
 setter!(fmi3SetUInt64, u64, masks::SET_OTHER, set_integer);
-setter!(fmi3SetBoolean, Fmi3Boolean, masks::SET_OTHER, set_fmi3_boolean);
+setter!(fmi3SetBoolean, Fmi3Boolean, masks::SET_OTHER, set_boolean);
 
 /// The types this FMU has no variables of: an empty list is fine, any value reference is
 /// unknown (FMI 3.0.2 section 2.2.6.2: the type of the function must be the variable's).

@@ -111,6 +111,41 @@ impl IntegerValue for u64 {
     }
 }
 
+/// A boolean as a boundary passes it: FMI 2.0's fmi2Boolean (a C int) and FMI 3.0's fmi3Boolean
+/// (a C99 bool, read as a byte so that a value other than 0 or 1 is not undefined behaviour);
+/// any non-zero value is true (fmi2TypesPlatform.h, fmi3PlatformTypes.h).
+pub trait BooleanValue: Copy {
+    fn from_bool(b: bool) -> Self;
+    fn is_true(self) -> bool;
+}
+
+impl BooleanValue for i32 {
+    fn from_bool(b: bool) -> Self {
+        b as i32
+    }
+    fn is_true(self) -> bool {
+        self != 0
+    }
+}
+
+impl BooleanValue for u8 {
+    fn from_bool(b: bool) -> Self {
+        b as u8
+    }
+    fn is_true(self) -> bool {
+        self != 0
+    }
+}
+
+impl BooleanValue for bool {
+    fn from_bool(b: bool) -> Self {
+        b
+    }
+    fn is_true(self) -> bool {
+        self
+    }
+}
+
 /// A refused call: the status to answer and the reason to log.
 pub struct Refusal {
     pub status: Status,
@@ -417,7 +452,7 @@ impl Instance {
         Ok(())
     }
 
-    pub fn get_boolean(&self, vrs: &[u32], values: &mut [bool]) -> Answer {
+    pub fn get_boolean<T: BooleanValue>(&self, vrs: &[u32], values: &mut [T]) -> Answer {
         for (vr, value) in vrs.iter().zip(values.iter_mut()) {
             let var = self.lookup(VarType::Boolean, *vr)?;
             let b = match var.binding {
@@ -427,7 +462,7 @@ impl Instance {
                 Binding::InterpolateCommunicationPoints => self.now.sim.interpolate,
                 _ => return refuse(format!("{} is not a Boolean", var.name)),
             };
-            *value = b;
+            *value = T::from_bool(b);
         }
         Ok(())
     }
@@ -582,12 +617,12 @@ impl Instance {
         Ok(())
     }
 
-    pub fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> Answer {
+    pub fn set_boolean<T: BooleanValue>(&mut self, vrs: &[u32], values: &[T]) -> Answer {
         let mut next = self.now;
         for (vr, &value) in vrs.iter().zip(values) {
             let var = self.lookup(VarType::Boolean, *vr)?;
             self.check_settable(var)?;
-            let b = value;
+            let b = value.is_true();
             match var.binding {
                 Binding::GravityAsPrinted => next.sim.model.update_params(|p| p.gravity_as_printed = b),
                 Binding::ExternalTorque => next.sim.model.update_params(|p| p.external_torque = b),
