@@ -18,28 +18,9 @@ pub type Fmi3Clock = u8;
 pub const FMI3_TRUE: Fmi3Boolean = 1;
 pub const FMI3_FALSE: Fmi3Boolean = 0;
 
-#[repr(C)]
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
-pub enum Fmi3Status {
-    Ok = 0,
-    Warning = 1,
-    Discard = 2,
-    Error = 3,
-    Fatal = 4,
-}
-
-impl From<crate::instance::Status> for Fmi3Status {
-    fn from(status: crate::instance::Status) -> Self {
-        use crate::instance::Status;
-        match status {
-            Status::Ok => Fmi3Status::Ok,
-            Status::Warning => Fmi3Status::Warning,
-            Status::Discard => Fmi3Status::Discard,
-            Status::Error => Fmi3Status::Error,
-            Status::Fatal => Fmi3Status::Fatal,
-        }
-    }
-}
+/// fmi3Status is the core's status itself: the same five values with the same numbers
+/// (fmi3FunctionTypes.h), and the same C layout (`Status` is `repr(C)`).
+pub use crate::instance::Status as Fmi3Status;
 
 /// fmi3LogMessageCallback: not variadic (unlike FMI 2.0's logger), no instance name. The
 /// status is the fmi3Status enum, an int in C.

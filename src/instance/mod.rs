@@ -16,7 +16,10 @@ use crate::solver::tableau;
 use variables::{Binding, Causality, Derived, InputId, VarType, Variability, Variable};
 
 /// The status of a call. fmi2Status and fmi3Status give these five the same numbers
-/// (fmi2FunctionTypes.h, fmi3FunctionTypes.h), so each boundary converts by number.
+/// (fmi2FunctionTypes.h, fmi3FunctionTypes.h). fmi3Status has exactly these, so the FMI 3.0
+/// boundary returns this type as it is (a C enum: `repr(C)`); FMI 2.0's adds fmi2Pending and
+/// converts.
+#[repr(C)]
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
 pub enum Status {
     Ok = 0,
