@@ -507,15 +507,17 @@ pub fn render_fmi3_with(opts: &RenderOptions) -> String {
     write_log_categories_and_experiment(&mut xml);
 
     xml.open("ModelVariables", &[]);
+    // The independent variable first (the instance reads it through the same entry).
+    let time = &variables::FMI3_TIME;
     xml.empty(
-        "Float64",
+        time.fmi3_type(),
         &[
-            ("name", "time".into()),
-            ("valueReference", variables::FMI3_TIME_VR.to_string()),
-            ("description", "Simulation time".into()),
-            ("causality", "independent".into()),
-            ("variability", "continuous".into()),
-            ("unit", "s".into()),
+            ("name", time.name.to_string()),
+            ("valueReference", time.fmi3_vr().to_string()),
+            ("description", time.description.to_string()),
+            ("causality", time.causality.name().into()),
+            ("variability", time.variability.name().into()),
+            ("unit", time.unit.to_string()),
         ],
     );
     for v in vars {
