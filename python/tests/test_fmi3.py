@@ -83,8 +83,7 @@ def test_coupling_with_the_table_on_fmi3_matches_fmi2(fmu3_path, fmu_path, scena
     stop = 2.0 if scenario == "external_drive" else 1.0
     r3 = vt.run_fmpy(build(table=fmu3_path), 1e-3, stop)
     r2 = vt.run_fmpy(build(table=fmu_path), 1e-3, stop)
-    keys = [k for k in r2 if k != "time"]
-    diff = max(np.max(np.abs(r3[k] - r2[k])) / max(np.max(np.abs(r2[k])), 1e-300) for k in keys)
+    diff = _max_relative_difference(r3, r2, [k for k in r2 if k != "time"])
     print(f"\n{scenario} on fmpy's master, table on FMI 3.0 vs FMI 2.0: largest relative difference {diff:.1e}")
     assert diff <= 1e-13
     if scenario == "external_drive":
