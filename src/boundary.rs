@@ -254,16 +254,74 @@ fn free_states_of(owner: Handle) {
     states_registry(|r| r.live.retain(|_, (state_owner, _)| *state_owner != owner as usize));
 }
 
+/// The state-slot argument of Get, Free and DeSerialize as the importer passed it: the address
+/// of its state variable, as both standards say (`fmi2FMUstate*`, `fmi3FMUState*`), or a state
+/// handle itself where its address belongs. fmusim 0.0.39 does the latter in every FreeFMUState
+/// call (Reference-FMUs v0.0.39, fmusim/FMIUtil.c lines 630, 635, 703, 705: `FMI2FreeFMUstate(S,
+/// FMUState)` with `void* FMUState`), and following it as an address would crash the host.
+/// Our handles lie in [2^62, 2^63), where no user-space address lives on the 64-bit targets
+/// (x86-64 and aarch64 user space ends below 2^57), so the mistake is recognised safely.
+enum Slot<'a> {
+    Address(&'a mut *mut c_void),
+    Handle(usize),
+}
+
+/// # Safety
+/// `slot` is non-null and either a state handle's value or the address of a state variable.
+unsafe fn slot<'a>(slot: *mut *mut c_void) -> Slot<'a> {
+    let value = slot as usize as u64;
+    if (HANDLE_BASE..2 * HANDLE_BASE).contains(&value) {
+        Slot::Handle(slot as usize)
+    } else {
+        // SAFETY: not a handle, so, by the caller's contract, the importer's state variable.
+        Slot::Address(unsafe { &mut *slot })
+    }
+}
+
+/// The live state `handle` of instance `owner`, for a handle passed where its address belongs;
+/// the warning that tolerates the mistake names `function`'s argument as the standard has it.
+fn own_handle(inst: &Instance, owner: Handle, handle: usize, function: &str, done: &str) -> Answer {
+    let known = states_registry(|r| r.live.get(&handle).map(|(state_owner, _)| *state_owner == owner as usize));
+    match known {
+        None => refuse(format!(
+            "the FMUState argument {handle:#x} is a state handle, not the address of a state variable, \
+             and no live state of this FMU: nothing done"
+        )),
+        Some(false) => refuse(format!(
+            "the FMUState argument {handle:#x} is a state handle, not the address of a state variable, \
+             and the state belongs to another instance: nothing done"
+        )),
+        Some(true) => {
+            inst.log(
+                Status::Warning,
+                "logStatusWarning",
+                &format!(
+                    "{function}: the FMUState argument {handle:#x} is the state handle itself, not the \
+                     address of the variable that holds it (FMI 2.0.4 section 2.1.8, FMI 3.0.2 section \
+                     2.2.6.4: a pointer to the state); {done}, and the importer's variable is left as it was"
+                ),
+            );
+            Ok(())
+        }
+    }
+}
+
 /// fmiXGetFMUState.
 ///
 /// # Safety
-/// `slot` is null or points to a state slot.
-pub unsafe fn get_state(c: Handle, inst: &Instance, slot: *mut *mut c_void) -> Answer {
+/// `slot` is null, a state handle, or points to a state slot.
+pub unsafe fn get_state(c: Handle, inst: &Instance, slot: *mut *mut c_void, function: &str) -> Answer {
     if slot.is_null() {
         return null_argument("FMUState");
     }
-    // SAFETY: non-null slot from the importer; only its value is read, never followed.
-    store(c, unsafe { &mut *slot }, inst.now);
+    // SAFETY: non-null, by the caller's contract; the slot's value is read, never followed.
+    match unsafe { self::slot(slot) } {
+        Slot::Address(slot) => store(c, slot, inst.now),
+        Slot::Handle(handle) => {
+            own_handle(inst, c, handle, function, "saved the state into the state it names")?;
+            store(c, &mut (handle as *mut c_void), inst.now);
+        }
+    }
     Ok(())
 }
 
@@ -278,13 +336,20 @@ pub fn set_state(inst: &mut Instance, handle: *mut c_void) -> Answer {
 /// fmiXFreeFMUState.
 ///
 /// # Safety
-/// `slot` is null or points to a state slot.
-pub unsafe fn free_state(c: Handle, slot: *mut *mut c_void) -> Answer {
+/// `slot` is null, a state handle, or points to a state slot.
+pub unsafe fn free_state(c: Handle, inst: &Instance, slot: *mut *mut c_void, function: &str) -> Answer {
     if slot.is_null() {
         return null_argument("FMUState");
     }
-    // SAFETY: non-null slot from the importer.
-    let slot = unsafe { &mut *slot };
+    // SAFETY: non-null, by the caller's contract.
+    let slot = match unsafe { self::slot(slot) } {
+        Slot::Address(slot) => slot,
+        Slot::Handle(handle) => {
+            own_handle(inst, c, handle, function, "freed the state it names")?;
+            states_registry(|r| r.live.remove(&handle));
+            return Ok(());
+        }
+    };
     if slot.is_null() {
         // FMI 2.0.4 section 2.1.8, FMI 3.0.2 section 2.2.6.4: a null state is ignored.
         return Ok(());
@@ -336,8 +401,16 @@ pub unsafe fn serialize_state(handle: *mut c_void, bytes: *mut u8, size: usize, 
 /// fmiXDeserializeFMUState.
 ///
 /// # Safety
-/// `bytes` points to `size` bytes when not null; `slot` is null or points to a state slot.
-pub unsafe fn deserialize_state(c: Handle, bytes: *const u8, size: usize, slot: *mut *mut c_void) -> Answer {
+/// `bytes` points to `size` bytes when not null; `slot` is null, a state handle, or points to a
+/// state slot.
+pub unsafe fn deserialize_state(
+    c: Handle,
+    inst: &Instance,
+    bytes: *const u8,
+    size: usize,
+    slot: *mut *mut c_void,
+    function: &str,
+) -> Answer {
     if slot.is_null() {
         return null_argument("FMUState");
     }
@@ -346,8 +419,14 @@ pub unsafe fn deserialize_state(c: Handle, bytes: *const u8, size: usize, slot: 
         return null_argument("serializedState");
     };
     let snapshot = serialize::deserialize(data).or_else(|e| refuse(format!("refused: {e}")))?;
-    // SAFETY: non-null slot from the importer; only its value is read, never followed.
-    store(c, unsafe { &mut *slot }, snapshot);
+    // SAFETY: non-null, by the caller's contract; the slot's value is read, never followed.
+    match unsafe { self::slot(slot) } {
+        Slot::Address(slot) => store(c, slot, snapshot),
+        Slot::Handle(handle) => {
+            own_handle(inst, c, handle, function, "stored the state in the state it names")?;
+            store(c, &mut (handle as *mut c_void), snapshot);
+        }
+    }
     Ok(())
 }
 

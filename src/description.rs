@@ -476,8 +476,8 @@ pub fn render_fmi3() -> String {
 }
 
 /// The FMI 3.0 modelDescription.xml, from the same variable table as FMI 2.0's: the same
-/// variables (plus the independent `time`), Float64 value references as in FMI 2.0, the others
-/// unique ([`Variable::fmi3_vr`]), dependencies by value reference (FMI 3.0 section 2.4.8).
+/// variables with the same value references (plus the independent `time`, last), dependencies
+/// by value reference (FMI 3.0 section 2.4.8), which are also the variables' positions.
 pub fn render_fmi3_with(opts: &RenderOptions) -> String {
     let vars = variables::variables();
     let mut xml = open_description(opts, "3.0", ("instantiationToken", variables::guid().into()), &[]);
@@ -507,23 +507,10 @@ pub fn render_fmi3_with(opts: &RenderOptions) -> String {
     write_log_categories_and_experiment(&mut xml);
 
     xml.open("ModelVariables", &[]);
-    // The independent variable first (the instance reads it through the same entry).
-    let time = &variables::FMI3_TIME;
-    xml.empty(
-        time.fmi3_type(),
-        &[
-            ("name", time.name.to_string()),
-            ("valueReference", time.fmi3_vr().to_string()),
-            ("description", time.description.to_string()),
-            ("causality", time.causality.name().into()),
-            ("variability", time.variability.name().into()),
-            ("unit", time.unit.to_string()),
-        ],
-    );
     for v in vars {
         let mut attrs = vec![
             ("name", v.name.to_string()),
-            ("valueReference", v.fmi3_vr().to_string()),
+            ("valueReference", v.vr.to_string()),
             ("description", v.description.to_string()),
             ("causality", v.causality.name().into()),
             ("variability", v.variability.name().into()),
@@ -540,7 +527,7 @@ pub fn render_fmi3_with(opts: &RenderOptions) -> String {
                 .find(|&i| variables::same_binding(&variables::derivative_of_state(i), &v.binding))
             {
                 let state = vars.iter().find(|w| matches!(w.binding, Binding::State(j) if j == i)).unwrap();
-                attrs.push(("derivative", state.fmi3_vr().to_string()));
+                attrs.push(("derivative", state.vr.to_string()));
             }
             if let Binding::State(i) = v.binding {
                 attrs.push(("nominal", num(crate::simulation::NOMINALS[i])));
@@ -557,12 +544,26 @@ pub fn render_fmi3_with(opts: &RenderOptions) -> String {
         }
         xml.empty(v.fmi3_type(), &attrs);
     }
+    // The independent variable last: its value reference is the number after the last FMI 2.0
+    // variable and equals its position, like every other (issue 24).
+    let time = &variables::FMI3_TIME;
+    xml.empty(
+        time.fmi3_type(),
+        &[
+            ("name", time.name.to_string()),
+            ("valueReference", time.vr.to_string()),
+            ("description", time.description.to_string()),
+            ("causality", time.causality.name().into()),
+            ("variability", time.variability.name().into()),
+            ("unit", time.unit.to_string()),
+        ],
+    );
     xml.close("ModelVariables");
 
     let structure = Structure::new(vars);
     let unknown = |xml: &mut Xml, element: &str, v: &Variable, deps: Vec<&Variable>| {
-        let list: Vec<String> = deps.iter().map(|d| d.fmi3_vr().to_string()).collect();
-        let mut attrs = vec![("valueReference", v.fmi3_vr().to_string()), ("dependencies", list.join(" "))];
+        let list: Vec<String> = deps.iter().map(|d| d.vr.to_string()).collect();
+        let mut attrs = vec![("valueReference", v.vr.to_string()), ("dependencies", list.join(" "))];
         if !list.is_empty() {
             attrs.push(("dependenciesKind", vec!["dependent"; list.len()].join(" ")));
         }
@@ -635,20 +636,6 @@ mod tests {
             committed == render_fmi3(),
             "{COMMITTED_PATH_FMI3} is stale: run `cargo run --release --bin build_fmu` and commit the result"
         );
-    }
-
-    #[test]
-    fn fmi3_value_references_are_unique_and_the_float64_ones_are_fmi2s() {
-        // FMI 3.0 section 2.4.7.4: a value reference identifies one variable of any type.
-        let vars = variables::variables();
-        let mut seen: Vec<u32> = vars.iter().map(|v| v.fmi3_vr()).chain([variables::FMI3_TIME_VR]).collect();
-        seen.sort_unstable();
-        let before = seen.len();
-        seen.dedup();
-        assert_eq!(seen.len(), before, "duplicate FMI 3.0 value references");
-        for v in vars.iter().filter(|v| v.ty == VarType::Real) {
-            assert_eq!(v.fmi3_vr(), v.vr, "{}", v.name);
-        }
     }
 
     #[test]

@@ -248,9 +248,9 @@ the master ramps inputs (FMI 3.0 has no input derivatives).</p>
 <table><tr><th>FMI 2.0</th><th>FMI 3.0</th></tr>
 <tr><td>fmi2Instantiate</td><td>fmi3InstantiateCoSimulation (eventModeUsed false, no intermediate variables) / fmi3InstantiateModelExchange</td></tr>
 <tr><td>fmi2SetupExperiment + fmi2EnterInitializationMode</td><td>fmi3EnterInitializationMode (tolerance, start and stop time)</td></tr>
-<tr><td>fmi2GetReal / fmi2SetReal</td><td>fmi3GetFloat64 / fmi3SetFloat64 (same value references; <code>time</code> is 65)</td></tr>
-<tr><td>fmi2GetInteger / fmi2SetInteger</td><td>fmi3GetInt32 (<code>solver_method</code>), fmi3GetUInt64 (the counters): value reference + 1000</td></tr>
-<tr><td>fmi2GetBoolean / fmi2SetBoolean</td><td>fmi3GetBoolean / fmi3SetBoolean: value reference + 2000</td></tr>
+<tr><td>fmi2GetReal / fmi2SetReal</td><td>fmi3GetFloat64 / fmi3SetFloat64; <code>time</code> is 76 (every value reference is the same in both archives and unique across types)</td></tr>
+<tr><td>fmi2GetInteger / fmi2SetInteger</td><td>fmi3GetInt32 (<code>solver_method</code>), fmi3GetUInt64 (the counters)</td></tr>
+<tr><td>fmi2GetBoolean / fmi2SetBoolean</td><td>fmi3GetBoolean / fmi3SetBoolean</td></tr>
 <tr><td>fmi2DoStep; fmi2GetRealStatus(fmi2LastSuccessfulTime)</td><td>fmi3DoStep with its out-arguments; a failed step is fmi3Discard with the FMU as before the call</td></tr>
 <tr><td>fmi2SetRealInputDerivatives</td><td>none in FMI 3.0: inputs are held over a step</td></tr>
 <tr><td>fmi2GetRealOutputDerivatives</td><td>fmi3GetOutputDerivatives (order 1)</td></tr>

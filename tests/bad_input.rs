@@ -185,13 +185,17 @@ fn cases() -> Vec<Case> {
             s.set_real(&[u32::MAX], &[1.0])
         }),
         case("GetInteger unknown vr", Initialized, Error, "unknown Integer value reference", |s| {
-            s.get_integer(&[17], &mut [0])
+            s.get_integer(&[999], &mut [0])
+        }),
+        // Value references are unique across types (issue 24): a Real's number is no Integer.
+        case("GetInteger with a Real's vr", Initialized, Error, "is y1 of type Real, not Integer", move |s| {
+            s.get_integer(&[real("y1")], &mut [0])
         }),
         case("GetBoolean unknown vr", Initialized, Error, "unknown Boolean value reference", |s| {
             s.get_boolean(&[99], &mut [0])
         }),
         case("SetBoolean unknown vr", Instantiated, Error, "unknown Boolean value reference", |s| {
-            s.set_boolean(&[5], &[true])
+            s.set_boolean(&[999], &[true])
         }),
         case("GetString any vr", Initialized, Error, "no String variables", |s| unsafe {
             let mut p: Fmi2String = null();
@@ -248,7 +252,9 @@ fn cases() -> Vec<Case> {
             s.set_real(&[real("u_supply")], &[2.5])
         }),
         case("tolerance 0", Instantiated, Error, "tolerance = 0", move |s| s.set_real(&[real("tolerance")], &[0.0])),
-        case("solver_method 5", Instantiated, Error, "solver_method = 5", move |s| s.set_integer(&[0], &[5])),
+        case("solver_method 5", Instantiated, Error, "solver_method = 5", move |s| {
+            s.set_integer(&[vr("solver_method")], &[5])
+        }),
         case("second value bad: nothing stored", Instantiated, Error, "m2 = -1", move |s| {
             let status = s.set_real(&[real("m1"), real("m2")], &[350.0, -1.0]);
             assert_eq!(s.enter_initialization_mode(), Fmi2Status::Ok);
@@ -265,7 +271,7 @@ fn cases() -> Vec<Case> {
             s.set_real(&[real("x1")], &[1e-3])
         }),
         case("Boolean parameter after init", Initialized, Error, "can only be set before", |s| {
-            s.set_boolean(&[1], &[true])
+            s.set_boolean(&[vr("external_torque")], &[true])
         }),
         case("calculated output", Instantiated, Error, "calculated by the FMU", move |s| {
             s.set_real(&[real("M")], &[1.0])
@@ -290,8 +296,8 @@ fn cases() -> Vec<Case> {
         }),
         // ---- call sequence
         case("DoStep before init", Instantiated, Error, "Illegal call sequence", |s| s.do_step(0.0, 0.01)),
-        case("GetReal when instantiated", Instantiated, Error, "Illegal call sequence", |s| {
-            s.get_real(&[0], &mut [0.0])
+        case("GetReal when instantiated", Instantiated, Error, "Illegal call sequence", move |s| {
+            s.get_real(&[real("x1")], &mut [0.0])
         }),
         case("SetupExperiment after init", Initialized, Error, "Illegal call sequence", |s| {
             s.setup_experiment(None, 0.0, None)

@@ -361,7 +361,7 @@ fn external_torque_mode_follows_m_ext() {
     // torque) accelerates the shaft against the bearing friction alone: J = 0.03 kg m2 and
     // mu2 + mu3 = 0.0105 N m s give a time constant of ~3 s, so ~100 rad/s after 1 s.
     let s = slave();
-    assert_eq!(s.set_boolean(&[1], &[true]), Fmi2Status::Ok);
+    assert_eq!(s.set_boolean(&[vr("external_torque")], &[true]), Fmi2Status::Ok);
     assert_eq!(s.set_real(&[vr("M_ext")], &[3.682]), Fmi2Status::Ok);
     assert_eq!(s.setup_experiment(None, 0.0, None), Fmi2Status::Ok);
     assert_eq!(s.enter_initialization_mode(), Fmi2Status::Ok);
@@ -376,7 +376,15 @@ fn external_torque_mode_follows_m_ext() {
 
 fn counters(s: &Slave) -> Vec<i32> {
     let mut v = vec![0; 5];
-    assert_eq!(s.get_integer(&[1, 2, 3, 4, 5], &mut v), Fmi2Status::Ok);
+    let vrs = [
+        "solver_steps",
+        "solver_rejected_steps",
+        "solver_rhs_evaluations",
+        "solver_jacobians",
+        "solver_lu_decompositions",
+    ]
+    .map(vr);
+    assert_eq!(s.get_integer(&vrs, &mut v), Fmi2Status::Ok);
     v
 }
 
@@ -388,7 +396,7 @@ fn interpolating_communication_points_saves_steps_and_keeps_accuracy() {
     let names = ["x1", "y1", "phi1", "phi2", "phi3", "x1_dot", "y1_dot", "phi1_dot", "phi2_dot", "phi3_dot"];
     let run = |interpolate: bool| {
         let s = slave();
-        assert_eq!(s.set_boolean(&[2], &[interpolate]), Fmi2Status::Ok);
+        assert_eq!(s.set_boolean(&[vr("interpolate_communication_points")], &[interpolate]), Fmi2Status::Ok);
         assert_eq!(s.setup_experiment(None, 0.0, Some(1.0)), Fmi2Status::Ok);
         assert_eq!(s.enter_initialization_mode(), Fmi2Status::Ok);
         assert_eq!(s.exit_initialization_mode(), Fmi2Status::Ok);

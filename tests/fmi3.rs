@@ -706,7 +706,7 @@ fn states_and_derivatives() -> (Vec<u32>, Vec<u32>) {
             let state = vars.iter().find(|v| matches!(v.binding, variables::Binding::State(j) if j == i)).unwrap();
             let der =
                 vars.iter().find(|v| variables::same_binding(&variables::derivative_of_state(i), &v.binding)).unwrap();
-            (state.fmi3_vr(), der.fmi3_vr())
+            (state.vr, der.vr)
         })
         .unzip()
 }

@@ -9,19 +9,15 @@ use std::ffi::CString;
 use std::ptr::{null, null_mut};
 use vibtable::fmi3::functions::*;
 use vibtable::fmi3::types::*;
-use vibtable::instance::variables::{guid, FMI3_BOOLEAN_OFFSET, FMI3_INTEGER_OFFSET};
+use vibtable::instance::variables::guid;
 
 #[path = "common/bytes.rs"]
 mod bytes;
 use bytes::Bytes;
 
-/// A value reference of any FMI 3.0 type: Float64 (as FMI 2.0's Real), Int32/UInt64, Boolean.
+/// A value reference of any FMI 3.0 type (unique across types, as in FMI 2.0 since 0.2.0).
 fn vr3(b: &mut Bytes) -> u32 {
-    match b.u8() % 4 {
-        0 => FMI3_INTEGER_OFFSET + u32::from(b.u8() % 8),
-        1 => FMI3_BOOLEAN_OFFSET + u32::from(b.u8() % 6),
-        _ => b.vr(),
-    }
+    b.vr()
 }
 
 fuzz_target!(|data: &[u8]| {

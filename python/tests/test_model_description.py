@@ -1,8 +1,9 @@
 """The interface contract of modelDescription.xml (issue 10, items 6, 7 and 11), read with
 ElementTree, independently of the Rust code that renders it:
 
-- every value reference released in 0.1.0 (tests/released_value_references.csv, read from the
-  released artefact) keeps its variable and type;
+- every value reference of release 0.2.0 (tests/value_references-0.2.0.csv, written when the
+  release was cut) keeps its variable and type; value references are unique across types, equal
+  between the FMI 2.0 and FMI 3.0 archives and equal to each variable's position (issue 24);
 - the GUID is the 128-bit FNV-1a hash of the interface as the XML states it, recomputed here;
 - every state carries the nominal that fmi2GetNominalsOfContinuousStates answers;
 - every state is listed before its derivative (OMSimulator's importer assumes it).
@@ -35,20 +36,31 @@ def variables(md):
     return [(i + 1, sv.get("name"), sv[0], sv) for i, sv in enumerate(md.find("ModelVariables"))]
 
 
-def test_released_value_references_never_move(md):
-    current = {name: (elem.tag, int(sv.get("valueReference"))) for _, name, elem, sv in variables(md)}
-    rows = [
+def release_table():
+    """(name, FMI 2.0 type, FMI 3.0 type, value reference) of tests/value_references-0.2.0.csv."""
+    return [
         line.split(",")
-        for line in (ROOT / "tests" / "released_value_references.csv").read_text().splitlines()
+        for line in (ROOT / "tests" / "value_references-0.2.0.csv").read_text().splitlines()
         if line and not line.startswith("#") and not line.startswith("name,")
     ]
-    assert len(rows) == 68
-    for name, ty, vr in rows:
+
+
+def test_released_value_references_never_move(md):
+    current = {name: (elem.tag, int(sv.get("valueReference"))) for _, name, elem, sv in variables(md)}
+    rows = [row for row in release_table() if row[1]]
+    assert len(rows) == 75
+    for name, ty, _, vr in rows:
         assert name in current, f"released variable {name} is gone"
         assert current[name] == (ty, int(vr)), f"{name}: released as {ty} {vr}, now {current[name]}"
-    # Value references stay unique per type (new variables take new numbers).
-    seen = [value for value in current.values()]
-    assert len(seen) == len(set(seen))
+
+
+def test_value_references_are_unique_across_types_and_equal_the_positions(md):
+    """Issue 24: PyFMI keys results by the number alone, so no two variables of any types share
+    one; and each equals the variable's 1-based position in ModelVariables, which is also the
+    FMI 2.0 ModelStructure index (FMI 2.0.4 section 2.2.8) of the variable."""
+    vrs = [int(sv.get("valueReference")) for _, _, _, sv in variables(md)]
+    assert len(vrs) == len(set(vrs))
+    assert vrs == [index for index, _, _, _ in variables(md)]
 
 
 def fnv1a_128(data: bytes) -> int:
@@ -166,29 +178,33 @@ def test_the_fmi3_description_is_valid_for_the_fmi3_schema_and_fmpy():
             assert by_name[v.name].type == "Float64"
 
 
-def test_fmi3_value_references_follow_the_released_fmi2_ones(fmu3_path):
-    """The FMI 3.0 value references, in the committed XML and in the archive, as the released
-    FMI 2.0 table (tests/released_value_references.csv) maps them: Real keeps its number, Integer
-    takes 1000 + it, Boolean 2000 + it; `time` is 65. Every FMI 2.0 variable is there with the
-    same causality and variability."""
-    offset = {"Real": 0, "Integer": 1000, "Boolean": 2000}
-    rows = [
-        line.split(",")
-        for line in (ROOT / "tests" / "released_value_references.csv").read_text().splitlines()
-        if line and not line.startswith("#") and not line.startswith("name,")
-    ]
+def test_fmi3_value_references_are_fmi2s_and_their_positions(fmu3_path):
+    """The FMI 3.0 value references, in the committed XML and in the archive (issue 24): the
+    release table's, the FMI 2.0 archive's for the same variable, unique across all types, and
+    each the variable's 1-based position in the FMI 3.0 ModelVariables (`time` last), so that
+    OMSimulator 3.0, which reads `dependencies` and `derivative` as positions, agrees with the
+    standard's reading as value references (FMI 3.0.2 sections 2.4.7, 2.4.8). Every FMI 2.0
+    variable is there with the same causality and variability."""
     with zipfile.ZipFile(fmu3_path) as z:
         packaged = ET.fromstring(z.read("modelDescription.xml"))
     committed = ET.parse(ROOT / "modelDescription" / "modelDescription-fmi3.xml").getroot()
     fmi2 = {sv.get("name"): sv for sv in ET.parse(ROOT / "modelDescription" / "modelDescription.xml").getroot().find("ModelVariables")}
     for md3 in (committed, packaged):
-        by_name = {v.get("name"): v for v in md3.find("ModelVariables")}
-        assert by_name["time"].get("valueReference") == "65" and by_name["time"].get("causality") == "independent"
-        for name, ty, vr in rows:
-            assert int(by_name[name].get("valueReference")) == offset[ty] + int(vr), name
+        listed = list(md3.find("ModelVariables"))
+        by_name = {v.get("name"): v for v in listed}
+        assert [int(v.get("valueReference")) for v in listed] == list(range(1, len(listed) + 1))
+        assert by_name["time"].get("causality") == "independent"
+        for name, _, ty3, vr in release_table():
+            assert by_name[name].tag == ty3 and by_name[name].get("valueReference") == vr, name
         assert set(by_name) == set(fmi2) | {"time"}
         for name, sv in fmi2.items():
+            assert by_name[name].get("valueReference") == sv.get("valueReference"), name
             for attribute in ("causality", "variability"):
                 assert by_name[name].get(attribute) == sv.get(attribute), (name, attribute)
-        vrs = [v.get("valueReference") for v in md3.find("ModelVariables")]
-        assert len(vrs) == len(set(vrs))
+        # Every reference in ModelStructure and every derivative names a variable, by number and
+        # by position alike.
+        refs = [int(v.get("derivative")) for v in listed if v.get("derivative")]
+        for unknown in md3.find("ModelStructure"):
+            refs.append(int(unknown.get("valueReference")))
+            refs += [int(d) for d in unknown.get("dependencies", "").split()]
+        assert all(1 <= r <= len(listed) and listed[r - 1].get("valueReference") == str(r) for r in refs)

@@ -14,7 +14,7 @@ from .cosim import System, build_companion, run_cosim, run_fmpy, write_csv
 from .paths import OUT, ROOT, TABLE_FMU, TABLE_FMU3
 from .sweeps import SweepError, run_locally, sweep
 
-__version__ = "0.1.0"
+__version__ = "0.2.0"
 __all__ = ["analysis", "cosim", "paths", "scenarios", "sweeps", "harmonic_amplitude", "steady_figures", "System",
            "build_companion", "run_cosim", "run_fmpy", "write_csv", "OUT", "ROOT", "TABLE_FMU", "TABLE_FMU3", "SweepError",
            "run_locally", "sweep"]

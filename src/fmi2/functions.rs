@@ -343,7 +343,7 @@ pub unsafe extern "C" fn fmi2SetString(
 pub unsafe extern "C" fn fmi2GetFMUstate(c: Fmi2Component, state: *mut Fmi2FmuState) -> Fmi2Status {
     with_instance(c, "fmi2GetFMUstate", masks::FMU_STATE, format_args!("FMUstate slot = {state:?}"), |inst| {
         // SAFETY: the slot as the importer gave it.
-        unsafe { boundary::get_state(c, inst, state) }
+        unsafe { boundary::get_state(c, inst, state, "fmi2GetFMUstate") }
     })
 }
 
@@ -360,9 +360,9 @@ pub unsafe extern "C" fn fmi2SetFMUstate(c: Fmi2Component, state: Fmi2FmuState) 
 /// `state` points to an `fmi2FMUstate` slot.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2FreeFMUstate(c: Fmi2Component, state: *mut Fmi2FmuState) -> Fmi2Status {
-    with_instance(c, "fmi2FreeFMUstate", masks::FMU_STATE, format_args!("FMUstate slot = {state:?}"), |_| {
+    with_instance(c, "fmi2FreeFMUstate", masks::FMU_STATE, format_args!("FMUstate slot = {state:?}"), |inst| {
         // SAFETY: the slot as the importer gave it.
-        unsafe { boundary::free_state(c, state) }
+        unsafe { boundary::free_state(c, inst, state, "fmi2FreeFMUstate") }
     })
 }
 
@@ -406,9 +406,9 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
     state: *mut Fmi2FmuState,
 ) -> Fmi2Status {
     let args = format_args!("size = {size}, FMUstate slot = {state:?}");
-    with_instance(c, "fmi2DeSerializeFMUstate", masks::FMU_STATE, args, |_| {
+    with_instance(c, "fmi2DeSerializeFMUstate", masks::FMU_STATE, args, |inst| {
         // SAFETY: size bytes and a slot, by the standard's contract.
-        unsafe { boundary::deserialize_state(c, bytes as *const u8, size, state) }
+        unsafe { boundary::deserialize_state(c, inst, bytes as *const u8, size, state, "fmi2DeSerializeFMUstate") }
     })
 }
 
@@ -631,7 +631,7 @@ pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
         };
         let mut rates = inst.now.sim.rates;
         for ((&vr, &order), &value) in vrs.iter().zip(orders).zip(values) {
-            let Some(var) = variables::find(VarType::Real, vr) else {
+            let Some(var) = variables::find(vr).filter(|v| v.ty == VarType::Real) else {
                 return refuse(format!("unknown Real value reference {vr}"));
             };
             let Binding::Input(id) = var.binding else {

@@ -618,7 +618,7 @@ pub extern "C" fn fmi3ExitConfigurationMode(instance: Fmi3Instance) -> Fmi3Statu
 pub unsafe extern "C" fn fmi3GetFMUState(instance: Fmi3Instance, state: *mut Fmi3FmuState) -> Fmi3Status {
     with_instance(instance, "fmi3GetFMUState", masks::FMU_STATE, format_args!("FMUState slot = {state:?}"), |inst| {
         // SAFETY: the slot as the importer gave it.
-        unsafe { boundary::get_state(instance, inst, state) }
+        unsafe { boundary::get_state(instance, inst, state, "fmi3GetFMUState") }
     })
 }
 
@@ -635,9 +635,9 @@ pub unsafe extern "C" fn fmi3SetFMUState(instance: Fmi3Instance, state: Fmi3FmuS
 /// `state` points to an `fmi3FMUState` slot.
 #[no_mangle]
 pub unsafe extern "C" fn fmi3FreeFMUState(instance: Fmi3Instance, state: *mut Fmi3FmuState) -> Fmi3Status {
-    with_instance(instance, "fmi3FreeFMUState", masks::FMU_STATE, format_args!("FMUState slot = {state:?}"), |_| {
+    with_instance(instance, "fmi3FreeFMUState", masks::FMU_STATE, format_args!("FMUState slot = {state:?}"), |inst| {
         // SAFETY: the slot as the importer gave it.
-        unsafe { boundary::free_state(instance, state) }
+        unsafe { boundary::free_state(instance, inst, state, "fmi3FreeFMUState") }
     })
 }
 
@@ -682,9 +682,9 @@ pub unsafe extern "C" fn fmi3DeserializeFMUState(
     state: *mut Fmi3FmuState,
 ) -> Fmi3Status {
     let args = format_args!("size = {size}, FMUState slot = {state:?}");
-    with_instance(instance, "fmi3DeserializeFMUState", masks::FMU_STATE, args, |_| {
+    with_instance(instance, "fmi3DeserializeFMUState", masks::FMU_STATE, args, |inst| {
         // SAFETY: size bytes and a slot, by the standard's contract.
-        unsafe { boundary::deserialize_state(instance, serialized_state, size, state) }
+        unsafe { boundary::deserialize_state(instance, inst, serialized_state, size, state, "fmi3DeserializeFMUState") }
     })
 }
 

@@ -78,7 +78,7 @@ pub mod states {
 /// Log categories offered in the modelDescription.xml.
 pub const LOG_CATEGORIES: [(&str, &str); 5] = [
     ("logStatusError", "Calls that return Error or Fatal"),
-    ("logStatusWarning", "Calls that return Warning"),
+    ("logStatusWarning", "Warnings: calls that return Warning, and importer mistakes the FMU tolerates"),
     ("logStatusDiscard", "Calls that return Discard (a step the stepper cannot complete)"),
     ("logCalls", "Every call into the FMU, with its arguments"),
     ("logSolver", "Work of the Rosenbrock stepper in each communication step"),
@@ -372,32 +372,34 @@ impl Instance {
     // ---- values --------------------------------------------------------------------------
 
     /// The variable of type `ty` behind value reference `vr`, in this instance's interface.
-    /// In FMI 3.0 the value references are unique over all types and the getter's type must be
-    /// the variable's ([`Variable::fmi3_type`]: `fmi3` names that type, e.g. "UInt64").
+    /// The value references are unique over all types in both interfaces (since 0.2.0), so a
+    /// value reference of another type is refused with the variable's name and type; in FMI 3.0
+    /// the getter's type must be the variable's ([`Variable::fmi3_type`]: `fmi3` names that
+    /// type, e.g. "UInt64"), and `time` is a variable there.
     fn lookup(&self, ty: VarType, vr: u32) -> Answer<&'static Variable> {
         self.lookup_typed(ty, None, vr)
     }
 
     fn lookup_typed(&self, ty: VarType, fmi3: Option<&str>, vr: u32) -> Answer<&'static Variable> {
-        match self.api {
-            Api::Fmi2 => match variables::find(ty, vr) {
-                Some(v) => Ok(v),
-                None => refuse(format!("unknown {ty:?} value reference {vr}")),
-            },
-            Api::Fmi3 => {
-                let expected = fmi3.unwrap_or(match ty {
+        let (found, expected, actual): (_, &str, fn(&Variable) -> &'static str) = match self.api {
+            Api::Fmi2 => (variables::find(vr), ty.name(), |v| v.ty.name()),
+            Api::Fmi3 => (
+                variables::find_fmi3(vr),
+                fmi3.unwrap_or(match ty {
                     VarType::Real => "Float64",
                     VarType::Integer => "Int32",
                     VarType::Boolean => "Boolean",
-                });
-                match variables::find_fmi3(vr) {
-                    None => refuse(format!("unknown value reference {vr}")),
-                    Some(v) if v.ty != ty || (fmi3.is_some() && v.fmi3_type() != expected) => {
-                        refuse(format!("value reference {vr} is {} of type {}, not {expected}", v.name, v.fmi3_type()))
-                    }
-                    Some(v) => Ok(v),
-                }
+                }),
+                Variable::fmi3_type,
+            ),
+        };
+        match found {
+            None if self.api == Api::Fmi2 => refuse(format!("unknown {expected} value reference {vr}")),
+            None => refuse(format!("unknown value reference {vr}")),
+            Some(v) if v.ty != ty || (self.api == Api::Fmi3 && fmi3.is_some() && v.fmi3_type() != expected) => {
+                refuse(format!("value reference {vr} is {} of type {}, not {expected}", v.name, actual(v)))
             }
+            Some(v) => Ok(v),
         }
     }
 

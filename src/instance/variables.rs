@@ -164,109 +164,98 @@ pub struct Variable {
 
 pub const MODEL_IDENTIFIER: &str = "VibrationTable";
 
-/// The value reference of every variable (numbered per type), given once and never changed
-/// after a release: importers cache them. A new variable takes the next free number of its
-/// type, appended here; the order of the variables in the XML is free and does not move them.
-/// `tests/variables_contract.rs` holds these against the released modelDescription.xml.
+/// The value reference of every variable, given once and never changed within a release:
+/// importers cache them. Since release 0.2.0 (issue 24) they are unique across all types and
+/// equal in the FMI 2.0 and FMI 3.0 interfaces (PyFMI keys its results by the number alone), and
+/// each equals the variable's 1-based position in both descriptions' `ModelVariables` (the XMLs
+/// list the variables in this order; OMSimulator 3.0 reads FMI 3.0 `dependencies` and `derivative`
+/// as positions where the standard says value references, so with the two equal both readings
+/// agree; FMI 2.0's `ModelStructure` indices then equal the value references too). A new variable
+/// takes the next free number, appended here. `tests/value_references.csv` (hand-written) and
+/// `python/tests/test_model_description.py` hold these against the XML.
 const VALUE_REFERENCES: &[(&str, u32)] = &[
-    ("x1", 0),
-    ("y1", 1),
-    ("phi1", 2),
-    ("phi2", 3),
-    ("phi3", 4),
-    ("x1_dot", 5),
-    ("y1_dot", 6),
-    ("phi1_dot", 7),
-    ("phi2_dot", 8),
-    ("phi3_dot", 9),
-    ("M", 10),
-    ("x1_ddot", 11),
-    ("y1_ddot", 12),
-    ("phi1_ddot", 13),
-    ("phi2_ddot", 14),
-    ("phi3_ddot", 15),
-    ("overload", 16),
-    ("F_found_x", 17),
-    ("F_found_y", 18),
-    ("M_found", 19),
-    ("P_motor", 20),
-    ("P_dissipated", 21),
-    ("P_loss_isolators_x", 22),
-    ("P_loss_isolators_y", 23),
-    ("P_loss_rocking", 24),
-    ("P_loss_bearing_12", 25),
-    ("P_loss_bearing_23", 26),
-    ("E_mech", 27),
-    ("der_flux_X", 28),
-    ("der_flux_Y", 29),
-    ("flux_X", 30),
-    ("flux_Y", 31),
-    ("omega0", 32),
-    ("u_supply", 33),
-    ("M_ext", 34),
-    ("cx", 35),
-    ("cy", 36),
-    ("mux", 37),
-    ("muy", 38),
-    ("mu2", 39),
-    ("mu3", 40),
-    ("eps", 41),
-    ("H12", 42),
-    ("H23", 43),
-    ("Hi3", 44),
-    ("m1", 45),
-    ("m2", 46),
-    ("m3", 47),
-    ("J1", 48),
-    ("J2", 49),
-    ("J3", 50),
-    ("g", 51),
-    ("Mmax", 52),
-    ("T_D", 53),
-    ("s_k", 54),
-    ("m_load", 55),
-    ("k_load", 56),
-    ("tolerance", 57),
-    ("omega_nom", 58),
-    ("x_found", 59),
-    ("y_found", 60),
-    ("phi_found", 61),
-    ("x_found_dot", 62),
-    ("y_found_dot", 63),
-    ("phi_found_dot", 64),
-    // 65: FMI3_TIME_VR, the FMI 3.0 independent variable `time` (not an FMI 2.0 variable).
-    // The next Real variable takes 66.
-    ("solver_method", 0),
-    ("gravity_as_printed", 0),
-    ("external_torque", 1),
-    ("interpolate_communication_points", 2),
-    ("exact_kinematics", 3),
-    ("solver_steps", 1),
-    ("solver_rejected_steps", 2),
-    ("solver_rhs_evaluations", 3),
-    ("solver_jacobians", 4),
-    ("solver_lu_decompositions", 5),
+    ("x1", 1),
+    ("y1", 2),
+    ("phi1", 3),
+    ("phi2", 4),
+    ("phi3", 5),
+    ("x1_dot", 6),
+    ("y1_dot", 7),
+    ("phi1_dot", 8),
+    ("phi2_dot", 9),
+    ("phi3_dot", 10),
+    ("M", 11),
+    ("x1_ddot", 12),
+    ("y1_ddot", 13),
+    ("phi1_ddot", 14),
+    ("phi2_ddot", 15),
+    ("phi3_ddot", 16),
+    ("overload", 17),
+    ("F_found_x", 18),
+    ("F_found_y", 19),
+    ("M_found", 20),
+    ("P_motor", 21),
+    ("P_dissipated", 22),
+    ("P_loss_isolators_x", 23),
+    ("P_loss_isolators_y", 24),
+    ("P_loss_rocking", 25),
+    ("P_loss_bearing_12", 26),
+    ("P_loss_bearing_23", 27),
+    ("E_mech", 28),
+    ("flux_X", 29),
+    ("flux_Y", 30),
+    ("der_flux_X", 31),
+    ("der_flux_Y", 32),
+    ("omega0", 33),
+    ("u_supply", 34),
+    ("M_ext", 35),
+    ("x_found", 36),
+    ("y_found", 37),
+    ("phi_found", 38),
+    ("x_found_dot", 39),
+    ("y_found_dot", 40),
+    ("phi_found_dot", 41),
+    ("cx", 42),
+    ("cy", 43),
+    ("mux", 44),
+    ("muy", 45),
+    ("mu2", 46),
+    ("mu3", 47),
+    ("eps", 48),
+    ("H12", 49),
+    ("H23", 50),
+    ("Hi3", 51),
+    ("m1", 52),
+    ("m2", 53),
+    ("m3", 54),
+    ("J1", 55),
+    ("J2", 56),
+    ("J3", 57),
+    ("g", 58),
+    ("Mmax", 59),
+    ("T_D", 60),
+    ("s_k", 61),
+    ("m_load", 62),
+    ("k_load", 63),
+    ("omega_nom", 64),
+    ("tolerance", 65),
+    ("solver_method", 66),
+    ("gravity_as_printed", 67),
+    ("external_torque", 68),
+    ("interpolate_communication_points", 69),
+    ("exact_kinematics", 70),
+    ("solver_steps", 71),
+    ("solver_rejected_steps", 72),
+    ("solver_rhs_evaluations", 73),
+    ("solver_jacobians", 74),
+    ("solver_lu_decompositions", 75),
 ];
 
-/// FMI 3.0 value references are unique across all variables (FMI 3.0 section 2.4.7.4; fmpy's
-/// validation checks it), while FMI 2.0 numbers each type on its own. The Real (Float64)
-/// variables keep their FMI 2.0 numbers; the Integer ones take 1000 + theirs and the Boolean
-/// ones 2000 + theirs; the independent variable `time` (FMI 3.0 only) takes the next free Real
-/// number. Like the FMI 2.0 numbers, these never change once released.
-pub const FMI3_INTEGER_OFFSET: u32 = 1000;
-pub const FMI3_BOOLEAN_OFFSET: u32 = 2000;
-pub const FMI3_TIME_VR: u32 = 65;
+/// The FMI 3.0 independent variable `time` (not an FMI 2.0 variable) takes the number after the
+/// last FMI 2.0 variable and the last position of the FMI 3.0 `ModelVariables`.
+pub const FMI3_TIME_VR: u32 = 76;
 
 impl Variable {
-    /// This variable's value reference in the FMI 3.0 interface.
-    pub fn fmi3_vr(&self) -> u32 {
-        match self.ty {
-            VarType::Real => self.vr,
-            VarType::Integer => FMI3_INTEGER_OFFSET + self.vr,
-            VarType::Boolean => FMI3_BOOLEAN_OFFSET + self.vr,
-        }
-    }
-
     /// The FMI 3.0 type element: Float64 for the model, Int32 for an Integer parameter, UInt64
     /// for the stepper's counters, Boolean for the switches.
     pub fn fmi3_type(&self) -> &'static str {
@@ -281,7 +270,7 @@ impl Variable {
 
 /// The FMI 3.0 independent variable `time` (FMI 3.0.2 section 2.4.7.4: exactly one variable
 /// has causality independent). Not an FMI 2.0 variable, so not in [`variables`] (the FMI 2.0
-/// XML and GUID do not see it); [`crate::description::render_fmi3`] writes it first.
+/// XML and GUID do not see it); [`crate::description::render_fmi3`] writes it last.
 pub static FMI3_TIME: Variable = Variable {
     name: "time",
     vr: FMI3_TIME_VR,
@@ -297,20 +286,12 @@ pub static FMI3_TIME: Variable = Variable {
     max: None,
 };
 
-/// The variable behind an FMI 3.0 value reference: the inverse of [`Variable::fmi3_vr`]
-/// (Real value references stay below [`FMI3_INTEGER_OFFSET`]).
+/// The variable behind a value reference of the FMI 3.0 interface: an FMI 2.0 variable or `time`.
 pub fn find_fmi3(vr: u32) -> Option<&'static Variable> {
     if vr == FMI3_TIME_VR {
         return Some(&FMI3_TIME);
     }
-    let (ty, local) = if vr >= FMI3_BOOLEAN_OFFSET {
-        (VarType::Boolean, vr - FMI3_BOOLEAN_OFFSET)
-    } else if vr >= FMI3_INTEGER_OFFSET {
-        (VarType::Integer, vr - FMI3_INTEGER_OFFSET)
-    } else {
-        (VarType::Real, vr)
-    };
-    find(ty, local)
+    find(vr)
 }
 
 fn value_reference(name: &str) -> u32 {
@@ -658,9 +639,8 @@ pub fn same_binding(a: &Binding, b: &Binding) -> bool {
 }
 
 struct Table {
+    /// In value-reference order: the variable with value reference k sits at k - 1.
     vars: Vec<Variable>,
-    /// Per type, the table position of each value reference (they are dense per type).
-    by_vr: [Vec<usize>; 3],
     guid: String,
 }
 
@@ -668,19 +648,19 @@ struct Table {
 fn table() -> &'static Table {
     static TABLE: OnceLock<Table> = OnceLock::new();
     TABLE.get_or_init(|| {
-        let vars = build();
-        let mut by_vr: [Vec<usize>; 3] = Default::default();
+        let mut vars = build();
+        vars.sort_by_key(|v| v.vr);
         for (i, v) in vars.iter().enumerate() {
-            let slots = &mut by_vr[v.ty as usize];
-            if slots.len() <= v.vr as usize {
-                slots.resize(v.vr as usize + 1, usize::MAX);
-            }
-            assert_eq!(slots[v.vr as usize], usize::MAX, "value reference {} of {} given twice", v.vr, v.name);
-            slots[v.vr as usize] = i;
+            assert_eq!(
+                v.vr as usize,
+                i + 1,
+                "value references must run 1, 2, ... without gaps or repeats ({})",
+                v.name
+            );
         }
-        assert!(by_vr.iter().flatten().all(|&i| i != usize::MAX), "value references have a gap");
+        assert_eq!(vars.len() + 1, FMI3_TIME_VR as usize, "time takes the number after the last variable");
         let guid = guid_of(&vars);
-        Table { vars, by_vr, guid }
+        Table { vars, guid }
     })
 }
 
@@ -726,10 +706,9 @@ pub fn guid_of(vars: &[Variable]) -> String {
     format!("{{{}-{}-{}-{}-{}}}", &h[..8], &h[8..12], &h[12..16], &h[16..20], &h[20..])
 }
 
-/// Look a variable up by type and value reference.
-pub fn find(ty: VarType, vr: u32) -> Option<&'static Variable> {
-    let t = table();
-    t.by_vr[ty as usize].get(vr as usize).map(|&i| &t.vars[i])
+/// The variable behind a value reference (of any type; FMI 2.0's `time` is none).
+pub fn find(vr: u32) -> Option<&'static Variable> {
+    (vr as usize).checked_sub(1).and_then(|i| table().vars.get(i))
 }
 
 pub fn by_name(name: &str) -> Option<&'static Variable> {
@@ -741,15 +720,19 @@ mod tests {
     use super::*;
 
     #[test]
-    fn value_references_are_unique_and_dense_per_type() {
-        for ty in [VarType::Real, VarType::Integer, VarType::Boolean] {
-            let mut vrs: Vec<u32> = variables().iter().filter(|v| v.ty == ty).map(|v| v.vr).collect();
-            vrs.sort();
-            assert_eq!(vrs, (0..vrs.len() as u32).collect::<Vec<_>>());
-            for vr in vrs {
-                assert_eq!(find(ty, vr).unwrap().vr, vr);
-            }
+    fn value_references_are_unique_across_types_and_found_again() {
+        let mut vrs: Vec<u32> = variables().iter().map(|v| v.vr).chain([FMI3_TIME_VR]).collect();
+        vrs.sort();
+        let before = vrs.len();
+        vrs.dedup();
+        assert_eq!(vrs.len(), before, "a value reference given twice");
+        for v in variables() {
+            assert_eq!(find(v.vr).unwrap().name, v.name);
+            assert_eq!(find_fmi3(v.vr).unwrap().name, v.name);
         }
+        assert!(find(FMI3_TIME_VR).is_none(), "time is not an FMI 2.0 variable");
+        assert_eq!(find_fmi3(FMI3_TIME_VR).unwrap().name, "time");
+        assert!(find(0).is_none() && find_fmi3(0).is_none());
     }
 
     #[test]

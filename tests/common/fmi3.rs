@@ -65,7 +65,7 @@ pub fn vr3(name: &str) -> u32 {
     if name == "time" {
         return variables::FMI3_TIME_VR;
     }
-    variables::by_name(name).unwrap_or_else(|| panic!("no variable {name}")).fmi3_vr()
+    variables::by_name(name).unwrap_or_else(|| panic!("no variable {name}")).vr
 }
 
 pub fn token() -> CString {

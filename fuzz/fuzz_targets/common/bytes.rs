@@ -36,9 +36,10 @@ impl Bytes<'_> {
         }
     }
     pub fn vr(&mut self) -> u32 {
-        // Mostly real value references (the table has about 70 per type), now and then not.
+        // Mostly value references of the table (1..=76 over all types, `time` last; 0 and the
+        // few above are unknown), now and then any number.
         if self.u8() < 240 {
-            u32::from(self.u8() % 72)
+            u32::from(self.u8() % 80)
         } else {
             self.u32()
         }
