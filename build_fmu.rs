@@ -30,8 +30,9 @@ USAGE:
     cargo run --release --bin build_fmu -- [OPTIONS]
 
 OPTIONS:
-    --out <PATH>       where to write the FMI 2.0 .fmu (default: out/VibrationTable.fmu); the FMI 3.0
-                       archive goes beside it as <stem>-fmi3.fmu
+    --out <PATH>       the FMI 2.0 .fmu to write (default: out/VibrationTable.fmu), or a directory
+                       to write <NAME>.fmu into; the FMI 3.0 archive goes beside it as
+                       <stem>-fmi3.fmu
     --skip-main-job    package only; do not simulate the start-up
     --step <SECONDS>   communication step of the main job (default: 1e-4)
     --model-identifier <NAME>
@@ -108,8 +109,28 @@ fn parse_args(root: &Path) -> Result<Options, String> {
             other => return Err(format!("unknown option {other}\n\n{USAGE}")),
         }
     }
-    opts.out = out.unwrap_or_else(|| root.join("out").join(format!("{}.fmu", opts.model_identifier)));
+    let archive = format!("{}.fmu", opts.model_identifier);
+    opts.out = match out {
+        None => root.join("out").join(archive),
+        Some(path) => out_archive(path, &archive)?,
+    };
     Ok(opts)
+}
+
+/// What `--out PATH` names: the .fmu file itself, or a directory (an existing one, or a path
+/// ending in a separator) to write `archive` into.
+fn out_archive(path: PathBuf, archive: &str) -> Result<PathBuf, String> {
+    let text = path.to_string_lossy();
+    if path.is_dir() || text.ends_with('/') || text.ends_with(std::path::MAIN_SEPARATOR) {
+        return Ok(path.join(archive));
+    }
+    if path.extension().is_some_and(|e| e.eq_ignore_ascii_case("fmu")) {
+        return Ok(path);
+    }
+    Err(format!(
+        "--out {text}: give the .fmu file to write (e.g. --out dist/{archive}) or an existing directory to write \
+         {archive} into (the FMI 3.0 archive goes beside it)"
+    ))
 }
 
 fn target_dir(root: &Path) -> PathBuf {

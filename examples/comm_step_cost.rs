@@ -8,6 +8,7 @@
 //! a little at every communication point costs the stepper.
 //!
 //! cargo build --release --lib && cargo run --release --example comm_step_cost
+#![allow(clippy::disallowed_methods)] // host side: references and figures with the platform's functions; the FMU uses vibtable::math
 
 #[allow(dead_code)]
 #[path = "../build_fmu/importer.rs"]

@@ -24,6 +24,7 @@
 //! it needs). The dozen C functions are declared here from the SUNDIALS 6 headers (cvode/cvode.h,
 //! cvode/cvode_ls.h, sundials/sundials_context.h, nvector/nvector_serial.h,
 //! sunmatrix/sunmatrix_dense.h, sunlinsol/sunlinsol_dense.h; sunindextype = int64_t there).
+#![allow(clippy::disallowed_methods)] // host side: references and figures with the platform's functions; the FMU uses vibtable::math
 
 #[allow(dead_code)]
 #[path = "../build_fmu/importer.rs"]

@@ -23,11 +23,10 @@ command -v x86_64-w64-mingw32-gcc >/dev/null 2>&1 || need+=(gcc-mingw-w64-x86-64
 command -v llvm-lipo >/dev/null 2>&1 || compgen -G "/usr/bin/llvm-lipo-*" >/dev/null || need+=(llvm)
 
 if [ ${#need[@]} -gt 0 ]; then
-  sudo=""
-  if [ "$(id -u)" != 0 ]; then sudo="sudo"; fi
   echo "installing cross toolchains (Debian packages): ${need[*]}"
-  $sudo apt-get update -q >/dev/null
-  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -q --no-install-recommends "${need[@]}" >/dev/null
+  # shellcheck source=scripts/apt.sh
+  source "$root/scripts/apt.sh"
+  apt_install --no-install-recommends "${need[@]}"
 fi
 compiler="$(/usr/bin/rustc --version | awk '{print $2}')"
 sources="$(dpkg-query -W -f='${Version}' rust-web-src 2>/dev/null | sed 's/[+~].*//')"

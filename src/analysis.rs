@@ -11,7 +11,7 @@ pub fn first_harmonic_amplitude(t: &[f64], x: &[f64], omega: f64) -> f64 {
     let t0 = t.first().copied().unwrap_or(0.0);
     for (&ti, &xi) in t.iter().zip(x) {
         let tau = ti - t0;
-        let (s, c) = (omega * tau).sin_cos();
+        let (s, c) = crate::math::sin_cos(omega * tau);
         let basis = Vector4::new(1.0, tau, c, s);
         normal += basis * basis.transpose();
         rhs += basis * xi;
@@ -19,7 +19,7 @@ pub fn first_harmonic_amplitude(t: &[f64], x: &[f64], omega: f64) -> f64 {
     match normal.cholesky() {
         Some(chol) => {
             let coef = chol.solve(&rhs);
-            coef[2].hypot(coef[3])
+            crate::math::hypot(coef[2], coef[3])
         }
         None => f64::NAN,
     }
@@ -215,6 +215,9 @@ impl Figures {
 
 #[cfg(test)]
 mod tests {
+    // Test problems and references with the platform's own functions (an independent
+    // implementation); the FMU's code uses crate::math.
+    #![allow(clippy::disallowed_methods)]
     use super::*;
 
     #[test]

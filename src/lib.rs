@@ -24,6 +24,8 @@
 //! - [`description`]: modelDescription.xml rendered from the table of variables, with the
 //!   ModelStructure dependencies found from the model's Jacobian.
 //! - [`docs`]: the FMU's documentation page (sketch, equations, variables, start-up plot).
+//! - [`math`]: sin, cos, pow, exp, hypot from the pure-Rust `libm` crate on every target, so
+//!   that every platform computes the same bits.
 //! - [`analysis`]: the figures of a run (harmonic amplitudes, run-up time, pendulum period, mean
 //!   powers).
 //!
@@ -38,6 +40,7 @@ pub mod docs;
 pub mod fmi2;
 pub mod fmi3;
 pub mod instance;
+pub mod math;
 pub mod model;
 pub mod simulation;
 pub mod solver;

@@ -1,5 +1,6 @@
 //! The FMU driven through its C ABI, as an importer drives it: life cycle, call sequence,
 //! logging, start-up figures and accuracy against an independent integrator.
+#![allow(clippy::disallowed_methods)] // host side: references and figures with the platform's functions; the FMU uses vibtable::math
 
 mod common;
 

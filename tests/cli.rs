@@ -26,6 +26,7 @@ fn bad_options_fail_with_a_clear_message() {
         (vec!["--out"], "--out needs a path"),
         (vec!["--platforms", "linux64,beos"], "unknown platform beos"),
         (vec!["--platforms"], "--platforms needs a list"),
+        (vec!["--out", "dist/table.zip"], "--out dist/table.zip: give the .fmu file to write"),
     ] {
         let out = build_fmu(&args);
         assert!(!out.status.success(), "{args:?} succeeded");
@@ -47,4 +48,24 @@ fn a_missing_cross_toolchain_is_named_with_the_command_that_installs_it() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("win64 needs") && err.contains("rustc-web"), "{err}");
     assert!(err.contains("bash scripts/setup_cross.sh"), "{err}");
+}
+
+#[test]
+fn out_may_name_an_existing_directory() {
+    // Issue 24: `--out DIR` with an existing directory wrote nothing and failed with "Is a
+    // directory (os error 21)"; it writes DIR/VibrationTable.fmu and the FMI 3.0 archive beside it.
+    let dir = std::env::temp_dir().join(format!("vibtable-cli-out-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_build_fmu"))
+        .args(["--platforms", "linux64", "--skip-main-job", "--out"])
+        .arg(&dir)
+        .output()
+        .expect("run build_fmu");
+    let text = String::from_utf8_lossy(&out.stdout).into_owned() + &String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{text}");
+    for name in ["VibrationTable.fmu", "VibrationTable-fmi3.fmu"] {
+        let archive = std::fs::read(dir.join(name)).unwrap_or_else(|e| panic!("{name}: {e}\n{text}"));
+        assert_eq!(&archive[..4], b"PK\x03\x04", "{name} is a zip archive");
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
 }

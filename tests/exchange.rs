@@ -1,7 +1,12 @@
-//! Across platforms (issue 9): the 2 s start-up figures, and an FMU state serialized on one
-//! platform and restored on another. The serialized layout is explicit little-endian
-//! (`src/fmi2/serialize.rs`), so a state must restore anywhere; this proves it on the platforms
-//! that run here (Linux natively, Windows under Wine).
+//! Across platforms (issues 9 and 24): the 2 s start-up figures, and an FMU state serialized on
+//! one platform and restored on another. The serialized layout is explicit little-endian
+//! (`src/instance/serialize.rs`), so a state must restore anywhere; and since every platform
+//! computes with the same mathematical functions (`src/math.rs`) and the same operations in the
+//! same order, every platform must give the same bits: the same 17-digit figures, the same
+//! serialized bytes at 1 s, and a state from one platform continues on another exactly as it
+//! does at home. This proves it on the platforms that run here (Linux natively, Windows under
+//! Wine); the macOS slices are built from the same code with no platform-dependent path (see
+//! `src/math.rs`), which `python/tests/test_binaries.py` checks on their symbol tables.
 //!
 //! Each run writes to the exchange folder `VIBTABLE_EXCHANGE_DIR` (default: a scratch folder of
 //! its own) the files `<os>-figures.txt` (the start-up figures), `<os>-state.bin` (the state
@@ -20,12 +25,6 @@ use vibtable::analysis::Figures;
 use vibtable::fmi2::types::Fmi2Status;
 
 const OUTPUTS: [&str; 8] = ["x1", "y1", "phi1", "phi2", "phi3", "phi2_dot", "M", "P_motor"];
-/// Scale of each output (its amplitude or steady size) for the comparison's absolute floor.
-const SCALES: [f64; 8] = [1e-4, 3e-4, 2e-4, 300.0, 1.0, 300.0, 3.7, 1100.0];
-/// The issue's figure: the same numbers on every platform to 1e-9 relative. The code is the same;
-/// only the platform's libm (sin, cos, exp) may differ in the last bit, and the model is not
-/// chaotic, so round-off stays near 1e-13.
-const REL: f64 = 1e-9;
 const H: f64 = 1e-3;
 
 fn exchange_dir() -> PathBuf {
@@ -37,7 +36,8 @@ fn exchange_dir() -> PathBuf {
 }
 
 fn write_numbers(path: PathBuf, values: &[f64]) {
-    let text: String = values.iter().map(|v| format!("{v:e}\n")).collect();
+    // 17 significant digits: enough to tell any two doubles apart (IEEE 754 section 5.12.2).
+    let text: String = values.iter().map(|v| format!("{v:.16e}\n")).collect();
     std::fs::write(path, text).unwrap();
 }
 
@@ -46,15 +46,12 @@ fn read_numbers(path: PathBuf) -> Vec<f64> {
     text.lines().map(|l| l.parse().unwrap()).collect()
 }
 
-/// Checks agreement to REL; returns the largest relative difference seen.
-fn close(a: &[f64], b: &[f64], scales: &[f64], what: &str) -> f64 {
-    assert_eq!(a.len(), b.len(), "{what}: lengths");
-    let mut worst = 0.0f64;
-    for (i, ((x, y), s)) in a.iter().zip(b).zip(scales).enumerate() {
-        assert!((x - y).abs() <= REL * (y.abs() + s), "{what} [{i}]: {x:e} here, {y:e} there");
-        worst = worst.max((x - y).abs() / (y.abs() + s));
+/// The same bits, value by value.
+fn identical(here: &[f64], there: &[f64], what: &str) {
+    assert_eq!(here.len(), there.len(), "{what}: lengths");
+    for (i, (x, y)) in here.iter().zip(there).enumerate() {
+        assert_eq!(x.to_bits(), y.to_bits(), "{what} [{i}]: {x:.16e} here, {y:.16e} there");
     }
-    worst
 }
 
 /// From 1 s on a state restored from `bytes`, step to 1.5 s; the outputs there.
@@ -77,6 +74,7 @@ fn figures_and_serialized_states_agree_across_platforms() {
     let s = initialized(&[], None);
     advance(&s, 0.0, 1.0, H);
     let bytes = s.serialized_state().unwrap();
+    let mine = bytes.clone();
     std::fs::write(dir.join(format!("{os}-state.bin")), &bytes).unwrap();
     advance(&s, 1.0, 1.5, H);
     let after = get(&s, &OUTPUTS);
@@ -93,12 +91,17 @@ fn figures_and_serialized_states_agree_across_platforms() {
         let bytes =
             std::fs::read(&state).unwrap_or_else(|e| panic!("{}: {e} (run the {peer} side first)", state.display()));
         let after = read_numbers(dir.join(format!("{peer}-after.txt")));
-        let state_diff = close(&continue_from(&bytes), &after, &SCALES, "restored state");
+        identical(&continue_from(&bytes), &after, "outputs at 1.5 s from the peer's state");
         let theirs = read_numbers(dir.join(format!("{peer}-figures.txt")));
-        let figure_diff = close(&figures, &theirs, &vec![0.0; figures.len()], "start-up figures");
+        identical(&figures, &theirs, "start-up figures");
+        assert!(bytes == mine, "the state serialized at 1 s differs from {peer}'s");
         println!(
-            "{os}: {peer}'s state ({} bytes) restored, outputs at 1.5 s within {state_diff:.1e}; start-up figures within {figure_diff:.1e} (relative)",
+            "{os}: {peer}'s state at 1 s has the same {} bytes as this platform's, continues to the same bits at 1.5 s; \
+             the same start-up figures to the last bit:",
             bytes.len()
         );
+        for (name, value) in OUTPUTS.iter().zip(&after) {
+            println!("  {name} at 1.5 s = {value:.16e}");
+        }
     }
 }

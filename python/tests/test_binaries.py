@@ -180,3 +180,35 @@ def test_linux_binary_needs_glibc_2_34_at_most(binaries):
     versions = {tuple(int(x) for x in v.split(".")) for v in re.findall(r"GLIBC_(\d+\.\d+(?:\.\d+)?)", text)}
     assert versions, "no GLIBC symbol versions read"
     assert max(versions) <= (2, 34), f"needs glibc {max(versions)}"
+
+
+# The C library's mathematical functions (C17 section 7.12, and Apple's __sincos_stret): none
+# may be imported by any binary, so that every platform computes with the one pure-Rust
+# implementation (src/math.rs, issue 24) and gives the same bits. This is how the macOS slices,
+# which cannot run here, are known to take the same code path as the Linux and Windows binaries
+# that are compared bit for bit under Wine (tests/exchange.rs).
+LIBM = {"sin", "cos", "tan", "sincos", "__sincos_stret", "asin", "acos", "atan", "atan2", "sinh", "cosh", "tanh",
+        "exp", "exp2", "expm1", "log", "log2", "log10", "log1p", "pow", "hypot", "cbrt", "fma", "erf", "tgamma"}
+
+
+def imported_symbols(platform, path):
+    """{slice: names the binary takes from other libraries}."""
+    if platform == "linux64":
+        names = run(TOOLS["llvm-nm"], "-D", "--undefined-only", "--format=just-symbols", path).split()
+        return {"x86_64": {n.split("@")[0] for n in names}}
+    if platform == "win64":
+        return {"x86_64": set(re.findall(r"^\s*Symbol: (\S+)", run(TOOLS["llvm-readobj"], "--coff-imports", path), re.M))}
+    arches = {"x86_64-darwin": ["x86_64"], "aarch64-darwin": ["arm64"]}.get(platform, ["x86_64", "arm64"])
+    return {arch: {n[1:] if n.startswith("_") else n
+                   for n in run(TOOLS["llvm-nm"], "-u", "--format=just-symbols", f"--arch={arch}", path).split()}
+            for arch in arches}
+
+
+@pytest.mark.parametrize("folder", ["linux64", "win64", "darwin64", "x86_64-darwin", "aarch64-darwin"])
+def test_no_binary_takes_the_platforms_mathematical_functions(binaries, binaries_fmi3, folder):
+    path = binaries[folder] if folder in binaries else binaries_fmi3[folder]
+    for arch, names in imported_symbols(folder, path).items():
+        assert names, f"{folder}/{arch}: no imports read"
+        # Also the names' variants as compilers emit them (sinf, sinl, __sin_finite, ...).
+        bad = sorted(n for n in names if n in LIBM or re.sub(r"^__|(_finite|f|l)$", "", n) in LIBM)
+        assert not bad, f"{folder}/{arch} imports {bad} from the platform's libm"

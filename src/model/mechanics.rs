@@ -5,6 +5,7 @@
 
 use super::params::Params;
 use super::Base;
+use crate::math;
 use nalgebra::{Matrix4, Matrix5, SMatrix, Vector4, Vector5};
 
 pub type Vec5 = Vector5<f64>;
@@ -82,8 +83,8 @@ fn mass_entries(p: &Params, q: &Vec5, trig: &Trig, mut visit: impl FnMut(usize, 
     visit(Y1, PHI2, &Entry::trig(-b, P2, sc2, true));
     if p.exact_kinematics {
         let (sc1, sc3) = (trig[0], trig[2]);
-        let sc12 = (q[PHI1] - q[PHI2]).sin_cos();
-        let (sc13, sc23) = ((q[PHI1] + q[PHI3]).sin_cos(), (q[PHI2] + q[PHI3]).sin_cos());
+        let sc12 = math::sin_cos(q[PHI1] - q[PHI2]);
+        let (sc13, sc23) = (math::sin_cos(q[PHI1] + q[PHI3]), math::sin_cos(q[PHI2] + q[PHI3]));
         visit(X1, PHI1, &Entry::trig(-a, P1, sc1, true));
         visit(Y1, PHI1, &Entry::trig(-a, P1, sc1, false));
         visit(X1, PHI3, &Entry::trig(e, P3, sc3, true));
@@ -238,7 +239,7 @@ impl SmallAngleMass {
 pub type Trig = [(f64, f64); 3];
 
 fn trig_of(q: &Vec5) -> Trig {
-    [small_angle_sin_cos(q[PHI1]), q[PHI2].sin_cos(), small_angle_sin_cos(q[PHI3])]
+    [small_angle_sin_cos(q[PHI1]), math::sin_cos(q[PHI2]), small_angle_sin_cos(q[PHI3])]
 }
 
 /// sin and cos of an angle that is small in operation (the table's rocking phi1 ~ 2e-4 rad, the
@@ -252,7 +253,7 @@ fn small_angle_sin_cos(x: f64) -> (f64, f64) {
     } else if a < 0.125 {
         taylor_sin_cos::<8>(x)
     } else {
-        x.sin_cos()
+        math::sin_cos(x)
     }
 }
 
@@ -447,9 +448,9 @@ pub fn potential_energy(p: &Params, q: &Vec5, base: &Base) -> f64 {
     p.cx * r[0] * r[0]
         + p.cy * r[1] * r[1]
         + p.cy * p.Hi3 * p.Hi3 * r[2] * r[2]
-        + m23 * p.g * p.H12 * (1.0 - q[PHI1].cos())
-        + p.m3 * p.g * p.eps * q[PHI2].sin()
-        + p.m3 * p.g * p.H23 * (1.0 - q[PHI3].cos())
+        + m23 * p.g * p.H12 * (1.0 - math::cos(q[PHI1]))
+        + p.m3 * p.g * p.eps * math::sin(q[PHI2])
+        + p.m3 * p.g * p.H23 * (1.0 - math::cos(q[PHI3]))
 }
 
 /// Gradient of [`potential_energy`] by q (its exact derivative, term by term); by the
@@ -460,9 +461,9 @@ pub fn potential_gradient(p: &Params, q: &Vec5, base: &Base) -> Vec5 {
     Vec5::new(
         2.0 * p.cx * r[0],
         2.0 * p.cy * r[1],
-        2.0 * p.cy * p.Hi3 * p.Hi3 * r[2] + m23 * p.g * p.H12 * q[PHI1].sin(),
-        p.m3 * p.g * p.eps * q[PHI2].cos(),
-        p.m3 * p.g * p.H23 * q[PHI3].sin(),
+        2.0 * p.cy * p.Hi3 * p.Hi3 * r[2] + m23 * p.g * p.H12 * math::sin(q[PHI1]),
+        p.m3 * p.g * p.eps * math::cos(q[PHI2]),
+        p.m3 * p.g * p.H23 * math::sin(q[PHI3]),
     )
 }
 
@@ -516,6 +517,9 @@ pub fn foundation_loads(p: &Params, q: &Vec5, qd: &Vec5, base: &Base) -> [f64; 3
 
 #[cfg(test)]
 mod tests {
+    // Compared with the platform's own sin and cos: an independent implementation.
+    #![allow(clippy::disallowed_methods)]
+
     #[test]
     fn small_angle_sin_cos_is_the_library_value_to_round_off() {
         // Both series: steps of 1.249e-4 up to 0.1249 rad, and finer ones across 1/64.
@@ -525,6 +529,6 @@ mod tests {
             assert!((s - x.sin()).abs() <= 2.0 * f64::EPSILON * x.abs(), "sin {x}: {s} vs {}", x.sin());
             assert!((c - x.cos()).abs() <= 2.0 * f64::EPSILON, "cos {x}: {c} vs {}", x.cos());
         }
-        assert_eq!(super::small_angle_sin_cos(0.3), 0.3f64.sin_cos());
+        assert_eq!(super::small_angle_sin_cos(0.3), crate::math::sin_cos(0.3));
     }
 }

@@ -122,6 +122,9 @@ pub fn static_torque(p: &Params, supply: &Supply, shaft_speed: f64) -> f64 {
 
 #[cfg(test)]
 mod tests {
+    // Test problems and references with the platform's own functions (an independent
+    // implementation); the FMU's code uses crate::math.
+    #![allow(clippy::disallowed_methods)]
     use super::*;
 
     /// The flux after `duration` with the shaft speed held, by classical RK4 with steps of

@@ -1,6 +1,10 @@
 //! Unit tests of the model: the mass matrix, the exact Jacobian against finite differences, and
 //! the power balance that the Lagrangian structure implies.
 
+// Test problems and references with the platform's own functions (an independent
+// implementation); the FMU's code uses crate::math.
+#![allow(clippy::disallowed_methods)]
+
 use super::*;
 
 /// A state in steady operation (amplitudes as in model-notes section 5), away from any symmetry.

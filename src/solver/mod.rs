@@ -214,7 +214,7 @@ impl<const N: usize> Rosenbrock<N> {
         let h1 = if dmax <= 1e-15 {
             (h0 * 1e-3).max(1e-6)
         } else {
-            (0.01 / dmax).powf(1.0 / (self.tableau.order as f64 + 1.0))
+            crate::math::powf(0.01 / dmax, 1.0 / (self.tableau.order as f64 + 1.0))
         };
         let h = (100.0 * h0).min(h1).min(self.h_max);
         if h.is_finite() && h > 0.0 {
@@ -339,9 +339,9 @@ impl<const N: usize> Rosenbrock<N> {
                 };
                 let err = attempt.err;
                 if err <= 1.0 {
-                    let mut fac = (err.powf(1.0 / q) / SAFETY).clamp(1.0 / FAC_MAX, 1.0 / FAC_MIN);
+                    let mut fac = (crate::math::powf(err, 1.0 / q) / SAFETY).clamp(1.0 / FAC_MAX, 1.0 / FAC_MIN);
                     if let Some((h_acc, err_acc)) = self.last_accepted {
-                        let gus = (h_acc / h) * (err * err / err_acc).powf(1.0 / q) / SAFETY;
+                        let gus = (h_acc / h) * crate::math::powf(err * err / err_acc, 1.0 / q) / SAFETY;
                         fac = fac.max(gus.clamp(1.0 / FAC_MAX, 1.0 / FAC_MIN));
                     }
                     let mut h_new = h / fac;
@@ -373,7 +373,7 @@ impl<const N: usize> Rosenbrock<N> {
                     }
                     h *= FAC_MIN;
                 } else {
-                    let fac = (err.powf(1.0 / q) / SAFETY).clamp(1.0 / FAC_MAX, 1.0 / FAC_MIN);
+                    let fac = (crate::math::powf(err, 1.0 / q) / SAFETY).clamp(1.0 / FAC_MAX, 1.0 / FAC_MIN);
                     h = if self.stats.accepted_steps == 0 && !rejected_before { h * 0.1 } else { h / fac };
                 }
                 rejected_before = true;

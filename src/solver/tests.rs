@@ -1,5 +1,9 @@
 //! Tests of the integrator on problems with known solutions.
 
+// Test problems and references with the platform's own functions (an independent
+// implementation); the FMU's code uses crate::math.
+#![allow(clippy::disallowed_methods)]
+
 use super::*;
 use nalgebra::{Matrix2, Vector1, Vector2};
 
