@@ -8,7 +8,9 @@ use crate::instance::{refuse, states, Answer};
 use crate::instance::{serialize, Instance, Snapshot, Status};
 use std::collections::{HashMap, HashSet};
 use std::ffi::{c_char, c_void, CStr, CString};
+use std::hash::{BuildHasherDefault, Hasher};
 use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
 
 /// An instance pointer as both standards pass it (fmi2Component, fmi3Instance).
@@ -18,15 +20,56 @@ pub type Handle = *mut c_void;
 /// model data, only which instance pointers are ours and alive, so that a stale or foreign
 /// pointer (a second free, a call after it, an FMI 2.0 pointer handed to nothing) is refused
 /// instead of dereferenced.
-static LIVE: Mutex<Option<HashSet<usize>>> = Mutex::new(None);
+static LIVE: Mutex<Option<HashSet<usize, BuildHasherDefault<AddressHasher>>>> = Mutex::new(None);
 
-fn registry<R>(f: impl FnOnce(&mut HashSet<usize>) -> R) -> R {
-    let mut guard = LIVE.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
-    f(guard.get_or_insert_with(HashSet::new))
+/// The hash of an instance address for [`LIVE`]: every call looks its pointer up there, and
+/// std's SipHash (built against adversarial keys, which addresses the allocator hands out are
+/// not) cost more than the rest of a Model Exchange evaluation's boundary (issue 21). Boxes are
+/// 8-aligned, so the low bits carry nothing; a Fibonacci multiply spreads the rest.
+#[derive(Default)]
+struct AddressHasher(u64);
+
+impl Hasher for AddressHasher {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+    fn write(&mut self, bytes: &[u8]) {
+        for &b in bytes {
+            self.0 = (self.0.rotate_left(8) ^ u64::from(b)).wrapping_mul(0x9e37_79b9_7f4a_7c15);
+        }
+    }
+    fn write_usize(&mut self, address: usize) {
+        self.0 = ((address as u64) >> 3).wrapping_mul(0x9e37_79b9_7f4a_7c15);
+    }
 }
 
+fn registry<R>(f: impl FnOnce(&mut HashSet<usize, BuildHasherDefault<AddressHasher>>) -> R) -> R {
+    let mut guard = LIVE.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
+    f(guard.get_or_insert_with(HashSet::default))
+}
+
+/// The instance most recently found in [`LIVE`]: a tool calls the same instance over and over
+/// (a solver's SetTime, SetContinuousStates, GetDerivatives for every f), and this spares those
+/// calls the lock and the lookup. [`free`] clears it, under the registry's lock, before the
+/// instance is dropped, so it only ever names a live instance; it can become stale only if an
+/// instance is freed while another thread is inside a call on it, which the standards forbid
+/// (FMI 2.0.4 section 2.1.5, FMI 3.0.2 section 2.2.4).
+static LAST_LIVE: AtomicUsize = AtomicUsize::new(0);
+
+#[inline]
 pub fn is_live(c: Handle) -> bool {
-    !c.is_null() && registry(|set| set.contains(&(c as usize)))
+    !c.is_null() && (LAST_LIVE.load(Ordering::Acquire) == c as usize || is_registered(c))
+}
+
+#[inline(never)]
+fn is_registered(c: Handle) -> bool {
+    registry(|set| {
+        let live = set.contains(&(c as usize));
+        if live {
+            LAST_LIVE.store(c as usize, Ordering::Release);
+        }
+        live
+    })
 }
 
 /// Hand a new instance to the importer.
@@ -39,7 +82,11 @@ pub fn register(instance: Instance) -> Handle {
 /// Free the instance behind `c` (and every FMU state it made); a null, stale or foreign pointer
 /// is ignored. Allowed in every state, Fatal too, so that nothing leaks.
 pub fn free(c: Handle, function: &str) {
-    let removed = !c.is_null() && registry(|set| set.remove(&(c as usize)));
+    let removed = !c.is_null()
+        && registry(|set| {
+            let _ = LAST_LIVE.compare_exchange(c as usize, 0, Ordering::AcqRel, Ordering::Relaxed);
+            set.remove(&(c as usize))
+        });
     if removed {
         // SAFETY: it was in the registry, so it is our Box<Instance>, now removed: dropped once.
         let instance = unsafe { Box::from_raw(c as *mut Instance) };
@@ -60,7 +107,28 @@ pub fn with_instance<S: From<Status>>(
     args: std::fmt::Arguments,
     body: impl FnOnce(&mut Instance) -> Answer,
 ) -> S {
-    S::from(guarded(c, function, mask, args, body))
+    S::from(guarded(c, function, mask, args, Entry::Any, body))
+}
+
+/// As [`with_instance`], for a body that refuses before it changes anything (it checks all its
+/// arguments first) and changes neither the parameters nor the inputs: Model Exchange's
+/// per-evaluation calls (set time, set states, get states or derivatives), which a tool's own
+/// solver makes for every f. Such a call needs no copy of the instance to undo a refusal, and
+/// keeps the instance's cached derivatives, which every other call drops (issue 21).
+pub fn with_instance_checked_first<S: From<Status>>(
+    c: Handle,
+    function: &str,
+    mask: u32,
+    args: std::fmt::Arguments,
+    body: impl FnOnce(&mut Instance) -> Answer,
+) -> S {
+    S::from(guarded(c, function, mask, args, Entry::RefusesBeforeChanging, body))
+}
+
+#[derive(PartialEq)]
+enum Entry {
+    Any,
+    RefusesBeforeChanging,
 }
 
 fn guarded(
@@ -68,6 +136,7 @@ fn guarded(
     function: &str,
     mask: u32,
     args: std::fmt::Arguments,
+    entry: Entry,
     body: impl FnOnce(&mut Instance) -> Answer,
 ) -> Status {
     if !is_live(c) {
@@ -87,13 +156,18 @@ fn guarded(
     // found the reason to refuse is undone here, for every function at once. FMI 3.0's Discard
     // means the same ("the FMU is in the same state as before the call", FMI 3.0.2 section
     // 2.2.3); FMI 2.0's does not: a failed FMI 2.0 step moves to Step Failed on purpose.
-    let before = instance.now;
+    // Any other call may change what the derivatives depend on (parameters, inputs, the whole
+    // state through fmiXSetFMUState): the cache goes before it runs.
+    let before = (entry == Entry::Any).then(|| {
+        instance.derivative_cache = None;
+        instance.now
+    });
     match catch_unwind(AssertUnwindSafe(|| body(&mut *instance))) {
         Ok(Ok(())) => Status::Ok,
         Ok(Err(refusal)) => {
             let undone = refusal.status == Status::Error
                 || (refusal.status == Status::Discard && instance.api == crate::instance::Api::Fmi3);
-            if undone {
+            if let (true, Some(before)) = (undone, before) {
                 instance.now = before;
             }
             instance.log_refusal(function, &refusal);

@@ -150,6 +150,12 @@ impl Simulation {
         self.integrator.y[i] = value;
     }
 
+    /// All states at once (Model Exchange's fmiXSetContinuousStates).
+    pub fn set_states(&mut self, values: &[f64; N_STATES]) {
+        self.y_comm = State::from(*values);
+        self.integrator.y = self.y_comm;
+    }
+
     /// Go on from the communication point after a jump of an input or a tunable parameter:
     /// steps past it are dropped, the error history restarts, the step size carries over
     /// ([`Rosenbrock::restart_after_jump`]).

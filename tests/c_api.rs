@@ -589,3 +589,75 @@ fn parameters_are_knowns_of_directional_derivatives_in_initialization_mode() {
     assert_eq!(status, Fmi2Status::Error);
     assert!(s.last_message().contains("only in Initialization Mode"), "{}", s.last_message());
 }
+
+/// Model Exchange's derivatives are cached between calls at the same states (issue 21); every
+/// change of what they depend on must reach them. The expected values are the model's own f
+/// evaluated directly (`VibrationTable::derivatives`, not through the FMU's boundary and cache).
+#[test]
+fn model_exchange_derivatives_follow_every_change_of_states_inputs_and_parameters() {
+    use vibtable::model::{Supply, N_STATES};
+    let s = Slave::instantiate_as(library(), "me-cache", guid(), false, FMI2_MODEL_EXCHANGE).unwrap();
+    assert_eq!(s.setup_experiment(None, 0.0, None), Fmi2Status::Ok);
+    assert_eq!(s.enter_initialization_mode(), Fmi2Status::Ok);
+    assert_eq!(s.exit_initialization_mode(), Fmi2Status::Ok);
+    let fns = &library().fns;
+    let mut event_info = [0f64; 8]; // fmi2EventInfo, 32 bytes
+    let derivatives = || {
+        let mut dx = [0.0; N_STATES];
+        // SAFETY: live instance; N_STATES elements.
+        assert_eq!(unsafe { (fns.get_derivatives)(s.component, dx.as_mut_ptr(), N_STATES) }, Fmi2Status::Ok);
+        dx
+    };
+    let set_states = |x: &[f64; N_STATES]| {
+        // SAFETY: live instance; N_STATES elements.
+        assert_eq!(unsafe { (fns.set_continuous_states)(s.component, x.as_ptr(), N_STATES) }, Fmi2Status::Ok);
+    };
+    let direct = |params: Params, inputs: Inputs, x: &[f64; N_STATES]| -> [f64; N_STATES] {
+        VibrationTable::new(params).derivatives(&State::from(*x), &inputs).into()
+    };
+    // SAFETY: live instance, out of Initialization Mode; a buffer larger than fmi2EventInfo.
+    unsafe {
+        assert_eq!((fns.new_discrete_states)(s.component, event_info.as_mut_ptr().cast()), Fmi2Status::Ok);
+        assert_eq!((fns.enter_continuous_time_mode)(s.component), Fmi2Status::Ok);
+    }
+    let mut x = [0.0; N_STATES];
+    x[3] = 1.0;
+    x[8] = 250.0; // phi2_dot
+    x[11] = -0.2; // flux_Y
+    set_states(&x);
+    let first = derivatives();
+    assert_eq!(first, direct(Params::default(), Inputs::default(), &x));
+    assert_eq!(derivatives(), first, "asked again at the same point");
+    // SAFETY: live instance.
+    assert_eq!(unsafe { (fns.set_time)(s.component, 0.5) }, Fmi2Status::Ok);
+    assert_eq!(derivatives(), first, "the model is autonomous");
+
+    x[8] = 260.0;
+    set_states(&x);
+    assert_eq!(derivatives(), direct(Params::default(), Inputs::default(), &x), "new states");
+
+    assert_eq!(s.set_real(&[vr("omega0")], &[300.0]), Fmi2Status::Ok);
+    let inputs = Inputs { supply: Supply { omega0: 300.0, u_supply: 1.0 }, ..Inputs::default() };
+    assert_eq!(derivatives(), direct(Params::default(), inputs, &x), "a new input");
+
+    // A tunable parameter, in Event Mode (FMI 2.0.4 section 3.2.3).
+    // SAFETY: live instance.
+    assert_eq!(unsafe { (fns.enter_event_mode)(s.component) }, Fmi2Status::Ok);
+    assert_eq!(s.set_real(&[vr("m_load")], &[150.0]), Fmi2Status::Ok);
+    // SAFETY: live instance; the buffer as above.
+    unsafe {
+        assert_eq!((fns.new_discrete_states)(s.component, event_info.as_mut_ptr().cast()), Fmi2Status::Ok);
+        assert_eq!((fns.enter_continuous_time_mode)(s.component), Fmi2Status::Ok);
+    }
+    let loaded = Params { m_load: 150.0, ..Params::default() };
+    let expected = direct(loaded, inputs, &x);
+    assert_ne!(expected, direct(Params::default(), inputs, &x), "the load changes f");
+    assert_eq!(derivatives(), expected, "a new parameter");
+
+    // A refused SetContinuousStates changes nothing, the cached derivatives included.
+    let mut bad = x;
+    bad[0] = f64::NAN;
+    // SAFETY: live instance; N_STATES elements.
+    assert_eq!(unsafe { (fns.set_continuous_states)(s.component, bad.as_ptr(), N_STATES) }, Fmi2Status::Error);
+    assert_eq!(derivatives(), expected);
+}

@@ -5,7 +5,9 @@
 //! fmi2Fatal and leaves the instance in the Fatal state.
 
 use super::types::*;
-use crate::boundary::{self, null_argument, slice, slice_mut, string, with_instance, Shown};
+use crate::boundary::{
+    self, null_argument, slice, slice_mut, string, with_instance, with_instance_checked_first, Shown,
+};
 use crate::instance::variables::{self, Binding, Causality, VarType};
 use crate::instance::{refuse, states, Answer, Api, Instance, LogSink, Refusal, Status};
 use std::ffi::{c_char, c_int};
@@ -519,7 +521,9 @@ pub unsafe extern "C" fn fmi2CompletedIntegratorStep(
 
 #[no_mangle]
 pub extern "C" fn fmi2SetTime(c: Fmi2Component, time: Fmi2Real) -> Fmi2Status {
-    with_instance(c, "fmi2SetTime", masks::SET_TIME, format_args!("time = {time}"), |inst| inst.set_time(time))
+    with_instance_checked_first(c, "fmi2SetTime", masks::SET_TIME, format_args!("time = {time}"), |inst| {
+        inst.set_time(time)
+    })
 }
 
 /// The states handed in by fmi2SetContinuousStates, for the call log (an output array holds
@@ -536,7 +540,7 @@ macro_rules! state_vector {
         #[no_mangle]
         pub unsafe extern "C" fn $fname(c: Fmi2Component, x: $ptr, nx: usize) -> Fmi2Status {
             let args = format_args!("nx = {nx}, {} = {}", $arg, handed_in($input, x as *const Fmi2Real, nx));
-            with_instance(c, stringify!($fname), $mask, args, |inst| {
+            with_instance_checked_first(c, stringify!($fname), $mask, args, |inst| {
                 // SAFETY: nx elements, by the standard's contract.
                 let Some(v) = (unsafe { $slice(x, nx) }) else { return null_argument($arg) };
                 inst.$method(v)

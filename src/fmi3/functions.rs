@@ -8,7 +8,9 @@
 //! and the narrow numeric types) is answered with fmi3Error and a logged reason.
 
 use super::types::*;
-use crate::boundary::{self, null_argument, slice, slice_mut, string, with_instance, Handle, Shown};
+use crate::boundary::{
+    self, null_argument, slice, slice_mut, string, with_instance, with_instance_checked_first, Handle, Shown,
+};
 use crate::instance::{refuse, states, Answer, Api, Instance, LogSink, Status};
 use std::ffi::{c_char, c_int};
 
@@ -850,7 +852,9 @@ pub unsafe extern "C" fn fmi3CompletedIntegratorStep(
 
 #[no_mangle]
 pub extern "C" fn fmi3SetTime(instance: Fmi3Instance, time: Fmi3Float64) -> Fmi3Status {
-    with_instance(instance, "fmi3SetTime", masks::SET_TIME, format_args!("time = {time}"), |inst| inst.set_time(time))
+    with_instance_checked_first(instance, "fmi3SetTime", masks::SET_TIME, format_args!("time = {time}"), |inst| {
+        inst.set_time(time)
+    })
 }
 
 macro_rules! state_vector {
@@ -859,7 +863,7 @@ macro_rules! state_vector {
         /// The array points to `n` elements.
         #[no_mangle]
         pub unsafe extern "C" fn $fname(instance: Fmi3Instance, x: $ptr, n: usize) -> Fmi3Status {
-            with_instance(instance, stringify!($fname), $mask, format_args!("n = {n}"), |inst| {
+            with_instance_checked_first(instance, stringify!($fname), $mask, format_args!("n = {n}"), |inst| {
                 // SAFETY: n elements, by the standard's contract.
                 let Some(v) = (unsafe { $slice(x, n) }) else { return null_argument($arg) };
                 inst.$method(v)

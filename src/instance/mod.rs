@@ -190,6 +190,13 @@ pub struct Instance {
     logging_on: bool,
     categories: [bool; LOG_CATEGORIES.len()],
     pub now: Snapshot,
+    /// The derivatives Model Exchange last asked for, at the current states: a tool may ask
+    /// again at the same point (after an output, or through another function), and f is then
+    /// not evaluated twice. Outside the snapshot, so FMU states never carry it. Dropped by
+    /// fmiXSetContinuousStates and by every call that may change parameters, inputs or the state
+    /// (`boundary::guarded`); fmiXSetTime keeps it (the model is autonomous: in Model Exchange
+    /// the inputs are held, there are no input derivatives).
+    pub derivative_cache: Option<State>,
 }
 
 fn category_index(name: &str) -> Option<usize> {
@@ -223,6 +230,7 @@ impl Instance {
             logging_on,
             categories: [logging_on; LOG_CATEGORIES.len()],
             now: fresh_snapshot(model_exchange),
+            derivative_cache: None,
         }
     }
 
@@ -283,18 +291,27 @@ impl Instance {
 
     // ---- state machine -------------------------------------------------------------------
 
+    /// Is `function` (its mask of allowed states and interface) allowed now? Inlined into every
+    /// exported function: the answer is a few bit tests; the refusal's message is built apart.
+    #[inline]
     pub fn check_state(&self, function: &str, mask: u32) -> Answer {
-        let (wrong_interface, this) = if self.now.model_exchange {
-            (mask & states::CO_SIMULATION_ONLY, "Model Exchange")
+        let wrong_interface =
+            mask & if self.now.model_exchange { states::CO_SIMULATION_ONLY } else { states::MODEL_EXCHANGE_ONLY };
+        if wrong_interface == 0 && self.now.state & mask != 0 {
+            Ok(())
         } else {
-            (mask & states::MODEL_EXCHANGE_ONLY, "Co-Simulation")
-        };
-        if wrong_interface != 0 {
+            self.illegal_call(function, wrong_interface != 0)
+        }
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn illegal_call(&self, function: &str, wrong_interface: bool) -> Answer {
+        if wrong_interface {
+            let this = if self.now.model_exchange { "Model Exchange" } else { "Co-Simulation" };
             refuse(format!(
                 "Illegal call sequence: {function} is not a function of the {this} interface this instance was made for"
             ))
-        } else if self.now.state & mask != 0 {
-            Ok(())
         } else {
             refuse(format!(
                 "Illegal call sequence: {function} is not allowed in state {}",
@@ -726,8 +743,14 @@ impl Instance {
         if n == crate::model::N_STATES {
             Ok(())
         } else {
-            refuse(format!("{what}: nx = {n}, this FMU has {} continuous states", crate::model::N_STATES))
+            Self::wrong_length(what, n)
         }
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn wrong_length<T>(what: &str, n: usize) -> Answer<T> {
+        refuse(format!("{what}: nx = {n}, this FMU has {} continuous states", crate::model::N_STATES))
     }
 
     pub fn set_time(&mut self, t: f64) -> Answer {
@@ -740,17 +763,21 @@ impl Instance {
     }
 
     pub fn set_continuous_states(&mut self, x: &[f64]) -> Answer {
-        Self::check_length("x", x.len())?;
-        if let Some(i) = x.iter().position(|v| !v.is_finite()) {
+        let x: &[f64; crate::model::N_STATES] = match x.try_into() {
+            Ok(x) => x,
+            Err(_) => return Self::wrong_length("x", x.len()),
+        };
+        // One pass that the compiler unrolls; the position only when there is something to say.
+        if !x.iter().fold(true, |all, v| all & v.is_finite()) {
+            let i = x.iter().position(|v| !v.is_finite()).unwrap_or(0);
             let message = format!("state {} = {} is not finite", crate::model::STATE_NAMES[i], x[i]);
             // FMI 3.0.2 section 3.2.1 (fmi3SetContinuousStates): "fmi3Discard should be
             // returned if the FMU rejects any of the state values"; nothing is stored either way.
             let status = if self.api == Api::Fmi3 { Status::Discard } else { Status::Error };
             return Err(Refusal { status, message });
         }
-        for (i, &v) in x.iter().enumerate() {
-            self.now.sim.set_state(i, v);
-        }
+        self.now.sim.set_states(x);
+        self.derivative_cache = None;
         Ok(())
     }
 
@@ -760,10 +787,15 @@ impl Instance {
         Ok(())
     }
 
-    pub fn get_derivatives(&self, dx: &mut [f64]) -> Answer {
-        Self::check_length("derivatives", dx.len())?;
-        let model = &self.now.sim.model;
-        dx.copy_from_slice(model.derivatives(self.now.sim.state(), &self.now.sim.inputs).as_slice());
+    pub fn get_derivatives(&mut self, dx: &mut [f64]) -> Answer {
+        let n = dx.len();
+        let dx: &mut [f64; crate::model::N_STATES] = match dx.try_into() {
+            Ok(dx) => dx,
+            Err(_) => return Self::wrong_length("derivatives", n),
+        };
+        let sim = &self.now.sim;
+        let derivatives = self.derivative_cache.get_or_insert_with(|| sim.model.derivatives(sim.state(), &sim.inputs));
+        *dx = (*derivatives).into();
         Ok(())
     }
 
