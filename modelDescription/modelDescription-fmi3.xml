@@ -66,7 +66,8 @@
     <Category name="logStatusWarning" description="Warnings: calls that return Warning, and importer mistakes the FMU tolerates"/>
     <Category name="logStatusDiscard" description="Calls that return Discard (a step the stepper cannot complete)"/>
     <Category name="logCalls" description="Every call into the FMU, with its arguments"/>
-    <Category name="logSolver" description="Work of the Rosenbrock stepper in each communication step"/>
+    <Category name="logSolver" description="Work of the stepper in each communication step"/>
+    <Category name="logStepperSwitch" description="solver_method auto: each hand-over between DOP853 and Rodas5P, with the time and the |h lambda| that decided it"/>
   </LogCategories>
   <DefaultExperiment startTime="0" stopTime="2" tolerance="0.000001" stepSize="0.001"/>
   <ModelVariables>
@@ -135,7 +136,7 @@
     <Float64 name="k_load" valueReference="63" description="Share of the load mass that moves with the table" causality="parameter" variability="tunable" initial="exact" unit="1" min="0" max="1" start="1"/>
     <Float64 name="omega_nom" valueReference="64" description="Rated synchronous speed of the motor (rated supply frequency times 2 pi for 2 poles): s_k, Mmax and the rated flux refer to it" causality="parameter" variability="fixed" initial="exact" unit="rad/s" displayUnit="rpm" min="0" start="314"/>
     <Float64 name="tolerance" valueReference="65" description="Relative tolerance of the built-in Rosenbrock stepper, used when the master defines none" causality="parameter" variability="fixed" initial="exact" unit="1" min="0.00000000000001" max="0.1" start="0.000001"/>
-    <Int32 name="solver_method" valueReference="66" description="Rosenbrock method: 0 Rodas5P (default), 1 Rodas4, 2 Rodas4P" causality="parameter" variability="fixed" initial="exact" min="0" max="2" start="0"/>
+    <Int32 name="solver_method" valueReference="66" description="Stepper: 0 Rodas5P (default), 1 Rodas4, 2 Rodas4P (Rosenbrock methods), 3 auto: the explicit DOP853 where the problem is not stiff, switching to Rodas5P where it is (faster at the paper&apos;s parameters)" causality="parameter" variability="fixed" initial="exact" min="0" max="3" start="0"/>
     <Boolean name="gravity_as_printed" valueReference="67" description="Use the paper&apos;s printed gravity terms (2.20) instead of the consistent ones" causality="parameter" variability="fixed" initial="exact" start="false"/>
     <Boolean name="external_torque" valueReference="68" description="Drive the shaft with the input M_ext instead of the built-in induction motor" causality="parameter" variability="fixed" initial="exact" start="false"/>
     <Boolean name="interpolate_communication_points" valueReference="69" description="Let the stepper take its natural steps past communication points and answer there from its dense output (faster for communication steps shorter than the natural step); default: steps land exactly on every communication point" causality="parameter" variability="fixed" initial="exact" start="false"/>

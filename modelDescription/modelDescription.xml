@@ -63,7 +63,8 @@
     <Category name="logStatusWarning" description="Warnings: calls that return Warning, and importer mistakes the FMU tolerates"/>
     <Category name="logStatusDiscard" description="Calls that return Discard (a step the stepper cannot complete)"/>
     <Category name="logCalls" description="Every call into the FMU, with its arguments"/>
-    <Category name="logSolver" description="Work of the Rosenbrock stepper in each communication step"/>
+    <Category name="logSolver" description="Work of the stepper in each communication step"/>
+    <Category name="logStepperSwitch" description="solver_method auto: each hand-over between DOP853 and Rodas5P, with the time and the |h lambda| that decided it"/>
   </LogCategories>
   <DefaultExperiment startTime="0" stopTime="2" tolerance="0.000001" stepSize="0.001"/>
   <ModelVariables>
@@ -262,8 +263,8 @@
     <ScalarVariable name="tolerance" valueReference="65" description="Relative tolerance of the built-in Rosenbrock stepper, used when the master defines none" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" min="0.00000000000001" max="0.1" start="0.000001"/>
     </ScalarVariable>
-    <ScalarVariable name="solver_method" valueReference="66" description="Rosenbrock method: 0 Rodas5P (default), 1 Rodas4, 2 Rodas4P" causality="parameter" variability="fixed" initial="exact">
-      <Integer min="0" max="2" start="0"/>
+    <ScalarVariable name="solver_method" valueReference="66" description="Stepper: 0 Rodas5P (default), 1 Rodas4, 2 Rodas4P (Rosenbrock methods), 3 auto: the explicit DOP853 where the problem is not stiff, switching to Rodas5P where it is (faster at the paper&apos;s parameters)" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="0" max="3" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="gravity_as_printed" valueReference="67" description="Use the paper&apos;s printed gravity terms (2.20) instead of the consistent ones" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="false"/>

@@ -83,18 +83,41 @@ impl OdeSystem<N_STATES> for Plant<'_> {
     }
 }
 
+/// `solver_method`'s values: the Rosenbrock tables of [`tableau::ALL`] by their index, then
+/// `auto`: DOP853 with stiffness switching to Rodas5P.
+pub const AUTO_METHOD: usize = tableau::ALL.len();
+/// How many values `solver_method` has.
+pub const METHODS: usize = AUTO_METHOD + 1;
+
+/// The Rosenbrock table and whether stiffness switching is on, for `solver_method` = `method`
+/// (one of 0..METHODS).
+pub fn method_settings(method: usize) -> (&'static Tableau, bool) {
+    if method == AUTO_METHOD {
+        (&tableau::RODAS5P, true)
+    } else {
+        (tableau::ALL[method], false)
+    }
+}
+
 /// Solver choices a user can make.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SolverSettings {
     pub tolerance: f64,
     pub tableau: &'static Tableau,
+    /// DOP853 while the problem is not stiff, the table where it is (solver_method auto).
+    pub auto: bool,
     /// Upper bound of the internal step, s (infinite: only accuracy limits it).
     pub max_step: f64,
 }
 
 impl Default for SolverSettings {
     fn default() -> Self {
-        SolverSettings { tolerance: DEFAULT_TOLERANCE, tableau: &tableau::RODAS5P, max_step: f64::INFINITY }
+        SolverSettings {
+            tolerance: DEFAULT_TOLERANCE,
+            tableau: &tableau::RODAS5P,
+            auto: false,
+            max_step: f64::INFINITY,
+        }
     }
 }
 
@@ -121,6 +144,9 @@ pub struct Simulation {
 impl Simulation {
     pub fn new(model: VibrationTable, inputs: Inputs, settings: &SolverSettings, t0: f64, y0: State) -> Self {
         let mut integrator = Rosenbrock::new(settings.tableau, tolerances(settings.tolerance), t0, y0);
+        if settings.auto {
+            integrator = integrator.with_auto_switching();
+        }
         integrator.h_max = settings.max_step;
         Simulation {
             model,

@@ -661,3 +661,100 @@ fn model_exchange_derivatives_follow_every_change_of_states_inputs_and_parameter
     assert_eq!(unsafe { (fns.set_continuous_states)(s.component, bad.as_ptr(), N_STATES) }, Fmi2Status::Error);
     assert_eq!(derivatives(), expected);
 }
+
+/// solver_method 3 (auto, issue 21). The expected answers come from another method: Rodas5P run
+/// on the same problem at a much tighter tolerance.
+fn run_with_method(
+    method: i32,
+    tolerance: f64,
+    start: &[(&str, f64)],
+    t_end: f64,
+) -> (Vec<f64>, Vec<i32>, Slave<'static>) {
+    let s = slave();
+    assert_eq!(s.set_integer(&[vr("solver_method")], &[method]), Fmi2Status::Ok, "{}", s.last_message());
+    for (name, value) in start {
+        assert_eq!(s.set_real(&[vr(name)], &[*value]), Fmi2Status::Ok, "{name}: {}", s.last_message());
+    }
+    assert_eq!(s.setup_experiment(Some(tolerance), 0.0, None), Fmi2Status::Ok);
+    assert_eq!(s.enter_initialization_mode(), Fmi2Status::Ok);
+    assert_eq!(s.exit_initialization_mode(), Fmi2Status::Ok, "{}", s.last_message());
+    advance(&s, 0.0, t_end, 1e-2);
+    let v = get(&s, &["x1", "y1", "phi1", "phi2", "phi3", "phi2_dot"]);
+    (v, counters(&s), s)
+}
+
+const AUTO: i32 = 3;
+/// Scales of x1, y1, phi1, phi2, phi3, phi2_dot (amplitudes; the angle and the speed as they are).
+const SCALES6: [f64; 6] = [1e-4, 3e-4, 2e-4, 300.0, 3e-3, 300.0];
+
+fn within(a: &[f64], b: &[f64], rel: f64) -> bool {
+    a.iter().zip(b).zip(SCALES6).all(|((x, y), s)| (x - y).abs() <= rel * s)
+}
+
+#[test]
+fn auto_runs_dop853_at_the_paper_parameters_and_agrees_with_rodas5p() {
+    if numerics_only_under_valgrind() {
+        return;
+    }
+    let (reference, _, _) = run_with_method(0, 1e-11, &[], 1.0);
+    let (auto, work, _) = run_with_method(AUTO, 1e-8, &[], 1.0);
+    // counters: steps, rejected, f evaluations, Jacobians, LU decompositions.
+    assert_eq!((work[3], work[4]), (0, 0), "not stiff: no Jacobian, no factorisation ({work:?})");
+    assert!(within(&auto, &reference, 1e-6), "{auto:?} vs {reference:?}");
+    let (rodas, rodas_work, _) = run_with_method(0, 1e-8, &[], 1.0);
+    assert!(within(&rodas, &reference, 1e-6));
+    assert!(work[0] < rodas_work[0], "DOP853 takes longer steps: {work:?} vs {rodas_work:?}");
+}
+
+/// A rotor time constant far below the paper's (T_D = 2 us instead of 7.2 ms, with the critical
+/// slip that goes with it): the motor's flux is stiff (eigenvalue about -1/T_D).
+const STIFF_MOTOR: [(&str, f64); 2] = [("T_D", 2e-6), ("s_k", 1.0 / (314.0 * 2e-6))];
+
+#[test]
+fn auto_hands_a_stiff_motor_to_rodas5p_and_agrees_with_it() {
+    if numerics_only_under_valgrind() {
+        return;
+    }
+    let (reference, _, _) = run_with_method(0, 1e-10, &STIFF_MOTOR, 0.3);
+    let (auto, work, s) = run_with_method(AUTO, 1e-6, &STIFF_MOTOR, 0.3);
+    assert!(work[3] > 0, "switched to Rodas5P: {work:?}");
+    assert!(within(&auto, &reference, 1e-4), "{auto:?} vs {reference:?}");
+    let (_, rodas_work, _) = run_with_method(0, 1e-6, &STIFF_MOTOR, 0.3);
+    assert!(work[0] < rodas_work[0] + 100, "about Rodas5P's steps: {work:?} vs {rodas_work:?}");
+    // The state after the switch (Rodas5P active) restores in a fresh instance and steps on bit
+    // for bit.
+    let bytes = s.serialized_state().unwrap();
+    advance(&s, 0.3, 0.4, 1e-2);
+    let later = get(&s, &["y1", "phi2_dot", "flux_Y"]);
+    let fresh = slave();
+    assert_eq!(fresh.restore_serialized(&bytes), Fmi2Status::Ok, "{}", fresh.last_message());
+    advance(&fresh, 0.3, 0.4, 1e-2);
+    assert_eq!(get(&fresh, &["y1", "phi2_dot", "flux_Y"]), later);
+}
+
+#[test]
+fn the_switch_is_reported_in_its_log_category() {
+    if numerics_only_under_valgrind() {
+        return;
+    }
+    let s = Slave::instantiate(library(), "switch-log", guid(), true).unwrap();
+    let list = [c"logStepperSwitch".as_ptr()];
+    // SAFETY: live instance, one category name.
+    assert_eq!(unsafe { (library().fns.set_debug_logging)(s.component, 1, 1, list.as_ptr()) }, Fmi2Status::Ok);
+    assert_eq!(s.set_integer(&[vr("solver_method")], &[AUTO]), Fmi2Status::Ok);
+    for (name, value) in STIFF_MOTOR {
+        assert_eq!(s.set_real(&[vr(name)], &[value]), Fmi2Status::Ok);
+    }
+    assert_eq!(s.setup_experiment(Some(1e-6), 0.0, None), Fmi2Status::Ok);
+    assert_eq!(s.enter_initialization_mode(), Fmi2Status::Ok);
+    assert_eq!(s.exit_initialization_mode(), Fmi2Status::Ok);
+    advance(&s, 0.0, 0.05, 1e-2);
+    let switches: Vec<_> = s.messages().into_iter().filter(|m| m.category == "logStepperSwitch").collect();
+    assert!(
+        switches.iter().any(|m| m.status == Fmi2Status::Ok as i32 && m.text.contains("Rodas5P takes over")),
+        "{switches:?}"
+    );
+    // Off by default: a run without the category says nothing about switches.
+    let (_, _, quiet) = run_with_method(AUTO, 1e-6, &STIFF_MOTOR, 0.05);
+    assert!(quiet.messages().iter().all(|m| m.category != "logStepperSwitch"));
+}

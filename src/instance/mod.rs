@@ -12,7 +12,6 @@ pub mod variables;
 
 use crate::model::{Inputs, Outputs, State, VibrationTable};
 use crate::simulation::{Simulation, SolverSettings};
-use crate::solver::tableau;
 use variables::{Binding, Causality, Derived, InputId, VarType, Variability, Variable};
 
 /// The status of a call. fmi2Status and fmi3Status give these five the same numbers
@@ -76,12 +75,16 @@ pub mod states {
 }
 
 /// Log categories offered in the modelDescription.xml.
-pub const LOG_CATEGORIES: [(&str, &str); 5] = [
+pub const LOG_CATEGORIES: [(&str, &str); 6] = [
     ("logStatusError", "Calls that return Error or Fatal"),
     ("logStatusWarning", "Warnings: calls that return Warning, and importer mistakes the FMU tolerates"),
     ("logStatusDiscard", "Calls that return Discard (a step the stepper cannot complete)"),
     ("logCalls", "Every call into the FMU, with its arguments"),
-    ("logSolver", "Work of the Rosenbrock stepper in each communication step"),
+    ("logSolver", "Work of the stepper in each communication step"),
+    (
+        "logStepperSwitch",
+        "solver_method auto: each hand-over between DOP853 and Rodas5P, with the time and the |h lambda| that decided it",
+    ),
 ];
 
 /// An integer type of a getter or setter: FMI 2.0's Integer and FMI 3.0's Int32 (i32), FMI 3.0's
@@ -347,7 +350,8 @@ impl Instance {
         s.sim.model.params().validate().or_else(refuse)?;
         s.sim.inputs.validate_with(s.sim.model.params()).or_else(refuse)?;
         let tolerance = s.experiment.tolerance.unwrap_or(s.tolerance_param);
-        let settings = SolverSettings { tolerance, tableau: tableau::ALL[s.method], ..SolverSettings::default() };
+        let (table, auto) = crate::simulation::method_settings(s.method);
+        let settings = SolverSettings { tolerance, tableau: table, auto, ..SolverSettings::default() };
         let y0 = *s.sim.state();
         let inputs = s.sim.inputs;
         let (rates, interpolate) = (s.sim.rates, s.sim.interpolate);
@@ -627,8 +631,11 @@ impl Instance {
             self.check_settable(var)?;
             match var.binding {
                 Binding::SolverMethod => {
-                    if value < 0 || value >= tableau::ALL.len() as i128 {
-                        return refuse(format!("solver_method = {value} is not one of 0..={}", tableau::ALL.len() - 1));
+                    if value < 0 || value >= crate::simulation::METHODS as i128 {
+                        return refuse(format!(
+                            "solver_method = {value} is not one of 0..={}",
+                            crate::simulation::METHODS - 1
+                        ));
                     }
                     next.method = value as usize;
                 }
@@ -685,7 +692,26 @@ impl Instance {
             }
         }
         let before = self.now.sim.integrator.stats;
-        match self.now.sim.advance_to(target) {
+        let switches_before = self.now.sim.integrator.switches;
+        let result = self.now.sim.advance_to(target);
+        if self.now.sim.integrator.switches != switches_before && self.logging_on && self.categories[5] {
+            let integ = &self.now.sim.integrator;
+            let (at, h_lambda) = integ.last_switch.unwrap_or((f64::NAN, f64::NAN));
+            let (now, why) = if integ.explicit {
+                ("DOP853", "the Jacobian's spectral radius times the step size stayed below 3")
+            } else {
+                ("Rodas5P", "DOP853's stiffness test found its steps limited by stability")
+            };
+            self.log(
+                Status::Ok,
+                "logStepperSwitch",
+                &format!(
+                    "{} switch(es) in the step to t = {target}; the last at t = {at}: {now} takes over ({why}; |h lambda| = {h_lambda:.3})",
+                    integ.switches - switches_before
+                ),
+            );
+        }
+        match result {
             Ok(()) => {
                 if self.logging_on && self.categories[4] {
                     let s = self.now.sim.integrator.stats;

@@ -12,14 +12,18 @@
 use super::{states, Experiment, Snapshot};
 use crate::model::{Inputs, Params, VibrationTable, N_INPUTS, N_STATES, PARAMETERS};
 use crate::simulation::Simulation;
-use crate::solver::{tableau, DenseSegment, Rosenbrock, Stats, Tolerances};
+use crate::solver::{tableau, DenseSegment, Rosenbrock, Stats, Tolerances, DENSE_ROWS};
 use nalgebra::SVector;
 
 const MAGIC: &[u8; 8] = b"VTFMUSTA";
 /// 3: the motor parameter omega_nom joined the parameters (v2 states are refused: their
 /// parameter set and motor law are another build's). 4: the six base-motion inputs of the
-/// foundation and their rates follow the three inputs of v3.
-pub const FORMAT_VERSION: u32 = 4;
+/// foundation and their rates follow the three inputs of v3. 5: stiffness switching
+/// (solver_method auto): the dense-output segment holds six rows and says which method made it,
+/// and the switch's memory follows (on or off, active method, its counters); v4 states, which
+/// predate it, are still read (no switching, a Rosenbrock segment).
+pub const FORMAT_VERSION: u32 = 5;
+const OLDEST_READ: u32 = 4;
 const HEADER: usize = 16;
 const TRAILER: usize = 8;
 
@@ -155,16 +159,26 @@ fn write_snapshot(w: &mut Writer, s: &Snapshot) {
         h: 0.0,
         y0: SVector::zeros(),
         y1: SVector::zeros(),
-        k: [SVector::zeros(); tableau::MAX_DENSE],
+        k: [SVector::zeros(); DENSE_ROWS],
+        explicit: false,
     });
     w.f64(dense.t0);
     w.f64(dense.h);
     w.vec(&dense.y0);
     w.vec(&dense.y1);
+    // v4's three rows, then v5's.
     dense.k.iter().for_each(|k| w.vec(k));
+    w.bool(dense.explicit);
+    w.bool(integ.auto);
+    w.bool(integ.explicit);
+    w.u32(integ.stiff_count);
+    w.u32(integ.nonstiff_count);
+    w.u64(integ.switches);
+    w.opt(integ.last_switch.map(|(t, _)| t));
+    w.f64(integ.last_switch.map(|(_, hl)| hl).unwrap_or(0.0));
 }
 
-fn read_snapshot(r: &mut Reader) -> Parse<Snapshot> {
+fn read_snapshot(r: &mut Reader, version: u32) -> Parse<Snapshot> {
     let state = r.u32()?;
     let known = [
         states::INSTANTIATED,
@@ -195,7 +209,9 @@ fn read_snapshot(r: &mut Reader) -> Parse<Snapshot> {
     let tolerance_param = r.f64()?;
     crate::simulation::check_tolerance(tolerance_param)?;
     let method = r.u32()? as usize;
-    tableau::ALL.get(method).ok_or(format!("solver_method {method} is unknown"))?;
+    if method >= crate::simulation::METHODS {
+        return Err(format!("solver_method {method} is unknown"));
+    }
     let experiment = Experiment { tolerance: r.opt()?, start_time: r.f64()?, stop_time: r.opt()? };
     let terminate_requested = r.bool()?;
     let model_exchange = r.bool()?;
@@ -234,15 +250,42 @@ fn read_snapshot(r: &mut Reader) -> Parse<Snapshot> {
     let interpolate = r.bool()?;
     let stop_time = r.f64()?;
     let has_dense = r.bool()?;
-    let dense =
-        DenseSegment { t0: r.f64()?, h: r.f64()?, y0: r.vec()?, y1: r.vec()?, k: [r.vec()?, r.vec()?, r.vec()?] };
+    let (t0, h, y0, y1) = (r.f64()?, r.f64()?, r.vec()?, r.vec()?);
+    let rows = if version >= 5 { DENSE_ROWS } else { 3 };
+    let mut k = [SVector::zeros(); DENSE_ROWS];
+    for row in k.iter_mut().take(rows) {
+        *row = r.vec()?;
+    }
+    let segment_explicit = version >= 5 && r.bool()?;
+    let dense = DenseSegment { t0, h, y0, y1, k, explicit: segment_explicit };
     let segment_values = || {
-        [dense.t0, dense.h].into_iter().chain(
-            [&dense.y0, &dense.y1, &dense.k[0], &dense.k[1], &dense.k[2]].into_iter().flat_map(|v| v.iter().copied()),
-        )
+        [dense.t0, dense.h]
+            .into_iter()
+            .chain([&dense.y0, &dense.y1].into_iter().chain(dense.k.iter()).flat_map(|v| v.iter().copied()))
     };
-    if !has_dense && segment_values().any(|v| v.to_bits() != 0) {
+    if !has_dense && (segment_explicit || segment_values().any(|v| v.to_bits() != 0)) {
         return Err("an absent dense-output segment carries values".into());
+    }
+    if !segment_explicit && dense.k[tableau::MAX_DENSE..].iter().any(|row| row.iter().any(|v| v.to_bits() != 0)) {
+        return Err("a Rosenbrock dense-output segment carries DOP853's rows".into());
+    }
+    let (auto, explicit, stiff_count, nonstiff_count, switches, switch_t, switch_hl) = if version >= 5 {
+        (r.bool()?, r.bool()?, r.u32()?, r.u32()?, r.u64()?, r.opt()?, r.f64()?)
+    } else {
+        (false, false, 0, 0, 0, None, 0.0)
+    };
+    let switch_checks = [
+        (auto || !explicit, "DOP853 is active without stiffness switching"),
+        (stiff_count < 15 && nonstiff_count <= 6, "the stiffness switch's counters are out of range"),
+        (
+            switch_t.is_none_or(|t| t.is_finite()) && switch_hl.is_finite() && switch_hl >= 0.0,
+            "the last switch is not finite",
+        ),
+        (switch_t.is_some() || switch_hl.to_bits() == 0, "an absent last switch carries a value"),
+        ((switches == 0) == switch_t.is_none(), "the switch count does not match the last switch"),
+    ];
+    if let Some((_, why)) = switch_checks.iter().find(|(ok, _)| !ok) {
+        return Err(why.to_string());
     }
     if last_h.is_none() && last_err.to_bits() != 0 {
         // The writer saves 0 for the error of an absent last step: other bits would not survive
@@ -291,6 +334,12 @@ fn read_snapshot(r: &mut Reader) -> Parse<Snapshot> {
     integrator.last_accepted = last_h.map(|h| (h, last_err));
     integrator.stats = stats;
     integrator.dense = has_dense.then_some(dense);
+    integrator.auto = auto;
+    integrator.explicit = explicit;
+    integrator.stiff_count = stiff_count;
+    integrator.nonstiff_count = nonstiff_count;
+    integrator.switches = switches;
+    integrator.last_switch = switch_t.map(|t| (t, switch_hl));
     Ok(Snapshot {
         state,
         tolerance_param,
@@ -321,9 +370,14 @@ pub fn serialize(s: &Snapshot) -> Vec<u8> {
 /// A payload framed as [`deserialize`] reads it: magic, version, length, payload, checksum.
 /// (Public for the fuzzer, which frames arbitrary payloads to get past the checksum.)
 pub fn frame(payload: &[u8]) -> Vec<u8> {
+    frame_as(payload, FORMAT_VERSION)
+}
+
+/// A payload framed with the given format version (the tests frame older payloads so).
+pub fn frame_as(payload: &[u8], version: u32) -> Vec<u8> {
     let mut out = Vec::with_capacity(HEADER + payload.len() + TRAILER);
     out.extend_from_slice(MAGIC);
-    out.extend_from_slice(&FORMAT_VERSION.to_le_bytes());
+    out.extend_from_slice(&version.to_le_bytes());
     out.extend_from_slice(&(payload.len() as u32).to_le_bytes());
     out.extend_from_slice(payload);
     out.extend_from_slice(&fnv1a(payload).to_le_bytes());
@@ -339,8 +393,8 @@ pub fn deserialize(bytes: &[u8]) -> Result<Snapshot, String> {
         return Err("the bytes are not a serialized state of this FMU (wrong magic)".into());
     }
     let version = u32::from_le_bytes(bytes[8..12].try_into().unwrap());
-    if version != FORMAT_VERSION {
-        return Err(format!("format version {version}; this FMU reads version {FORMAT_VERSION}"));
+    if !(OLDEST_READ..=FORMAT_VERSION).contains(&version) {
+        return Err(format!("format version {version}; this FMU reads versions {OLDEST_READ} to {FORMAT_VERSION}"));
     }
     let len = u32::from_le_bytes(bytes[12..16].try_into().unwrap()) as usize;
     if bytes.len() != HEADER + len + TRAILER {
@@ -352,7 +406,7 @@ pub fn deserialize(bytes: &[u8]) -> Result<Snapshot, String> {
         return Err("checksum mismatch: the state is corrupt".into());
     }
     let mut reader = Reader { bytes: payload, pos: 0 };
-    let snapshot = read_snapshot(&mut reader)?;
+    let snapshot = read_snapshot(&mut reader, version)?;
     if reader.pos != payload.len() {
         return Err(format!("{} bytes left over after the state", payload.len() - reader.pos));
     }
@@ -454,13 +508,32 @@ mod tests {
         assert!(deserialize(&raw[1..]).is_ok(), "{:?}", deserialize(&raw[1..]).err());
         let framed = include_bytes!("../../fuzz/seeds/deserialize/state-framed");
         assert!(deserialize(&frame(&framed[1..])).is_ok());
+        // The regressions the fuzzer found are version 4 payloads.
         let regression = include_bytes!("../../fuzz/seeds/deserialize/regression-absent-optional-with-value");
-        let err = deserialize(&frame(&regression[1..])).unwrap_err();
+        let err = deserialize(&frame_as(&regression[1..], 4)).unwrap_err();
         assert!(!err.contains("parameters") && !err.contains("version"), "{err}");
         // A state the fuzzer found accepted but not round-tripping: the error of an absent last
         // step set to a non-zero value. Refused now, for that reason.
         let found = include_bytes!("../../fuzz/seeds/deserialize/regression-absent-last-step-with-error");
-        let err = deserialize(&frame(&found[1..])).unwrap_err();
+        let err = deserialize(&frame_as(&found[1..], 4)).unwrap_err();
         assert!(err.contains("absent last step"), "{err}");
+    }
+
+    /// States of format version 4 (the one before stiffness switching) are still read (issue
+    /// 21): `state-raw-v4` was serialized by a running instance of that format. It
+    /// restores with Rodas5P, no switching, and steps on; it serializes again as version 5.
+    #[test]
+    fn a_version_4_state_is_still_read() {
+        let old = include_bytes!("../../fuzz/seeds/deserialize/state-raw-v4");
+        assert_eq!(u32::from_le_bytes(old[9..13].try_into().unwrap()), 4);
+        let snap = deserialize(&old[1..]).expect("a v4 state");
+        assert!(!snap.sim.integrator.auto && !snap.sim.integrator.explicit);
+        let again = serialize(&snap);
+        assert_eq!(u32::from_le_bytes(again[8..12].try_into().unwrap()), FORMAT_VERSION);
+        assert_eq!(deserialize(&again).unwrap(), snap);
+        let mut inst = super::super::Instance::new("v4".into(), super::super::Api::Fmi2, None, false, false);
+        inst.now = snap;
+        let t = inst.now.sim.t_comm;
+        assert!(inst.do_step(t, 0.01).is_ok());
     }
 }

@@ -526,11 +526,11 @@ fn build() -> Vec<Variable> {
         Some(Initial::Exact),
         Binding::SolverMethod,
         "",
-        "Rosenbrock method: 0 Rodas5P (default), 1 Rodas4, 2 Rodas4P",
+        "Stepper: 0 Rodas5P (default), 1 Rodas4, 2 Rodas4P (Rosenbrock methods), 3 auto: the explicit DOP853 where the problem is not stiff, switching to Rodas5P where it is (faster at the paper's parameters)",
         Some(0.0),
     );
     method.min = Some(0.0);
-    method.max = Some((crate::solver::tableau::ALL.len() - 1) as f64);
+    method.max = Some((crate::simulation::METHODS - 1) as f64);
     b.push(
         "gravity_as_printed",
         VarType::Boolean,

@@ -12,7 +12,15 @@
 //! - Steps land exactly on the requested end time; the proposed step size carries over.
 //! - A rejected step reuses the Jacobian (only W is refactored).
 //! - Dense output of the method's own continuous extension over the last step.
+//! - Optionally (`auto`), stiffness switching: the explicit pair DOP853 ([`explicit`]) takes the
+//!   steps while the problem is not stiff (no Jacobian, no factorisation), and hands over to the
+//!   Rosenbrock method when DOP853's stiffness test (Hairer's `HLAMB > 6.1` on 15 steps out of
+//!   any run without 6 non-stiff ones, dop853.f) says its steps are limited by stability; back
+//!   when the Jacobian's spectral radius, estimated by power iteration on the Jacobian the
+//!   Rosenbrock step computes anyway, would let DOP853 take the Rosenbrock step size with a
+//!   margin of two on 6 steps in a row (the hysteresis of LSODA's switch, Petzold 1983).
 
+pub mod explicit;
 mod linalg;
 pub mod tableau;
 
@@ -82,6 +90,10 @@ impl std::fmt::Display for StepError {
     }
 }
 
+/// Coefficient vectors a dense-output segment holds: 3 for the Rosenbrock tables (their `h`
+/// rows), 6 for DOP853 (dop853.f's RCONT3..RCONT8).
+pub const DENSE_ROWS: usize = 6;
+
 /// The continuous extension over the last accepted step.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DenseSegment<const N: usize> {
@@ -89,23 +101,49 @@ pub struct DenseSegment<const N: usize> {
     pub h: f64,
     pub y0: SVector<f64, N>,
     pub y1: SVector<f64, N>,
-    pub k: [SVector<f64, N>; tableau::MAX_DENSE],
+    pub k: [SVector<f64, N>; DENSE_ROWS],
+    /// Made by DOP853 (its extension of order 7), else by the Rosenbrock table (k[3..] zero).
+    pub explicit: bool,
 }
 
 impl<const N: usize> DenseSegment<N> {
     /// State at time t (meant for t in [t0, t0 + h]).
     pub fn value(&self, t: f64) -> SVector<f64, N> {
-        let theta = (t - self.t0) / self.h;
-        let poly = self.k[0] + (self.k[1] + self.k[2] * theta) * theta;
-        self.y0 * (1.0 - theta) + (self.y1 + poly * (1.0 - theta)) * theta
+        self.value_and_rate(t).0
     }
 
     /// Time derivative of the continuous extension at t.
     pub fn derivative(&self, t: f64) -> SVector<f64, N> {
+        self.value_and_rate(t).1
+    }
+
+    fn value_and_rate(&self, t: f64) -> (SVector<f64, N>, SVector<f64, N>) {
         let theta = (t - self.t0) / self.h;
-        let poly = self.k[0] + (self.k[1] + self.k[2] * theta) * theta;
-        let dpoly = self.k[1] + self.k[2] * (2.0 * theta);
-        (self.y1 - self.y0 + poly * (1.0 - 2.0 * theta) + dpoly * (theta * (1.0 - theta))) / self.h
+        let k = &self.k;
+        if self.explicit {
+            // dop853.f's CONTD8, y0 + s (ydiff + s1 (r3 + s (r4 + s1 (r5 + s (r6 + s1 (r7 + s r8)))))),
+            // s1 = 1 - s, differentiated level by level.
+            let s1 = 1.0 - theta;
+            let c5 = k[4] + k[5] * theta;
+            let d5 = k[5];
+            let c4 = k[3] + c5 * s1;
+            let d4 = d5 * s1 - c5;
+            let c3 = k[2] + c4 * theta;
+            let d3 = c4 + d4 * theta;
+            let c2 = k[1] + c3 * s1;
+            let d2 = d3 * s1 - c3;
+            let c1 = k[0] + c2 * theta;
+            let d1 = c2 + d2 * theta;
+            let c0 = (self.y1 - self.y0) + c1 * s1;
+            let d0 = d1 * s1 - c1;
+            (self.y0 + c0 * theta, (c0 + d0 * theta) / self.h)
+        } else {
+            let poly = k[0] + (k[1] + k[2] * theta) * theta;
+            let dpoly = k[1] + k[2] * (2.0 * theta);
+            let value = self.y0 * (1.0 - theta) + (self.y1 + poly * (1.0 - theta)) * theta;
+            let rate = (self.y1 - self.y0 + poly * (1.0 - 2.0 * theta) + dpoly * (theta * (1.0 - theta))) / self.h;
+            (value, rate)
+        }
     }
 }
 
@@ -135,12 +173,23 @@ pub struct Rosenbrock<const N: usize> {
     pub last_accepted: Option<(f64, f64)>,
     pub stats: Stats,
     pub dense: Option<DenseSegment<N>>,
+    /// Stiffness switching between DOP853 and the Rosenbrock table (solver_method auto).
+    pub auto: bool,
+    /// DOP853 takes the steps now (only with `auto`).
+    pub explicit: bool,
+    /// The switch's memory: DOP853's stiff tests (IASTI) and the non-stiff run (NONSTI) while
+    /// explicit; the run of steps that DOP853 could take while implicit.
+    pub stiff_count: u32,
+    pub nonstiff_count: u32,
+    /// Switches so far, and |h lambda| at the last one (for the log).
+    pub switches: u64,
+    pub last_switch: Option<(f64, f64)>,
 }
 
 /// `acc += a x`, element by element: the stage sums' inner loop, which the compiler unrolls and
 /// vectorises for a fixed N (nalgebra's general `axpy` also scales `acc` by its beta).
 #[inline]
-fn add_scaled<const N: usize>(acc: &mut SVector<f64, N>, a: f64, x: &SVector<f64, N>) {
+pub(crate) fn add_scaled<const N: usize>(acc: &mut SVector<f64, N>, a: f64, x: &SVector<f64, N>) {
     for (o, xi) in acc.iter_mut().zip(x.iter()) {
         *o += a * xi;
     }
@@ -165,7 +214,21 @@ impl<const N: usize> Rosenbrock<N> {
             last_accepted: None,
             stats: Stats::default(),
             dense: None,
+            auto: false,
+            explicit: false,
+            stiff_count: 0,
+            nonstiff_count: 0,
+            switches: 0,
+            last_switch: None,
         }
+    }
+
+    /// With stiffness switching, starting with DOP853 (the problem is taken as non-stiff until
+    /// it shows otherwise).
+    pub fn with_auto_switching(mut self) -> Self {
+        self.auto = true;
+        self.explicit = true;
+        self
     }
 
     /// Go back to (t, y) on the current solution (a point of the dense output): the step-size
@@ -201,8 +264,8 @@ impl<const N: usize> Rosenbrock<N> {
     }
 
     /// Initial step size after Hairer, Norsett and Wanner (Solving ODE I, II.4, "Starting step
-    /// size"), with the method's order.
-    fn initial_step<S: OdeSystem<N>>(&mut self, sys: &S, f0: &SVector<f64, N>, span: f64) -> f64 {
+    /// size"), for a method of the given order.
+    fn initial_step<S: OdeSystem<N>>(&mut self, sys: &S, f0: &SVector<f64, N>, span: f64, order: u32) -> f64 {
         let zero = SVector::<f64, N>::zeros();
         let d0 = self.error_norm(&self.y, &zero, &self.y);
         let d1 = self.error_norm(f0, &zero, &self.y);
@@ -214,7 +277,7 @@ impl<const N: usize> Rosenbrock<N> {
         let h1 = if dmax <= 1e-15 {
             (h0 * 1e-3).max(1e-6)
         } else {
-            crate::math::powf(0.01 / dmax, 1.0 / (self.tableau.order as f64 + 1.0))
+            crate::math::powf(0.01 / dmax, 1.0 / (order as f64 + 1.0))
         };
         let h = (100.0 * h0).min(h1).min(self.h_max);
         if h.is_finite() && h > 0.0 {
@@ -296,90 +359,248 @@ impl<const N: usize> Rosenbrock<N> {
         land_at: f64,
         dense_output: bool,
     ) -> Result<(), StepError> {
-        let q = self.tableau.embedded_order as f64 + 1.0;
         let mut steps = 0u64;
+        // f at the current point when the last DOP853 step computed it (first same as last);
+        // not kept across calls, since the caller may change the state or the inputs between.
+        let mut fsal: Option<SVector<f64, N>> = None;
         while self.t < t_end {
             if steps >= self.max_steps_per_call {
                 return Err(StepError::TooManySteps { t: self.t, steps });
             }
             steps += 1;
-            let f0 = sys.rhs(self.t, &self.y);
-            self.stats.rhs_evaluations += 1;
-            if !f0.iter().all(|v| v.is_finite()) {
-                return Err(StepError::NonFinite { t: self.t });
-            }
-            let (jac, dfdt) = sys.jacobian(self.t, &self.y, &f0);
-            self.stats.jacobian_evaluations += 1;
-            let mut h = match self.h_next {
-                Some(h) => h,
-                None => self.initial_step(sys, &f0, t_end - self.t),
-            }
-            .min(self.h_max);
-            let mut rejected_before = false;
-            loop {
-                let remaining = land_at - self.t;
-                // Land exactly on land_at; stretch by at most 1 % rather than leave a sliver.
-                let planned = h;
-                let last = remaining.is_finite() && h >= remaining * 0.99;
-                if last {
-                    h = remaining;
-                }
-                let h_min = 16.0 * f64::EPSILON * self.t.abs().max(1.0);
-                if h < h_min && !last {
-                    return Err(StepError::StepSizeUnderflow { t: self.t, h });
-                }
-                let Some(attempt) = self.attempt(sys, h, &jac, &dfdt, &f0, dense_output) else {
-                    if rejected_before && h < h_min * 1e3 {
-                        return Err(StepError::SingularMatrix { t: self.t });
-                    }
-                    self.stats.rejected_steps += 1;
-                    rejected_before = true;
-                    h *= FAC_MIN;
-                    continue;
-                };
-                let err = attempt.err;
-                if err <= 1.0 {
-                    let mut fac = (crate::math::powf(err, 1.0 / q) / SAFETY).clamp(1.0 / FAC_MAX, 1.0 / FAC_MIN);
-                    if let Some((h_acc, err_acc)) = self.last_accepted {
-                        let gus = (h_acc / h) * crate::math::powf(err * err / err_acc, 1.0 / q) / SAFETY;
-                        fac = fac.max(gus.clamp(1.0 / FAC_MAX, 1.0 / FAC_MIN));
-                    }
-                    let mut h_new = h / fac;
-                    if rejected_before {
-                        h_new = h_new.min(h);
-                    }
-                    if last {
-                        // The landing step was shortened; the planned size remains valid.
-                        h_new = h_new.max(planned);
-                    }
-                    self.dense = dense_output.then_some(DenseSegment {
-                        t0: self.t,
-                        h,
-                        y0: self.y,
-                        y1: attempt.y1,
-                        k: attempt.dense,
-                    });
-                    self.last_accepted = Some((h, err.max(1e-2)));
-                    self.t = if last { land_at } else { self.t + h };
-                    self.y = attempt.y1;
-                    self.h_next = Some(h_new.min(self.h_max));
-                    self.stats.accepted_steps += 1;
-                    break;
-                }
-                self.stats.rejected_steps += 1;
-                if !err.is_finite() {
-                    if h < h_min * 1e3 {
-                        return Err(StepError::NonFinite { t: self.t });
-                    }
-                    h *= FAC_MIN;
-                } else {
-                    let fac = (crate::math::powf(err, 1.0 / q) / SAFETY).clamp(1.0 / FAC_MAX, 1.0 / FAC_MIN);
-                    h = if self.stats.accepted_steps == 0 && !rejected_before { h * 0.1 } else { h / fac };
-                }
-                rejected_before = true;
+            if self.explicit {
+                fsal = Some(self.explicit_step(sys, t_end, land_at, dense_output, fsal)?);
+            } else {
+                fsal = None;
+                self.implicit_step(sys, t_end, land_at, dense_output)?;
             }
         }
         Ok(())
+    }
+
+    /// The step size to try from `h` so that steps land exactly on `land_at`, stretching by at
+    /// most 1 % rather than leave a sliver: (h, is it the landing step).
+    fn landing(&self, h: f64, land_at: f64) -> (f64, bool) {
+        let remaining = land_at - self.t;
+        if remaining.is_finite() && h >= remaining * 0.99 {
+            (remaining, true)
+        } else {
+            (h, false)
+        }
+    }
+
+    fn h_min(&self) -> f64 {
+        16.0 * f64::EPSILON * self.t.abs().max(1.0)
+    }
+
+    /// f(t, y), counted and checked.
+    fn f_here<S: OdeSystem<N>>(&mut self, sys: &S) -> Result<SVector<f64, N>, StepError> {
+        let f0 = sys.rhs(self.t, &self.y);
+        self.stats.rhs_evaluations += 1;
+        if f0.iter().all(|v| v.is_finite()) {
+            Ok(f0)
+        } else {
+            Err(StepError::NonFinite { t: self.t })
+        }
+    }
+
+    /// One accepted Rosenbrock step (after any rejected attempts).
+    fn implicit_step<S: OdeSystem<N>>(
+        &mut self,
+        sys: &S,
+        t_end: f64,
+        land_at: f64,
+        dense_output: bool,
+    ) -> Result<(), StepError> {
+        let q = self.tableau.embedded_order as f64 + 1.0;
+        let f0 = self.f_here(sys)?;
+        let (jac, dfdt) = sys.jacobian(self.t, &self.y, &f0);
+        self.stats.jacobian_evaluations += 1;
+        let mut h = match self.h_next {
+            Some(h) => h,
+            None => self.initial_step(sys, &f0, t_end - self.t, self.tableau.order),
+        }
+        .min(self.h_max);
+        let mut rejected_before = false;
+        loop {
+            let planned = h;
+            let (landing_h, last) = self.landing(h, land_at);
+            h = landing_h;
+            let h_min = self.h_min();
+            if h < h_min && !last {
+                return Err(StepError::StepSizeUnderflow { t: self.t, h });
+            }
+            let Some(attempt) = self.attempt(sys, h, &jac, &dfdt, &f0, dense_output) else {
+                if rejected_before && h < h_min * 1e3 {
+                    return Err(StepError::SingularMatrix { t: self.t });
+                }
+                self.stats.rejected_steps += 1;
+                rejected_before = true;
+                h *= FAC_MIN;
+                continue;
+            };
+            let err = attempt.err;
+            if err <= 1.0 {
+                let mut fac = (crate::math::powf(err, 1.0 / q) / SAFETY).clamp(1.0 / FAC_MAX, 1.0 / FAC_MIN);
+                if let Some((h_acc, err_acc)) = self.last_accepted {
+                    let gus = (h_acc / h) * crate::math::powf(err * err / err_acc, 1.0 / q) / SAFETY;
+                    fac = fac.max(gus.clamp(1.0 / FAC_MAX, 1.0 / FAC_MIN));
+                }
+                let mut h_new = h / fac;
+                if rejected_before {
+                    h_new = h_new.min(h);
+                }
+                if last {
+                    // The landing step was shortened; the planned size remains valid.
+                    h_new = h_new.max(planned);
+                }
+                let mut k = [SVector::zeros(); DENSE_ROWS];
+                k[..tableau::MAX_DENSE].copy_from_slice(&attempt.dense);
+                self.dense = dense_output.then_some(DenseSegment {
+                    t0: self.t,
+                    h,
+                    y0: self.y,
+                    y1: attempt.y1,
+                    k,
+                    explicit: false,
+                });
+                let increment = attempt.y1 - self.y;
+                self.last_accepted = Some((h, err.max(1e-2)));
+                self.t = if last { land_at } else { self.t + h };
+                self.y = attempt.y1;
+                self.h_next = Some(h_new.min(self.h_max));
+                self.stats.accepted_steps += 1;
+                if self.auto {
+                    self.consider_explicit(&jac, &increment, h_new.min(self.h_max));
+                }
+                return Ok(());
+            }
+            self.stats.rejected_steps += 1;
+            if !err.is_finite() {
+                if h < h_min * 1e3 {
+                    return Err(StepError::NonFinite { t: self.t });
+                }
+                h *= FAC_MIN;
+            } else {
+                let fac = (crate::math::powf(err, 1.0 / q) / SAFETY).clamp(1.0 / FAC_MAX, 1.0 / FAC_MIN);
+                h = if self.stats.accepted_steps == 0 && !rejected_before { h * 0.1 } else { h / fac };
+            }
+            rejected_before = true;
+        }
+    }
+
+    /// One accepted DOP853 step; returns f at the new point (the next step's first stage). The
+    /// step-size control is dop853.f's with its defaults (beta = 0: exponent 1/8, factors
+    /// limited to [1/3, 6] ... 0.333 and 6, safety 0.9).
+    fn explicit_step<S: OdeSystem<N>>(
+        &mut self,
+        sys: &S,
+        t_end: f64,
+        land_at: f64,
+        dense_output: bool,
+        fsal: Option<SVector<f64, N>>,
+    ) -> Result<SVector<f64, N>, StepError> {
+        const FAC1: f64 = 0.333;
+        const FAC2: f64 = 6.0;
+        let f0 = match fsal {
+            Some(f) => f,
+            None => self.f_here(sys)?,
+        };
+        let tab = &explicit::DOP853;
+        let mut h = match self.h_next {
+            Some(h) => h,
+            None => self.initial_step(sys, &f0, t_end - self.t, tab.order),
+        }
+        .min(self.h_max);
+        let mut rejected_before = false;
+        loop {
+            let planned = h;
+            let (landing_h, last) = self.landing(h, land_at);
+            h = landing_h;
+            let h_min = self.h_min();
+            if h < h_min && !last {
+                return Err(StepError::StepSizeUnderflow { t: self.t, h });
+            }
+            let step = explicit::step(tab, sys, self.t, &self.y, &f0, h, &self.tol, dense_output);
+            self.stats.rhs_evaluations += step.evaluations;
+            let err = step.err;
+            if err <= 1.0 {
+                let fac = (crate::math::powf(err, 1.0 / 8.0) / SAFETY).clamp(1.0 / FAC2, 1.0 / FAC1);
+                let mut h_new = h / fac;
+                if rejected_before {
+                    h_new = h_new.min(h);
+                }
+                if last {
+                    h_new = h_new.max(planned);
+                }
+                self.dense =
+                    step.dense.map(|k| DenseSegment { t0: self.t, h, y0: self.y, y1: step.y1, k, explicit: true });
+                // The Rosenbrock controller's memory belongs to its own steps.
+                self.last_accepted = None;
+                self.t = if last { land_at } else { self.t + h };
+                self.y = step.y1;
+                self.h_next = Some(h_new.min(self.h_max));
+                self.stats.accepted_steps += 1;
+                self.stiffness_test(step.h_lambda);
+                return Ok(step.f1);
+            }
+            self.stats.rejected_steps += 1;
+            if !err.is_finite() {
+                if h < h_min * 1e3 {
+                    return Err(StepError::NonFinite { t: self.t });
+                }
+                h *= FAC_MIN;
+            } else {
+                h /= (crate::math::powf(err, 1.0 / 8.0) / SAFETY).min(1.0 / FAC1);
+            }
+            rejected_before = true;
+        }
+    }
+
+    /// dop853.f's stiffness detection after an accepted DOP853 step: |h lambda| above 6.1 on 15
+    /// tests, with no run of 6 below it in between, hands the integration to the Rosenbrock
+    /// table (its step size carries over; its controller starts afresh).
+    fn stiffness_test(&mut self, h_lambda: f64) {
+        if h_lambda > 6.1 {
+            self.nonstiff_count = 0;
+            self.stiff_count += 1;
+            if self.stiff_count >= 15 {
+                self.switch(false, h_lambda);
+            }
+        } else {
+            self.nonstiff_count = (self.nonstiff_count + 1).min(6);
+            if self.nonstiff_count >= 6 {
+                self.stiff_count = 0;
+            }
+        }
+    }
+
+    /// After an accepted Rosenbrock step in auto mode (every fourth, to keep its cost small): the
+    /// Jacobian's spectral radius rho by power iteration, started from the step's increment; when
+    /// h_next rho stays below 3 (half DOP853's stiffness bound) on 6 checks in a row, DOP853 can
+    /// take the Rosenbrock step size and goes on.
+    fn consider_explicit(&mut self, jac: &SMatrix<f64, N, N>, increment: &SVector<f64, N>, h_next: f64) {
+        if !self.stats.accepted_steps.is_multiple_of(4) {
+            return;
+        }
+        let h_rho = h_next * spectral_radius(jac, increment);
+        if h_rho < 3.0 {
+            self.nonstiff_count += 1;
+            if self.nonstiff_count >= 6 {
+                self.switch(true, h_rho);
+            }
+        } else {
+            self.nonstiff_count = 0;
+        }
+    }
+
+    fn switch(&mut self, to_explicit: bool, h_lambda: f64) {
+        self.explicit = to_explicit;
+        self.stiff_count = 0;
+        self.nonstiff_count = 0;
+        self.switches += 1;
+        self.last_switch = Some((self.t, h_lambda));
+        self.last_accepted = None;
     }
 
     /// Take exactly one step of size h, without error control (for convergence studies).
@@ -389,11 +610,41 @@ impl<const N: usize> Rosenbrock<N> {
         self.stats.rhs_evaluations += 1;
         self.stats.jacobian_evaluations += 1;
         let attempt = self.attempt(sys, h, &jac, &dfdt, &f0, true).ok_or(StepError::SingularMatrix { t: self.t })?;
-        self.dense = Some(DenseSegment { t0: self.t, h, y0: self.y, y1: attempt.y1, k: attempt.dense });
+        let mut k = [SVector::zeros(); DENSE_ROWS];
+        k[..tableau::MAX_DENSE].copy_from_slice(&attempt.dense);
+        self.dense = Some(DenseSegment { t0: self.t, h, y0: self.y, y1: attempt.y1, k, explicit: false });
         self.t += h;
         self.y = attempt.y1;
         self.stats.accepted_steps += 1;
         Ok(attempt.err)
+    }
+}
+
+/// The spectral radius of `jac` (the largest eigenvalue modulus), estimated by 8 steps of the
+/// power iteration from `start`: (|J^8 v| / |J^4 v|)^(1/4), which also converges for a dominant
+/// complex pair (the oscillating modes of a mechanical system).
+pub fn spectral_radius<const N: usize>(jac: &SMatrix<f64, N, N>, start: &SVector<f64, N>) -> f64 {
+    let mut v = if start.iter().any(|x| *x != 0.0) && start.iter().all(|x| x.is_finite()) {
+        *start
+    } else {
+        SVector::from_element(1.0)
+    };
+    let mut log_growth = [0.0; 8];
+    for g in log_growth.iter_mut() {
+        let n0 = v.norm();
+        if n0 == 0.0 || !n0.is_finite() {
+            return 0.0;
+        }
+        v /= n0;
+        v = jac * v;
+        *g = v.norm();
+    }
+    // |J^8 v| / |J^4 v| from the per-step growth factors of the last four steps.
+    let product: f64 = log_growth[4..].iter().product();
+    if product > 0.0 && product.is_finite() {
+        crate::math::powf(product, 0.25)
+    } else {
+        0.0
     }
 }
 

@@ -196,3 +196,172 @@ fn the_step_limit_per_call_is_enforced() {
     assert!(matches!(err, StepError::TooManySteps { steps: 10, .. }), "{err}");
     assert_eq!(integ.stats.accepted_steps, 10);
 }
+
+// ---- DOP853 and the stiffness switch ---------------------------------------------------------
+
+/// The order conditions a Runge-Kutta method of order p must meet, written from the theory
+/// (Butcher; Hairer, Norsett and Wanner I, section II.2, Table 2.2): here the row-sum condition
+/// c_i = sum_j a_ij, the quadrature conditions sum b_i c_i^(q-1) = 1/q for q = 1..8, and the
+/// simplest non-quadrature ones up to order 4 (sum b_i a_ij c_j = 1/6, sum b_i c_i a_ij c_j = 1/8,
+/// sum b_i a_ij c_j^2 = 1/12, sum b_i a_ij a_jk c_k = 1/24). They are not the code's own tables,
+/// so a mistyped coefficient shows here.
+#[test]
+fn dop853_meets_the_order_conditions() {
+    let tab = &explicit::DOP853;
+    for i in 0..explicit::STAGES {
+        let row_sum: f64 = tab.a[i].iter().sum();
+        assert!((row_sum - tab.c[i]).abs() < 1e-13, "stage {i}: sum a = {row_sum}, c = {}", tab.c[i]);
+    }
+    let b = &tab.b;
+    let c = &tab.c[..explicit::METHOD_STAGES];
+    for q in 1..=8 {
+        let sum: f64 = b.iter().zip(c).map(|(bi, ci)| bi * ci.powi(q - 1)).sum();
+        assert!((sum - 1.0 / q as f64).abs() < 1e-13, "quadrature order {q}: {sum}");
+    }
+    let a = |i: usize, j: usize| tab.a[i][j];
+    let m = explicit::METHOD_STAGES;
+    let (mut t6, mut t8, mut t12, mut t24) = (0.0, 0.0, 0.0, 0.0);
+    for i in 0..m {
+        for j in 0..m {
+            t6 += b[i] * a(i, j) * c[j];
+            t8 += b[i] * c[i] * a(i, j) * c[j];
+            t12 += b[i] * a(i, j) * c[j] * c[j];
+            for (k, ck) in c.iter().enumerate() {
+                t24 += b[i] * a(i, j) * a(j, k) * ck;
+            }
+        }
+    }
+    for (got, want) in [(t6, 1.0 / 6.0), (t8, 1.0 / 8.0), (t12, 1.0 / 12.0), (t24, 1.0 / 24.0)] {
+        assert!((got - want).abs() < 1e-13, "{got} vs {want}");
+    }
+    // The FSAL stage's row is b.
+    assert_eq!(&tab.a[12][..m], &b[..]);
+}
+
+/// DOP853 with fixed steps on the nonlinear rotation: the observed order is 8.
+#[test]
+fn dop853_shows_order_8_and_its_dense_output_order_7() {
+    let tol = Tolerances::uniform(1.0, 1.0);
+    let run = |n: usize, dense_at: Option<f64>| {
+        let h = 2.0 / n as f64;
+        let (mut t, mut y) = (0.0, Vector2::new(1.0, 0.0));
+        let mut at = None;
+        for _ in 0..n {
+            let f0 = NonlinearRotation.rhs(t, &y);
+            let st = explicit::step(&explicit::DOP853, &NonlinearRotation, t, &y, &f0, h, &tol, true);
+            if let (Some(tq), Some(rows)) = (dense_at, st.dense) {
+                if tq > t && tq <= t + h && at.is_none() {
+                    let seg = DenseSegment { t0: t, h, y0: y, y1: st.y1, k: rows, explicit: true };
+                    at = Some((seg.value(tq) - Vector2::new(tq.cos(), tq.sin())).amax());
+                }
+            }
+            t += h;
+            y = st.y1;
+        }
+        (y, at)
+    };
+    let exact = Vector2::new(2.0f64.cos(), 2.0f64.sin());
+    let orders = observed_orders(|n| (run(n, None).0 - exact).amax(), 4);
+    let last = *orders.last().unwrap();
+    assert!((last - 8.0).abs() < 0.4, "observed orders {orders:?}");
+    // The continuous extension inside the first step (theta = 0.4 of it): local error h^8, so
+    // halving the step divides it by 2^8 (order 7 globally).
+    let local = |n: usize| run(n, Some(0.4 * 2.0 / n as f64)).1.unwrap();
+    let ratios: Vec<f64> = (2..6).map(|k| (local(1 << k) / local(1 << (k + 1))).log2()).collect();
+    assert!(ratios.iter().any(|r| (r - 8.0).abs() < 0.5), "local dense-output orders {ratios:?}");
+}
+
+/// A linear test system y' = A y with A = diag(lambda_fast, -1) mixed by a rotation: stiff when
+/// lambda_fast is large. Its solution is known in closed form.
+struct TwoModes {
+    fast: f64,
+}
+
+impl TwoModes {
+    fn matrix(&self) -> Matrix2<f64> {
+        // Q diag(fast, -1) Q^T with Q the rotation by 30 degrees.
+        let (s, c) = (0.5f64, 0.75f64.sqrt());
+        let q = Matrix2::new(c, -s, s, c);
+        q * Matrix2::new(self.fast, 0.0, 0.0, -1.0) * q.transpose()
+    }
+    fn exact(&self, t: f64, y0: &Vector2<f64>) -> Vector2<f64> {
+        let (s, c) = (0.5f64, 0.75f64.sqrt());
+        let q = Matrix2::new(c, -s, s, c);
+        let z0 = q.transpose() * y0;
+        q * Vector2::new(z0[0] * (self.fast * t).exp(), z0[1] * (-t).exp())
+    }
+}
+
+impl OdeSystem<2> for TwoModes {
+    type Factorisation = super::FullLu<2>;
+    fn rhs(&self, _t: f64, y: &Vector2<f64>) -> Vector2<f64> {
+        self.matrix() * y
+    }
+    fn jacobian(&self, _t: f64, _y: &Vector2<f64>, _f: &Vector2<f64>) -> (Matrix2<f64>, Vector2<f64>) {
+        (self.matrix(), Vector2::zeros())
+    }
+}
+
+fn auto_run(sys: &TwoModes, t_end: f64, tol: f64) -> (Rosenbrock<2>, Vector2<f64>) {
+    let y0 = Vector2::new(1.0, 0.5);
+    let mut integ = Rosenbrock::new(&tableau::RODAS5P, Tolerances::uniform(tol, tol), 0.0, y0).with_auto_switching();
+    for k in 1..=20 {
+        integ.advance_to(sys, t_end * k as f64 / 20.0).unwrap();
+    }
+    let exact = sys.exact(t_end, &y0);
+    (integ, exact)
+}
+
+#[test]
+fn auto_stays_explicit_where_the_problem_is_not_stiff() {
+    let sys = TwoModes { fast: -3.0 };
+    let (integ, exact) = auto_run(&sys, 5.0, 1e-8);
+    assert!(integ.explicit && integ.switches == 0, "switches {}", integ.switches);
+    assert_eq!(integ.stats.jacobian_evaluations, 0, "no Jacobian while explicit");
+    assert!((integ.y - exact).amax() < 1e-7, "{:?} vs {exact:?}", integ.y);
+}
+
+#[test]
+fn auto_hands_a_stiff_problem_to_rodas5p_and_matches_it() {
+    let sys = TwoModes { fast: -1e5 };
+    let (integ, exact) = auto_run(&sys, 5.0, 1e-6);
+    assert!(!integ.explicit && integ.switches == 1, "explicit {}, switches {}", integ.explicit, integ.switches);
+    // The switch came early: DOP853 took at most a few dozen steps at its stability limit.
+    let (t_switch, h_lambda) = integ.last_switch.unwrap();
+    assert!(t_switch < 0.01 && h_lambda > 6.1, "switched at t = {t_switch} with |h lambda| = {h_lambda}");
+    assert!((integ.y - exact).amax() < 1e-5 * exact.amax().max(1e-3), "{:?} vs {exact:?}", integ.y);
+    // Rodas5P alone on the same problem: the same solution to the tolerance, about as many steps.
+    let mut rodas = Rosenbrock::new(&tableau::RODAS5P, Tolerances::uniform(1e-6, 1e-6), 0.0, Vector2::new(1.0, 0.5));
+    for k in 1..=20 {
+        rodas.advance_to(&sys, 5.0 * k as f64 / 20.0).unwrap();
+    }
+    assert!((integ.y - rodas.y).amax() < 1e-5 * exact.amax().max(1e-3));
+    assert!(integ.stats.accepted_steps < rodas.stats.accepted_steps + 60, "{:?} vs {:?}", integ.stats, rodas.stats);
+}
+
+#[test]
+fn auto_goes_back_to_dop853_when_the_stiffness_is_gone() {
+    // Stiff up to t = 1 (the fast mode decays at once), then a problem whose stiff mode is gone:
+    // modelled by switching the system between calls, as a master's input jump would.
+    let y0 = Vector2::new(1.0, 0.5);
+    let mut integ = Rosenbrock::new(&tableau::RODAS5P, Tolerances::uniform(1e-6, 1e-6), 0.0, y0).with_auto_switching();
+    integ.advance_to(&TwoModes { fast: -1e5 }, 1.0).unwrap();
+    assert!(!integ.explicit);
+    integ.restart_after_jump(integ.t, integ.y);
+    let mild = TwoModes { fast: -2.0 };
+    for k in 1..=40 {
+        integ.advance_to(&mild, 1.0 + k as f64 * 0.25).unwrap();
+    }
+    assert!(integ.explicit && integ.switches == 2, "explicit {}, switches {}", integ.explicit, integ.switches);
+}
+
+#[test]
+fn the_spectral_radius_estimate_finds_real_and_complex_dominant_modes() {
+    let real = TwoModes { fast: -400.0 }.matrix();
+    let rho = spectral_radius(&real, &Vector2::new(1.0, 0.0));
+    assert!((rho - 400.0).abs() < 4.0, "{rho}");
+    // A rotation-dominated matrix: eigenvalues -1 +- 300 i, modulus 300.0017.
+    let complex = Matrix2::new(-1.0, 300.0, -300.0, -1.0);
+    let rho = spectral_radius(&complex, &Vector2::new(0.3, 1.0));
+    assert!((rho - 300.0).abs() < 3.0, "{rho}");
+}
