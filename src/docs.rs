@@ -222,7 +222,9 @@ directly closes an algebraic loop, which the master breaks by its communication 
 
 <h2>Solver</h2>
 <p>Adaptive Rosenbrock method, Rodas5P by default (order 5(4), 8 stages, dense output of order 4;
-Steinebach 2023), or Rodas4 / Rodas4P (Hairer and Wanner) with <code>solver_method</code> 1 / 2. Exact
+Steinebach 2023), or Rodas4 / Rodas4P (Hairer and Wanner) with <code>solver_method</code> 1 / 2, or
+<code>auto</code> (3): the explicit DOP853 (order 8) while the problem is not stiff, switching to Rodas5P
+where it is (at the paper's parameters it is not, and <code>auto</code> is the fastest). Exact
 Jacobian of the mechanics and the motor; the time-derivative term carries ramped inputs. Error
 control per component with weights tol (nominal + |y|), nominals at the amplitudes of the running
 table; the shaft angle is weighted absolutely (tol &times; 1 rad), since it grows without bound.

@@ -38,6 +38,17 @@ pub fn tolerances(tol: f64) -> Tolerances<N_STATES> {
     Tolerances { rtol, atol }
 }
 
+/// The weights of solver_method auto: every state controlled absolutely, `tol * nominal`. The
+/// relative part of [`tolerances`] lets the shaft speed (about 300 rad/s against its nominal 1)
+/// err 300 times more than its nominal says, and the speed's error integrates into the phase of
+/// every vibration: over a long run that phase error is most of the error in y1. Rodas5P keeps
+/// [`tolerances`] (its results are the released ones); auto, new, controls the phase.
+pub fn absolute_tolerances(tol: f64) -> Tolerances<N_STATES> {
+    let rtol = SVector::<f64, N_STATES>::zeros();
+    let atol = SVector::<f64, N_STATES>::from_iterator(NOMINALS.iter().map(|n| n * tol));
+    Tolerances { rtol, atol }
+}
+
 /// The model as an ODE system over one communication step. Inputs are `inputs + rates (t - t_ref)`
 /// (rates zero when the master holds them).
 pub struct Plant<'a> {
@@ -143,7 +154,8 @@ pub struct Simulation {
 
 impl Simulation {
     pub fn new(model: VibrationTable, inputs: Inputs, settings: &SolverSettings, t0: f64, y0: State) -> Self {
-        let mut integrator = Rosenbrock::new(settings.tableau, tolerances(settings.tolerance), t0, y0);
+        let tol = if settings.auto { absolute_tolerances(settings.tolerance) } else { tolerances(settings.tolerance) };
+        let mut integrator = Rosenbrock::new(settings.tableau, tol, t0, y0);
         if settings.auto {
             integrator = integrator.with_auto_switching();
         }

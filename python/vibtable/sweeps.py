@@ -248,6 +248,12 @@ def sweep(fmu_path, parameters, outputs, client=None, *, stop_time=2.0, window=a
     Dask task (default: about 8 tasks per worker, at most 8 runs per task, which keeps Dask's
     cost per task small against the runs and still balances the load).
 
+    The FMU's own stepper integrates each run: Rodas5P unless `parameters` sets `solver_method`.
+    For sweeps over the paper's design space, where the table is not stiff, `solver_method=3`
+    (auto: DOP853, switching to Rodas5P only where a point turns out stiff) gives the same figures
+    to the tolerance in a third to a half of the time; keep the default where points are stiff (very
+    small rotor time constants, heavy damping), where auto ends up running Rodas5P anyway.
+
     The DataFrame's `attrs` hold `wall_time` (s), `throughput` (runs/s) and `workers`. Raises
     `SweepError` naming the points that failed; nothing is dropped silently. Names that are not
     the FMU's raise ValueError before anything runs.

@@ -1,0 +1,91 @@
+"""The FMU against CVODE in a host nobody here wrote: the Reference FMUs' fmusim (v0.0.39, CVODE
+7.3), built from source by ../shared/tools/build_fmusim.sh (issue 21).
+
+100 s of operation, output every 0.01 s. Error of a run = largest deviation of y1 over the output
+grid from a reference run (the FMU's Rodas5P at tolerance 1e-11), relative to y1's amplitude.
+CPU time = user + system time of the fmusim process (best of REPEATS). Peers:
+- our Co-Simulation (the FMU's own stepper: solver_method 0 = Rodas5P, 3 = auto) at tolerances
+  1e-5 ... 1e-8;
+- fmusim's CVODE on our Model Exchange interface at tolerances 1e-5 ... 1e-10.
+At equal error, CVODE's CPU time is interpolated (log-log, between the two CVODE runs whose
+errors bracket ours) and the ratio CVODE time / our time printed.
+
+    FMUSIM=~/.cache/fmitools/bin/fmusim .venv/bin/python python/benchmarks/fmusim_peer.py [STOP]
+"""
+
+import math
+import os
+import pathlib
+import resource
+import subprocess
+import sys
+import tempfile
+
+import numpy as np
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+FMU = ROOT / "out" / "VibrationTable.fmu"
+FMUSIM = os.environ.get("FMUSIM", str(pathlib.Path.home() / ".cache" / "fmitools" / "bin" / "fmusim"))
+REPEATS = 3
+
+
+def run(interface, tolerance, stop, method=None, solver="cvode"):
+    """(time, y1) on the output grid, best CPU seconds."""
+    best = math.inf
+    with tempfile.TemporaryDirectory() as tmp:
+        out = pathlib.Path(tmp) / "out.csv"
+        args = [FMUSIM, "--interface-type", interface, "--tolerance", f"{tolerance:g}", "--stop-time", str(stop),
+                "--output-interval", "0.01", "--output-variable", "y1", "--output-file", str(out)]
+        if interface == "me":
+            args += ["--solver", solver]
+        if method is not None:
+            args += ["--start-value", "solver_method", str(method)]
+        for _ in range(REPEATS):
+            before = resource.getrusage(resource.RUSAGE_CHILDREN)
+            subprocess.run(args + [str(FMU)], check=True, capture_output=True)
+            after = resource.getrusage(resource.RUSAGE_CHILDREN)
+            best = min(best, (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime))
+        data = np.genfromtxt(out, delimiter=",", names=True)
+    return data["time"], data["y1"], best
+
+
+def main():
+    stop = float(sys.argv[1]) if len(sys.argv) > 1 else 100.0
+    if not pathlib.Path(FMUSIM).exists():
+        sys.exit(f"fmusim not found at {FMUSIM}: build it with ../shared/tools/build_fmusim.sh (see its header)")
+    t_ref, y_ref, _ = run("cs", 1e-11, stop, method=0)
+    amplitude = np.abs(y_ref).max()
+
+    def error(t, y):
+        assert len(t) == len(t_ref) and np.allclose(t, t_ref), "output grids differ"
+        return np.abs(y - y_ref).max() / amplitude
+
+    cvode = []
+    for tol in (1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10):
+        t, y, cpu = run("me", tol, stop)
+        cvode.append((error(t, y), cpu, tol))
+    print(f"fmusim {stop:g} s, output 0.01 s; error = max |y1 - y1_ref| / max |y1_ref| (ref: Rodas5P at 1e-11)")
+    print(f"{'run':34} {'tolerance':>9} {'error':>9} {'CPU s':>8} {'CVODE s at equal error':>24} {'ratio':>7}")
+    for e, cpu, tol in cvode:
+        print(f"{'CVODE (fmusim) on our ME':34} {tol:9.0e} {e:9.2e} {cpu:8.3f}")
+
+    def cvode_cpu_at(e):
+        pts = sorted(cvode)
+        for (e0, c0, _), (e1, c1, _) in zip(pts, pts[1:]):
+            if e0 <= e <= e1 and e0 > 0:
+                w = (math.log(e) - math.log(e0)) / (math.log(e1) - math.log(e0))
+                return math.exp(math.log(c0) + w * (math.log(c1) - math.log(c0)))
+        return None
+
+    for method, name in ((0, "our CS, Rodas5P (default)"), (3, "our CS, auto (DOP853/Rodas5P)")):
+        for tol in (1e-5, 1e-6, 1e-7, 1e-8):
+            t, y, cpu = run("cs", tol, stop, method=method)
+            e = error(t, y)
+            peer = cvode_cpu_at(e)
+            ratio = f"{peer / cpu:7.2f}" if peer else "      -"
+            peer_text = f"{peer:24.3f}" if peer else f"{'outside CVODE runs':>24}"
+            print(f"{name:34} {tol:9.0e} {e:9.2e} {cpu:8.3f} {peer_text} {ratio}")
+
+
+if __name__ == "__main__":
+    main()
