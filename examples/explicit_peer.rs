@@ -14,6 +14,11 @@
 //!     cargo run --release --example explicit_peer [-- --quick]
 //!
 //! (`--quick`: the 2 s run only.) `ode_solvers` is a dev-dependency: the FMU does not contain it.
+//!
+//! Then two stiff parameter sets, where `auto` must hand over to Rodas5P and cost at most 1.15 x
+//! Rodas5P's time at equal error: a rotor time constant T_D = 2 us (the paper's 7.2 ms; the
+//! critical slip 1/(omega_nom T_D) with it), and isolators 10^4 times as damped (mux, muy);
+//! 0.5 s from rest, the same error measure.
 #![allow(clippy::disallowed_methods)] // host side: figures with the platform's functions
 
 use ode_solvers::{Dop853, System};
@@ -53,6 +58,8 @@ struct Run {
     seconds: f64,
     f_evals: u64,
     steps: u64,
+    /// auto's hand-overs between DOP853 and Rodas5P (0 for the others).
+    switches: u64,
 }
 
 /// Our integrator on the grid: `auto` or plain Rodas5P, natural steps, dense output at the grid.
@@ -81,7 +88,13 @@ fn ours(model: &VibrationTable, tol: f64, span: f64, auto: bool, land: bool) -> 
             y1.push(y[idx::Y1]);
         }
         let seconds = start.elapsed().as_secs_f64();
-        let run = Run { y1, seconds, f_evals: integ.stats.rhs_evaluations, steps: integ.stats.accepted_steps };
+        let run = Run {
+            y1,
+            seconds,
+            f_evals: integ.stats.rhs_evaluations,
+            steps: integ.stats.accepted_steps,
+            switches: integ.switches,
+        };
         if best.as_ref().is_none_or(|b| run.seconds < b.seconds) {
             best = Some(run);
         }
@@ -120,7 +133,7 @@ fn dop853(model: &VibrationTable, tol: f64, span: f64) -> Run {
         let seconds = start.elapsed().as_secs_f64();
         let n = (span / DT).round() as usize;
         let y1 = stepper.y_out().iter().take(n + 1).map(|z| z[idx::Y1] * NOMINALS[idx::Y1]).collect();
-        let run = Run { y1, seconds, f_evals: stats.num_eval as u64, steps: stats.accepted_steps as u64 };
+        let run = Run { y1, seconds, f_evals: stats.num_eval as u64, steps: stats.accepted_steps as u64, switches: 0 };
         if best.as_ref().is_none_or(|b| run.seconds < b.seconds) {
             best = Some(run);
         }
@@ -144,9 +157,60 @@ fn time_at(points: &[(f64, f64)], target: f64) -> Option<f64> {
     })
 }
 
+/// `auto` against Rodas5P on a stiff parameter set: (auto's time / Rodas5P's) at equal error.
+fn stiff_case(name: &str, model: &VibrationTable, span: f64) {
+    let reference = ours(model, 1e-11, span, false, true).y1;
+    println!(
+        "
+{name}: {span} s from rest, output every {DT} s"
+    );
+    println!("  {:<34} {:>7} {:>9} {:>10} {:>10} {:>9}", "method", "tol", "steps", "f evals", "ms", "error");
+    let tols = [1e-5, 1e-6, 1e-7, 1e-8];
+    let mut curves = vec![];
+    for (auto, label) in [(true, "ours: auto (DOP853 / Rodas5P)"), (false, "ours: Rodas5P (default)")] {
+        let mut points = vec![];
+        for tol in tols {
+            let run = ours(model, tol, span, auto, false);
+            let err = error(&run.y1, &reference);
+            println!(
+                "  {label:<34} {tol:>7.0e} {:>9} {:>10} {:>10.3} {err:>9.2e} {:>9}",
+                run.steps,
+                run.f_evals,
+                run.seconds * 1e3,
+                run.switches
+            );
+            points.push((err, run.seconds));
+        }
+        curves.push(points);
+    }
+    for target in [1e-5, 1e-6] {
+        match (time_at(&curves[0], target), time_at(&curves[1], target)) {
+            (Some(a), Some(r)) => println!(
+                "  at error {target:.0e}: auto {:.3} ms, Rodas5P {:.3} ms: auto / Rodas5P = {:.2}",
+                a * 1e3,
+                r * 1e3,
+                a / r
+            ),
+            _ => println!("  at error {target:.0e}: not bracketed by both methods' runs"),
+        }
+    }
+}
+
 fn main() {
     let quick = std::env::args().any(|a| a == "--quick");
     let model = VibrationTable::default();
+    let mut stiff_motor = VibrationTable::default();
+    stiff_motor.update_params(|p| {
+        p.T_D = 2e-6;
+        p.s_k = 1.0 / (p.omega_nom * p.T_D);
+    });
+    stiff_case("stiff motor (T_D = 2 us)", &stiff_motor, 0.5);
+    let mut damped = VibrationTable::default();
+    damped.update_params(|p| {
+        p.mux *= 1e4;
+        p.muy *= 1e4;
+    });
+    stiff_case("heavily damped isolators (mux, muy x 1e4)", &damped, 0.5);
     let spans: &[f64] = if quick { &[2.0] } else { &[2.0, 100.0] };
     for &span in spans {
         let reference = ours(&model, 1e-12, span, false, true).y1;

@@ -276,7 +276,10 @@ fn read_snapshot(r: &mut Reader, version: u32) -> Parse<Snapshot> {
     };
     let switch_checks = [
         (auto || !explicit, "DOP853 is active without stiffness switching"),
-        (stiff_count < 15 && nonstiff_count <= 6, "the stiffness switch's counters are out of range"),
+        (
+            stiff_count < crate::solver::STIFF_TESTS && nonstiff_count <= 6,
+            "the stiffness switch's counters are out of range",
+        ),
         (
             switch_t.is_none_or(|t| t.is_finite()) && switch_hl.is_finite() && switch_hl >= 0.0,
             "the last switch is not finite",

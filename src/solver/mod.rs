@@ -14,7 +14,7 @@
 //! - Dense output of the method's own continuous extension over the last step.
 //! - Optionally (`auto`), stiffness switching: the explicit pair DOP853 ([`explicit`]) takes the
 //!   steps while the problem is not stiff (no Jacobian, no factorisation), and hands over to the
-//!   Rosenbrock method when DOP853's stiffness test (Hairer's `HLAMB > 6.1` on 15 steps out of
+//!   Rosenbrock method when DOP853's stiffness test (Hairer's `HLAMB > 6.1` on [`STIFF_TESTS`] steps out of
 //!   any run without 6 non-stiff ones, dop853.f) says its steps are limited by stability; back
 //!   when the Jacobian's spectral radius, estimated by power iteration on the Jacobian the
 //!   Rosenbrock step computes anyway, would let DOP853 take the Rosenbrock step size with a
@@ -150,6 +150,13 @@ impl<const N: usize> DenseSegment<N> {
 /// Default of `max_steps_per_call`: about a minute of work, far beyond any sensible
 /// communication step (a 2 s start-up takes about 2000 steps).
 pub const DEFAULT_MAX_STEPS_PER_CALL: u64 = 10_000_000;
+
+/// Stiff tests (|h lambda| > 6.1 after an accepted DOP853 step) before the hand-over to the
+/// Rosenbrock table. dop853.f waits for 15 (its IASTI), meant for a stiffness report; a stepper
+/// that acts on it pays each wasted step: 15 of them cost a short stiff run 40 % more than Rodas5P
+/// alone (examples/explicit_peer.rs), 5 cost 5-10 %. A non-stiff problem never comes near it
+/// (at the paper's parameters |h lambda| stays near 1.3).
+pub const STIFF_TESTS: u32 = 5;
 
 /// Controller constants (RODAS defaults).
 const SAFETY: f64 = 0.9;
@@ -557,14 +564,14 @@ impl<const N: usize> Rosenbrock<N> {
         }
     }
 
-    /// dop853.f's stiffness detection after an accepted DOP853 step: |h lambda| above 6.1 on 15
+    /// dop853.f's stiffness detection after an accepted DOP853 step: |h lambda| above 6.1 on STIFF_TESTS
     /// tests, with no run of 6 below it in between, hands the integration to the Rosenbrock
     /// table (its step size carries over; its controller starts afresh).
     fn stiffness_test(&mut self, h_lambda: f64) {
         if h_lambda > 6.1 {
             self.nonstiff_count = 0;
             self.stiff_count += 1;
-            if self.stiff_count >= 15 {
+            if self.stiff_count >= STIFF_TESTS {
                 self.switch(false, h_lambda);
             }
         } else {
