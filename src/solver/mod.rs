@@ -400,6 +400,54 @@ impl<const N: usize> Rosenbrock<N> {
         16.0 * f64::EPSILON * self.t.abs().max(1.0)
     }
 
+    /// The step size a step starts from: the one carried over, or the starting estimate for a
+    /// method of `order`; at most `h_max`.
+    fn first_size<S: OdeSystem<N>>(&mut self, sys: &S, f0: &SVector<f64, N>, span: f64, order: u32) -> f64 {
+        match self.h_next {
+            Some(h) => h,
+            None => self.initial_step(sys, f0, span, order),
+        }
+        .min(self.h_max)
+    }
+
+    /// An attempt's size from the controller's `h`: (the size, the landing step?, the size
+    /// planned before landing, the smallest size the time resolves), or underflow.
+    fn attempt_size(&self, h: f64, land_at: f64) -> Result<(f64, bool, f64, f64), StepError> {
+        let (size, last) = self.landing(h, land_at);
+        let h_min = self.h_min();
+        if size < h_min && !last {
+            return Err(StepError::StepSizeUnderflow { t: self.t, h: size });
+        }
+        Ok((size, last, h, h_min))
+    }
+
+    /// Take an accepted step of size h to `y1`: the controller's proposal `h_new` kept no larger
+    /// than h after a rejection, and no smaller than the planned size after a shortened landing.
+    #[allow(clippy::too_many_arguments)]
+    fn accept(
+        &mut self,
+        h: f64,
+        h_new: f64,
+        planned: f64,
+        last: bool,
+        rejected_before: bool,
+        land_at: f64,
+        y1: SVector<f64, N>,
+    ) {
+        let mut h_new = h_new;
+        if rejected_before {
+            h_new = h_new.min(h);
+        }
+        if last {
+            // The landing step was shortened; the planned size remains valid.
+            h_new = h_new.max(planned);
+        }
+        self.t = if last { land_at } else { self.t + h };
+        self.y = y1;
+        self.h_next = Some(h_new.min(self.h_max));
+        self.stats.accepted_steps += 1;
+    }
+
     /// f(t, y), counted and checked.
     fn f_here<S: OdeSystem<N>>(&mut self, sys: &S) -> Result<SVector<f64, N>, StepError> {
         let f0 = sys.rhs(self.t, &self.y);
@@ -423,20 +471,11 @@ impl<const N: usize> Rosenbrock<N> {
         let f0 = self.f_here(sys)?;
         let (jac, dfdt) = sys.jacobian(self.t, &self.y, &f0);
         self.stats.jacobian_evaluations += 1;
-        let mut h = match self.h_next {
-            Some(h) => h,
-            None => self.initial_step(sys, &f0, t_end - self.t, self.tableau.order),
-        }
-        .min(self.h_max);
+        let mut h = self.first_size(sys, &f0, t_end - self.t, self.tableau.order);
         let mut rejected_before = false;
         loop {
-            let planned = h;
-            let (landing_h, last) = self.landing(h, land_at);
-            h = landing_h;
-            let h_min = self.h_min();
-            if h < h_min && !last {
-                return Err(StepError::StepSizeUnderflow { t: self.t, h });
-            }
+            let (size, last, planned, h_min) = self.attempt_size(h, land_at)?;
+            h = size;
             let Some(attempt) = self.attempt(sys, h, &jac, &dfdt, &f0, dense_output) else {
                 if rejected_before && h < h_min * 1e3 {
                     return Err(StepError::SingularMatrix { t: self.t });
@@ -453,14 +492,6 @@ impl<const N: usize> Rosenbrock<N> {
                     let gus = (h_acc / h) * crate::math::powf(err * err / err_acc, 1.0 / q) / SAFETY;
                     fac = fac.max(gus.clamp(1.0 / FAC_MAX, 1.0 / FAC_MIN));
                 }
-                let mut h_new = h / fac;
-                if rejected_before {
-                    h_new = h_new.min(h);
-                }
-                if last {
-                    // The landing step was shortened; the planned size remains valid.
-                    h_new = h_new.max(planned);
-                }
                 let mut k = [SVector::zeros(); DENSE_ROWS];
                 k[..tableau::MAX_DENSE].copy_from_slice(&attempt.dense);
                 self.dense = dense_output.then_some(DenseSegment {
@@ -473,12 +504,10 @@ impl<const N: usize> Rosenbrock<N> {
                 });
                 let increment = attempt.y1 - self.y;
                 self.last_accepted = Some((h, err.max(1e-2)));
-                self.t = if last { land_at } else { self.t + h };
-                self.y = attempt.y1;
-                self.h_next = Some(h_new.min(self.h_max));
-                self.stats.accepted_steps += 1;
+                self.accept(h, h / fac, planned, last, rejected_before, land_at, attempt.y1);
                 if self.auto {
-                    self.consider_explicit(&jac, &increment, h_new.min(self.h_max));
+                    let h_next = self.h_next.unwrap_or(h);
+                    self.consider_explicit(&jac, &increment, h_next);
                 }
                 return Ok(());
             }
@@ -514,40 +543,21 @@ impl<const N: usize> Rosenbrock<N> {
             None => self.f_here(sys)?,
         };
         let tab = &explicit::DOP853;
-        let mut h = match self.h_next {
-            Some(h) => h,
-            None => self.initial_step(sys, &f0, t_end - self.t, tab.order),
-        }
-        .min(self.h_max);
+        let mut h = self.first_size(sys, &f0, t_end - self.t, tab.order);
         let mut rejected_before = false;
         loop {
-            let planned = h;
-            let (landing_h, last) = self.landing(h, land_at);
-            h = landing_h;
-            let h_min = self.h_min();
-            if h < h_min && !last {
-                return Err(StepError::StepSizeUnderflow { t: self.t, h });
-            }
+            let (size, last, planned, h_min) = self.attempt_size(h, land_at)?;
+            h = size;
             let step = explicit::step(tab, sys, self.t, &self.y, &f0, h, &self.tol, dense_output);
             self.stats.rhs_evaluations += step.evaluations;
             let err = step.err;
             if err <= 1.0 {
                 let fac = (crate::math::powf(err, 1.0 / 8.0) / SAFETY).clamp(1.0 / FAC2, 1.0 / FAC1);
-                let mut h_new = h / fac;
-                if rejected_before {
-                    h_new = h_new.min(h);
-                }
-                if last {
-                    h_new = h_new.max(planned);
-                }
                 self.dense =
                     step.dense.map(|k| DenseSegment { t0: self.t, h, y0: self.y, y1: step.y1, k, explicit: true });
                 // The Rosenbrock controller's memory belongs to its own steps.
                 self.last_accepted = None;
-                self.t = if last { land_at } else { self.t + h };
-                self.y = step.y1;
-                self.h_next = Some(h_new.min(self.h_max));
-                self.stats.accepted_steps += 1;
+                self.accept(h, h / fac, planned, last, rejected_before, land_at, step.y1);
                 self.stiffness_test(step.h_lambda);
                 return Ok(step.f1);
             }
