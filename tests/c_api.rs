@@ -758,3 +758,30 @@ fn the_switch_is_reported_in_its_log_category() {
     let (_, _, quiet) = run_with_method(AUTO, 1e-6, &STIFF_MOTOR, 0.05);
     assert!(quiet.messages().iter().all(|m| m.category != "logStepperSwitch"));
 }
+
+/// auto restarts cleanly after an input jump (a frequency converter's step of omega0 at 0.5 s)
+/// and a tunable parameter's (a load put on at 0.7 s): the same run as Rodas5P at a much
+/// tighter tolerance (a different method) to the tolerance's order.
+#[test]
+fn auto_restarts_cleanly_after_input_and_parameter_jumps() {
+    if numerics_only_under_valgrind() {
+        return;
+    }
+    let run = |method: i32, tolerance: f64| {
+        let s = slave();
+        assert_eq!(s.set_integer(&[vr("solver_method")], &[method]), Fmi2Status::Ok);
+        assert_eq!(s.setup_experiment(Some(tolerance), 0.0, None), Fmi2Status::Ok);
+        assert_eq!(s.enter_initialization_mode(), Fmi2Status::Ok);
+        assert_eq!(s.exit_initialization_mode(), Fmi2Status::Ok);
+        advance(&s, 0.0, 0.5, 1e-2);
+        assert_eq!(s.set_real(&[vr("omega0"), vr("u_supply")], &[280.0, 280.0 / 314.0]), Fmi2Status::Ok);
+        advance(&s, 0.5, 0.7, 1e-2);
+        assert_eq!(s.set_real(&[vr("m_load")], &[100.0]), Fmi2Status::Ok, "{}", s.last_message());
+        advance(&s, 0.7, 1.0, 1e-2);
+        (get(&s, &["x1", "y1", "phi1", "phi2", "phi3", "phi2_dot"]), counters(&s))
+    };
+    let (reference, _) = run(0, 1e-11);
+    let (auto, work) = run(AUTO, 1e-8);
+    assert!(within(&auto, &reference, 1e-6), "{auto:?} vs {reference:?}");
+    assert_eq!(work[3], 0, "still not stiff after the jumps: no Jacobian ({work:?})");
+}
