@@ -785,3 +785,37 @@ fn auto_restarts_cleanly_after_input_and_parameter_jumps() {
     assert!(within(&auto, &reference, 1e-6), "{auto:?} vs {reference:?}");
     assert_eq!(work[3], 0, "still not stiff after the jumps: no Jacobian ({work:?})");
 }
+
+/// auto with interpolate_communication_points: DOP853's continuous extension (order 7) answers
+/// between its natural steps. Communication steps of 1e-4 s over 0.3 s against Rodas5P at 1e-11
+/// landing on every point (another method): within 1e-6 of the amplitudes, in far fewer steps
+/// than landing on every point takes.
+#[test]
+fn auto_answers_between_its_steps_from_dop853s_dense_output() {
+    if numerics_only_under_valgrind() {
+        return;
+    }
+    let names = ["x1", "y1", "phi1", "phi2", "phi3", "phi2_dot"];
+    let run = |method: i32, tolerance: f64, interpolate: bool| {
+        let s = slave();
+        assert_eq!(s.set_integer(&[vr("solver_method")], &[method]), Fmi2Status::Ok);
+        assert_eq!(s.set_boolean(&[vr("interpolate_communication_points")], &[interpolate]), Fmi2Status::Ok);
+        assert_eq!(s.setup_experiment(Some(tolerance), 0.0, Some(0.3)), Fmi2Status::Ok);
+        assert_eq!(s.enter_initialization_mode(), Fmi2Status::Ok);
+        assert_eq!(s.exit_initialization_mode(), Fmi2Status::Ok);
+        let mut worst = vec![];
+        for k in 0..3000 {
+            assert_eq!(s.do_step(k as f64 * 1e-4, 1e-4), Fmi2Status::Ok, "{}", s.last_message());
+            if k % 100 == 99 {
+                worst.push(get(&s, &names));
+            }
+        }
+        (worst, counters(&s))
+    };
+    let (reference, _) = run(0, 1e-11, false);
+    let (dense, work) = run(AUTO, 1e-8, true);
+    for (a, b) in dense.iter().zip(&reference) {
+        assert!(within(a, b, 1e-6), "{a:?} vs {b:?}");
+    }
+    assert!(work[0] < 600, "natural steps, not one per point: {work:?}");
+}
