@@ -2,14 +2,15 @@
 //! between: CVODE (BDF, dense direct linear solver) integrates the model function of this crate
 //! (`VibrationTable::derivatives`), once with its difference-quotient Jacobian and once with our
 //! exact Jacobian (`VibrationTable::jacobian`); ours is the Co-Simulation stepper of the shipped
-//! library, one fmi2DoStep over the run through the C API. Tolerances 1e-4 ... 1e-10, each
+//! library through the C API. Tolerances 1e-4 ... 1e-10, each
 //! method with rtol = tol and atol = tol * the FMU's state nominals.
 //!
-//! Error: at the end of the run, the shaft angle absolutely (rad) and y1 relative to its
-//! amplitude (0.32245 mm), the larger of the two (as in python/benchmarks/work_precision.py),
-//! against a reference from a different method: classical RK4 with fixed steps h and h/2 on the
-//! same model function, Richardson-extrapolated (its own error is printed: the h, h/2 difference
-//! / 15). Runs: the 2 s start-up from rest, and 100 s of operation. The ratio CVODE time / our
+//! Error: over the whole trajectory, as a host sees it (issue 21): every method gives y1 on the
+//! output grid of 0.01 s (CVODE: one CVode call per output point, as fmusim does; ours: one
+//! fmi2DoStep per output point), and the error is the largest deviation of y1 on that grid from a
+//! reference of a different method, relative to y1's amplitude: classical RK4 with fixed steps h
+//! and h/2 on the same model function, Richardson-extrapolated point by point (its own error is
+//! printed: the largest h, h/2 difference / 15). Runs: the 2 s start-up from rest, and 100 s of operation. The ratio CVODE time / our
 //! time is interpolated at equal error in log-log. Then a profile of our step (f, Jacobian, W
 //! factorisation, solves, the rest) from timing each part over the states of a real run.
 //!
@@ -41,7 +42,8 @@ use vibtable::model::{idx, Inputs, Jacobian, State, VibrationTable, N_STATES};
 use vibtable::simulation::{tolerances, Plant, SolverSettings, NOMINALS};
 use vibtable::solver::{Factorisation, FullLu, OdeSystem, Rosenbrock, SecondOrder};
 
-const Y1_AMPLITUDE: f64 = 0.32245e-3;
+/// The output grid every method answers on.
+const DT: f64 = 0.01;
 const TOLERANCES: [f64; 7] = [1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10];
 const TARGET_ERROR: f64 = 1e-6;
 
@@ -155,9 +157,10 @@ extern "C" fn jacobian(_t: f64, y: Ptr, _fy: Ptr, jac: Ptr, user: Ptr, _t1: Ptr,
     0
 }
 
-#[derive(Clone, Copy)]
+#[derive(Clone)]
 struct Run {
-    y: State,
+    /// y1 on the output grid, from t = 0.
+    y1: Vec<f64>,
     seconds: f64,
     steps: i64,
     f_evals: i64,
@@ -192,16 +195,21 @@ fn cvode_run(cv: &Cvode, model: &VibrationTable, tol: f64, span: f64, exact_jaco
                 assert_eq!((cv.set_jac)(mem, Some(jacobian)), 0);
             }
             let mut t = 0.0;
+            let n = (span / DT).round() as usize;
+            let mut y1 = Vec::with_capacity(n + 1);
+            y1.push(0.0);
             let start = Instant::now();
-            let flag = (cv.solve)(mem, span, y, &mut t, CV_NORMAL);
+            for k in 1..=n {
+                let flag = (cv.solve)(mem, k as f64 * DT, y, &mut t, CV_NORMAL);
+                assert!(flag >= 0, "CVODE failed with flag {flag} at t = {t}");
+                y1.push(*(cv.array)(y).add(idx::Y1));
+            }
             let seconds = start.elapsed().as_secs_f64();
-            assert!(flag >= 0, "CVODE failed with flag {flag} at t = {t}");
             let (mut steps, mut f, mut f_lin, mut jacs) = (0, 0, 0, 0);
             (cv.num_steps)(mem, &mut steps);
             (cv.num_rhs)(mem, &mut f);
             (cv.num_lin_rhs)(mem, &mut f_lin);
             (cv.num_jac)(mem, &mut jacs);
-            let out = read(cv.array, y);
             let mut mem = mem;
             (cv.free)(&mut mem);
             (cv.solver_free)(ls);
@@ -212,41 +220,42 @@ fn cvode_run(cv: &Cvode, model: &VibrationTable, tol: f64, span: f64, exact_jaco
             // c_long is 32 bits on Windows, 64 here.
             #[allow(clippy::unnecessary_cast)]
             let counts = (steps as i64, (f + f_lin) as i64, jacs as i64);
-            Run { y: out, seconds, steps: counts.0, f_evals: counts.1, jacobians: counts.2 }
+            Run { y1, seconds, steps: counts.0, f_evals: counts.1, jacobians: counts.2 }
         };
-        if best.is_none_or(|b| run.seconds < b.seconds) {
+        if best.as_ref().is_none_or(|b| run.seconds < b.seconds) {
             best = Some(run);
         }
     }
     best.unwrap()
 }
 
-/// Our Co-Simulation stepper through the shipped library's C API: one fmi2DoStep over the run.
+/// Our Co-Simulation stepper through the shipped library's C API: one fmi2DoStep per output point,
+/// y1 read after each (as a host does).
 fn our_run(lib: &Library, tol: f64, span: f64, repeats: usize) -> Run {
     let counters: Vec<u32> =
         ["solver_steps", "solver_rhs_evaluations", "solver_jacobians"].iter().map(|n| by_name(n).unwrap().vr).collect();
-    let states: Vec<u32> = vibtable::model::STATE_NAMES.iter().map(|n| by_name(n).unwrap().vr).collect();
+    let y1_vr = by_name("y1").unwrap().vr;
     let mut best: Option<Run> = None;
     for _ in 0..repeats {
         let s = Slave::instantiate(lib, "bench", guid(), false).expect("instantiate");
         assert_eq!(s.setup_experiment(Some(tol), 0.0, Some(span)), Fmi2Status::Ok);
         assert_eq!(s.enter_initialization_mode(), Fmi2Status::Ok);
         assert_eq!(s.exit_initialization_mode(), Fmi2Status::Ok);
+        let n = (span / DT).round() as usize;
+        let mut y1 = Vec::with_capacity(n + 1);
+        y1.push(0.0);
+        let mut value = [0.0];
         let start = Instant::now();
-        assert_eq!(s.do_step(0.0, span), Fmi2Status::Ok, "{}", s.last_message());
+        for k in 0..n {
+            assert_eq!(s.do_step(k as f64 * DT, DT), Fmi2Status::Ok, "{}", s.last_message());
+            assert_eq!(s.get_real(&[y1_vr], &mut value), Fmi2Status::Ok);
+            y1.push(value[0]);
+        }
         let seconds = start.elapsed().as_secs_f64();
-        let mut y = [0.0; N_STATES];
-        assert_eq!(s.get_real(&states, &mut y), Fmi2Status::Ok);
         let mut c = [0; 3];
         assert_eq!(s.get_integer(&counters, &mut c), Fmi2Status::Ok);
-        let run = Run {
-            y: State::from_column_slice(&y),
-            seconds,
-            steps: c[0] as i64,
-            f_evals: c[1] as i64,
-            jacobians: c[2] as i64,
-        };
-        if best.is_none_or(|b| run.seconds < b.seconds) {
+        let run = Run { y1, seconds, steps: c[0] as i64, f_evals: c[1] as i64, jacobians: c[2] as i64 };
+        if best.as_ref().is_none_or(|b| run.seconds < b.seconds) {
             best = Some(run);
         }
     }
@@ -254,26 +263,31 @@ fn our_run(lib: &Library, tol: f64, span: f64, repeats: usize) -> Run {
 }
 
 /// Classical RK4 with fixed step h over `span` from rest.
-fn rk4(model: &VibrationTable, span: f64, h: f64) -> State {
+fn rk4(model: &VibrationTable, span: f64, h: f64) -> Vec<f64> {
     let inputs = Inputs::default();
     let f = |y: &State| model.derivatives(y, &inputs);
-    let n = (span / h).round() as usize;
+    let n = (span / DT).round() as usize;
+    let per_point = (DT / h).round() as usize;
     let mut y = State::zeros();
+    let mut y1 = vec![0.0];
     for _ in 0..n {
-        let k1 = f(&y);
-        let k2 = f(&(y + k1 * (h / 2.0)));
-        let k3 = f(&(y + k2 * (h / 2.0)));
-        let k4 = f(&(y + k3 * h));
-        y += (k1 + (k2 + k3) * 2.0 + k4) * (h / 6.0);
+        for _ in 0..per_point {
+            let k1 = f(&y);
+            let k2 = f(&(y + k1 * (h / 2.0)));
+            let k3 = f(&(y + k2 * (h / 2.0)));
+            let k4 = f(&(y + k3 * h));
+            y += (k1 + (k2 + k3) * 2.0 + k4) * (h / 6.0);
+        }
+        y1.push(y[idx::Y1]);
     }
-    y
+    y1
 }
 
-/// The benchmark's error measure of `y` against `reference` (see the module text).
-fn error(y: &State, reference: &State) -> f64 {
-    let phase = (y[idx::PHI2] - reference[idx::PHI2]).abs();
-    let y1 = (y[idx::Y1] - reference[idx::Y1]).abs() / Y1_AMPLITUDE;
-    phase.max(y1)
+/// The benchmark's error measure of `y1` against `reference` on the grid (see the module text).
+fn error(y1: &[f64], reference: &[f64]) -> f64 {
+    assert_eq!(y1.len(), reference.len(), "output grids differ");
+    let amplitude = reference.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    y1.iter().zip(reference).fold(0.0f64, |m, (a, b)| m.max((a - b).abs())) / amplitude
 }
 
 /// log-log interpolation of the cost at `target` error over (error, seconds) points; None when
@@ -436,25 +450,23 @@ fn main() -> Result<(), String> {
             let b = s.spawn(|| rk4(&model, span, h / 2.0));
             (a.join().unwrap(), b.join().unwrap())
         });
-        let reference = fine + (fine - coarse) / 15.0;
+        let reference: Vec<f64> = fine.iter().zip(&coarse).map(|(f, c)| f + (f - c) / 15.0).collect();
         println!(
-            "\n{span} s from rest; reference RK4 h = {h:e} and {:e}, extrapolated: phi2 = {:.12} rad, y1 = {:.12e} m; \
+            "\n{span} s from rest, y1 on a {DT} s grid; reference RK4 h = {h:e} and {:e}, extrapolated; \
              its error estimate {:.1e}",
             h / 2.0,
-            reference[idx::PHI2],
-            reference[idx::Y1],
             error(&fine, &coarse) / 15.0
         );
         println!(
             "  {:<30} {:>7} {:>9} {:>9} {:>6} {:>10} {:>9}",
             "method", "tol", "steps", "f evals", "jac", "ms", "error"
         );
-        let names = ["ours: Rodas5P, one fmi2DoStep", "CVODE BDF, DQ Jacobian", "CVODE BDF, exact Jacobian"];
+        let names = ["ours: Rodas5P, DoStep per point", "CVODE BDF, DQ Jacobian", "CVODE BDF, exact Jacobian"];
         // The three methods run in turn, `repeats` rounds, each keeping its best time: a slow
         // moment of this shared machine then costs every method alike.
         let mut runs: Vec<Vec<Run>> = vec![vec![]; 3];
         for &tol in &TOLERANCES {
-            let mut best: [Option<Run>; 3] = [None; 3];
+            let mut best: [Option<Run>; 3] = [None, None, None];
             for _ in 0..repeats {
                 let round = [
                     our_run(&lib, tol, span, 1),
@@ -462,7 +474,7 @@ fn main() -> Result<(), String> {
                     cvode_run(&cv, &model, tol, span, true, 1),
                 ];
                 for (b, r) in best.iter_mut().zip(round) {
-                    if b.is_none_or(|b| r.seconds < b.seconds) {
+                    if b.as_ref().is_none_or(|b| r.seconds < b.seconds) {
                         *b = Some(r);
                     }
                 }
@@ -475,7 +487,7 @@ fn main() -> Result<(), String> {
         for (m, name) in names.into_iter().enumerate() {
             let mut points = vec![];
             for (run, &tol) in runs[m].iter().zip(&TOLERANCES) {
-                let err = error(&run.y, &reference);
+                let err = error(&run.y1, &reference);
                 points.push((err, run.seconds));
                 csv += &format!(
                     "{span},\"{name}\",{tol:e},{},{},{},{:.4},{err:.4e}\n",

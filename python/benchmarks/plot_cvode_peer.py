@@ -22,7 +22,7 @@ def main():
     spans = sorted({float(r["span_s"]) for r in rows})
     fig, axes = plt.subplots(1, len(spans), figsize=(6 * len(spans), 4.6))
     for ax, span in zip(axes if len(spans) > 1 else [axes], spans):
-        for method, style in [("ours: Rodas5P, one fmi2DoStep", "o-"), ("CVODE BDF, DQ Jacobian", "s--"),
+        for method, style in [("ours: Rodas5P, DoStep per point", "o-"), ("CVODE BDF, DQ Jacobian", "s--"),
                               ("CVODE BDF, exact Jacobian", "^--")]:
             pts = [(float(r["error"]), float(r["milliseconds"]), float(r["tolerance"])) for r in rows
                    if float(r["span_s"]) == span and r["method"] == method]
@@ -30,7 +30,7 @@ def main():
             for e, ms, tol in pts:
                 ax.annotate(f"{tol:.0e}", (e, ms), fontsize=6, alpha=0.6, xytext=(3, 3), textcoords="offset points")
         ax.axvline(1e-6, color="k", lw=0.6, ls=":")
-        ax.set_xlabel("error at the end (shaft angle abs. [rad], y1 / amplitude)")
+        ax.set_xlabel("largest error of y1 on the 0.01 s grid / amplitude")
         ax.set_ylabel("wall time [ms]")
         ax.set_title(f"{span:g} s from rest, same process, same model function")
         ax.grid(alpha=0.3, which="both")
