@@ -118,15 +118,19 @@ def test_the_two_independent_derivations_agree_in_the_small_angle_model():
             assert np.max(np.abs(fa - fb) / (np.abs(fa) + 1e-12)) < 1e-12, opts
 
 
+@pytest.mark.parametrize("method", [0, 3], ids=["Rodas5P", "auto"])
 @pytest.mark.parametrize("name", list(CASES))
-def test_every_model_variant_agrees_with_an_independent_reference(fmu_path, nominal, name):
+def test_every_model_variant_agrees_with_an_independent_reference(fmu_path, nominal, name, method):
     """A 1 s start-up of each model variant (supply laws of notes 4b, printed gravity, exact
-    kinematics) against the Lagrange-derived reference solved by DOP853 at rtol 1e-11."""
-    case = CASES[name]
+    kinematics) against the Lagrange-derived reference solved by DOP853 at rtol 1e-11, with the
+    default stepper and with solver_method auto (issue 21)."""
+    case = dict(CASES[name], solver_method=method)
     t_end = 1.0
     y0 = np.zeros(12)
     params = {}
     for key, value in case.items():
+        if key == "solver_method":
+            continue
         if key in STATE_INDEX:
             y0[STATE_INDEX[key]] = value
         else:
