@@ -113,8 +113,9 @@ pub fn with_instance<S: From<Status>>(
 /// As [`with_instance`], for a body that refuses before it changes anything (it checks all its
 /// arguments first) and changes neither the parameters nor the inputs: Model Exchange's
 /// per-evaluation calls (set time, set states, get states or derivatives), which a tool's own
-/// solver makes for every f. Such a call needs no copy of the instance to undo a refusal, and
-/// keeps the instance's cached derivatives, which every other call drops (issue 21).
+/// solver makes for every f, and the getters, which a master calls after every step. Such a call
+/// needs no copy of the instance to undo a refusal, and keeps the instance's cached derivatives,
+/// which every other call drops (issue 21).
 pub fn with_instance_checked_first<S: From<Status>>(
     c: Handle,
     function: &str,

@@ -229,7 +229,7 @@ macro_rules! getter {
             nvr: usize,
             value: *mut $ty,
         ) -> Fmi2Status {
-            with_instance(
+            with_instance_checked_first(
                 c,
                 stringify!($fname),
                 masks::GET_VALUES,

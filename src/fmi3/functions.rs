@@ -358,7 +358,7 @@ macro_rules! getter {
                 "valueReferences = {}, nValues = {n_values}",
                 Shown(unsafe { slice(value_references, n_value_references) })
             );
-            with_instance(instance, stringify!($fname), masks::GET_VALUES, args, |inst| {
+            with_instance_checked_first(instance, stringify!($fname), masks::GET_VALUES, args, |inst| {
                 scalars(n_value_references, n_values)?;
                 let Some(vrs) = (unsafe { slice(value_references, n_value_references) }) else {
                     return null_argument("valueReferences");
