@@ -421,6 +421,26 @@ impl<const N: usize> Rosenbrock<N> {
         Ok((size, last, h, h_min))
     }
 
+    /// After a rejected attempt of size h with error `err`: the size to try next, `controlled(h)`
+    /// for a finite error, a fifth of h for a non-finite one, which ends in an error once h is
+    /// near the smallest size the time resolves.
+    fn rejected(
+        &mut self,
+        err: f64,
+        h: f64,
+        h_min: f64,
+        controlled: impl FnOnce(f64) -> f64,
+    ) -> Result<f64, StepError> {
+        self.stats.rejected_steps += 1;
+        if err.is_finite() {
+            Ok(controlled(h))
+        } else if h < h_min * 1e3 {
+            Err(StepError::NonFinite { t: self.t })
+        } else {
+            Ok(h * FAC_MIN)
+        }
+    }
+
     /// Take an accepted step of size h to `y1`: the controller's proposal `h_new` kept no larger
     /// than h after a rejection, and no smaller than the planned size after a shortened landing.
     #[allow(clippy::too_many_arguments)]
@@ -511,16 +531,16 @@ impl<const N: usize> Rosenbrock<N> {
                 }
                 return Ok(());
             }
-            self.stats.rejected_steps += 1;
-            if !err.is_finite() {
-                if h < h_min * 1e3 {
-                    return Err(StepError::NonFinite { t: self.t });
-                }
-                h *= FAC_MIN;
-            } else {
+            // The very first attempt failing says the starting estimate was far off: a tenth.
+            let first_attempt = self.stats.accepted_steps == 0 && !rejected_before;
+            h = self.rejected(err, h, h_min, |h| {
                 let fac = (crate::math::powf(err, 1.0 / q) / SAFETY).clamp(1.0 / FAC_MAX, 1.0 / FAC_MIN);
-                h = if self.stats.accepted_steps == 0 && !rejected_before { h * 0.1 } else { h / fac };
-            }
+                if first_attempt {
+                    h * 0.1
+                } else {
+                    h / fac
+                }
+            })?;
             rejected_before = true;
         }
     }
@@ -561,15 +581,7 @@ impl<const N: usize> Rosenbrock<N> {
                 self.stiffness_test(step.h_lambda);
                 return Ok(step.f1);
             }
-            self.stats.rejected_steps += 1;
-            if !err.is_finite() {
-                if h < h_min * 1e3 {
-                    return Err(StepError::NonFinite { t: self.t });
-                }
-                h *= FAC_MIN;
-            } else {
-                h /= (crate::math::powf(err, 1.0 / 8.0) / SAFETY).min(1.0 / FAC1);
-            }
+            h = self.rejected(err, h, h_min, |h| h / (crate::math::powf(err, 1.0 / 8.0) / SAFETY).min(1.0 / FAC1))?;
             rejected_before = true;
         }
     }
