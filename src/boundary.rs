@@ -389,12 +389,29 @@ pub unsafe fn get_state(c: Handle, inst: &Instance, slot: *mut *mut c_void, func
     if slot.is_null() {
         return null_argument("FMUState");
     }
-    // SAFETY: non-null, by the caller's contract; the slot's value is read, never followed.
+    // SAFETY: non-null, by the caller's contract.
+    unsafe { store_in_slot(c, inst, slot, inst.now, function) }
+}
+
+/// Store `snapshot` for Get and DeSerialize where the importer's slot says: in the state its
+/// variable holds (or a new one), or, for a handle passed where its address belongs, in the
+/// state that handle names.
+///
+/// # Safety
+/// As for [`slot`].
+unsafe fn store_in_slot(
+    c: Handle,
+    inst: &Instance,
+    slot: *mut *mut c_void,
+    snapshot: Snapshot,
+    function: &str,
+) -> Answer {
+    // SAFETY: by the caller's contract; the slot's value is read, never followed.
     match unsafe { self::slot(slot) } {
-        Slot::Address(slot) => store(c, slot, inst.now),
+        Slot::Address(slot) => store(c, slot, snapshot),
         Slot::Handle(handle) => {
-            own_handle(inst, c, handle, function, "saved the state into the state it names")?;
-            store(c, &mut (handle as *mut c_void), inst.now);
+            own_handle(inst, c, handle, function, "stored the state in the state it names")?;
+            store(c, &mut (handle as *mut c_void), snapshot);
         }
     }
     Ok(())
@@ -494,15 +511,8 @@ pub unsafe fn deserialize_state(
         return null_argument("serializedState");
     };
     let snapshot = serialize::deserialize(data).or_else(|e| refuse(format!("refused: {e}")))?;
-    // SAFETY: non-null, by the caller's contract; the slot's value is read, never followed.
-    match unsafe { self::slot(slot) } {
-        Slot::Address(slot) => store(c, slot, snapshot),
-        Slot::Handle(handle) => {
-            own_handle(inst, c, handle, function, "stored the state in the state it names")?;
-            store(c, &mut (handle as *mut c_void), snapshot);
-        }
-    }
-    Ok(())
+    // SAFETY: non-null, by the caller's contract.
+    unsafe { store_in_slot(c, inst, slot, snapshot, function) }
 }
 
 /// Refusal for a function whose subject the FMU does not have (String, Binary, clock, ... variables):

@@ -44,9 +44,7 @@ pub fn tolerances(tol: f64) -> Tolerances<N_STATES> {
 /// every vibration: over a long run that phase error is most of the error in y1. Rodas5P keeps
 /// [`tolerances`] (its results are the released ones); auto, new, controls the phase.
 pub fn absolute_tolerances(tol: f64) -> Tolerances<N_STATES> {
-    let rtol = SVector::<f64, N_STATES>::zeros();
-    let atol = SVector::<f64, N_STATES>::from_iterator(NOMINALS.iter().map(|n| n * tol));
-    Tolerances { rtol, atol }
+    Tolerances { rtol: SVector::zeros(), ..tolerances(tol) }
 }
 
 /// The model as an ODE system over one communication step. Inputs are `inputs + rates (t - t_ref)`

@@ -277,7 +277,7 @@ fn read_snapshot(r: &mut Reader, version: u32) -> Parse<Snapshot> {
     let switch_checks = [
         (auto || !explicit, "DOP853 is active without stiffness switching"),
         (
-            stiff_count < crate::solver::STIFF_TESTS && nonstiff_count <= 6,
+            stiff_count < crate::solver::STIFF_TESTS && nonstiff_count <= crate::solver::NONSTIFF_RUN,
             "the stiffness switch's counters are out of range",
         ),
         (

@@ -326,8 +326,6 @@ pub fn step<const N: usize, S: OdeSystem<N>>(
         last_arg = stage_arg(tab, i, y, &k, h);
         k[i] = sys.rhs(t + tab.c[i] * h, &last_arg);
     }
-    // y1 = y + h sum b k (stage 12's argument, FSAL).
-    let y1 = stage_arg(tab, METHOD_STAGES, y, &k, h);
     let mut bk = SVector::<f64, N>::zeros();
     let mut e3 = SVector::<f64, N>::zeros();
     for ((kj, &b), &er) in k.iter().zip(&tab.b).zip(&tab.er) {
@@ -338,6 +336,10 @@ pub fn step<const N: usize, S: OdeSystem<N>>(
             add_scaled(&mut e3, er, kj);
         }
     }
+    // y1 = y + h sum b k: stage 12's argument (first same as last), whose row of a is b, from the
+    // very sum the error estimate takes (the same terms in the same order as stage_arg's).
+    let mut y1 = *y;
+    add_scaled(&mut y1, h, &bk);
     let mut e5 = bk;
     add_scaled(&mut e5, -tab.bhh[0], &k[0]);
     add_scaled(&mut e5, -tab.bhh[1], &k[8]);

@@ -109,41 +109,46 @@ pub struct DenseSegment<const N: usize> {
 impl<const N: usize> DenseSegment<N> {
     /// State at time t (meant for t in [t0, t0 + h]).
     pub fn value(&self, t: f64) -> SVector<f64, N> {
-        self.value_and_rate(t).0
+        let theta = (t - self.t0) / self.h;
+        if self.explicit {
+            return self.contd8(theta).0;
+        }
+        let k = &self.k;
+        let poly = k[0] + (k[1] + k[2] * theta) * theta;
+        self.y0 * (1.0 - theta) + (self.y1 + poly * (1.0 - theta)) * theta
     }
 
     /// Time derivative of the continuous extension at t.
     pub fn derivative(&self, t: f64) -> SVector<f64, N> {
-        self.value_and_rate(t).1
+        let theta = (t - self.t0) / self.h;
+        if self.explicit {
+            return self.contd8(theta).1;
+        }
+        let k = &self.k;
+        let poly = k[0] + (k[1] + k[2] * theta) * theta;
+        let dpoly = k[1] + k[2] * (2.0 * theta);
+        (self.y1 - self.y0 + poly * (1.0 - 2.0 * theta) + dpoly * (theta * (1.0 - theta))) / self.h
     }
 
-    fn value_and_rate(&self, t: f64) -> (SVector<f64, N>, SVector<f64, N>) {
-        let theta = (t - self.t0) / self.h;
+    /// DOP853's extension at theta and its time derivative.
+    fn contd8(&self, theta: f64) -> (SVector<f64, N>, SVector<f64, N>) {
+        // dop853.f's CONTD8, y0 + s (ydiff + s1 (r3 + s (r4 + s1 (r5 + s (r6 + s1 (r7 + s r8)))))),
+        // s1 = 1 - s, differentiated level by level.
         let k = &self.k;
-        if self.explicit {
-            // dop853.f's CONTD8, y0 + s (ydiff + s1 (r3 + s (r4 + s1 (r5 + s (r6 + s1 (r7 + s r8)))))),
-            // s1 = 1 - s, differentiated level by level.
-            let s1 = 1.0 - theta;
-            let c5 = k[4] + k[5] * theta;
-            let d5 = k[5];
-            let c4 = k[3] + c5 * s1;
-            let d4 = d5 * s1 - c5;
-            let c3 = k[2] + c4 * theta;
-            let d3 = c4 + d4 * theta;
-            let c2 = k[1] + c3 * s1;
-            let d2 = d3 * s1 - c3;
-            let c1 = k[0] + c2 * theta;
-            let d1 = c2 + d2 * theta;
-            let c0 = (self.y1 - self.y0) + c1 * s1;
-            let d0 = d1 * s1 - c1;
-            (self.y0 + c0 * theta, (c0 + d0 * theta) / self.h)
-        } else {
-            let poly = k[0] + (k[1] + k[2] * theta) * theta;
-            let dpoly = k[1] + k[2] * (2.0 * theta);
-            let value = self.y0 * (1.0 - theta) + (self.y1 + poly * (1.0 - theta)) * theta;
-            let rate = (self.y1 - self.y0 + poly * (1.0 - 2.0 * theta) + dpoly * (theta * (1.0 - theta))) / self.h;
-            (value, rate)
-        }
+        let s1 = 1.0 - theta;
+        let c5 = k[4] + k[5] * theta;
+        let d5 = k[5];
+        let c4 = k[3] + c5 * s1;
+        let d4 = d5 * s1 - c5;
+        let c3 = k[2] + c4 * theta;
+        let d3 = c4 + d4 * theta;
+        let c2 = k[1] + c3 * s1;
+        let d2 = d3 * s1 - c3;
+        let c1 = k[0] + c2 * theta;
+        let d1 = c2 + d2 * theta;
+        let c0 = (self.y1 - self.y0) + c1 * s1;
+        let d0 = d1 * s1 - c1;
+        (self.y0 + c0 * theta, (c0 + d0 * theta) / self.h)
     }
 }
 
@@ -157,6 +162,10 @@ pub const DEFAULT_MAX_STEPS_PER_CALL: u64 = 10_000_000;
 /// alone (examples/explicit_peer.rs), 5 cost 5-10 %. A non-stiff problem never comes near it
 /// (at the paper's parameters |h lambda| stays near 1.3).
 pub const STIFF_TESTS: u32 = 5;
+
+/// The run of non-stiff checks that ends a stiffness count (dop853.f's NONSTI = 6 while DOP853
+/// steps) and, while Rodas5P steps, hands back to DOP853.
+pub const NONSTIFF_RUN: u32 = 6;
 
 /// Controller constants (RODAS defaults).
 const SAFETY: f64 = 0.9;
@@ -597,8 +606,8 @@ impl<const N: usize> Rosenbrock<N> {
                 self.switch(false, h_lambda);
             }
         } else {
-            self.nonstiff_count = (self.nonstiff_count + 1).min(6);
-            if self.nonstiff_count >= 6 {
+            self.nonstiff_count = (self.nonstiff_count + 1).min(NONSTIFF_RUN);
+            if self.nonstiff_count >= NONSTIFF_RUN {
                 self.stiff_count = 0;
             }
         }
@@ -615,7 +624,7 @@ impl<const N: usize> Rosenbrock<N> {
         let h_rho = h_next * spectral_radius(jac, increment);
         if h_rho < 3.0 {
             self.nonstiff_count += 1;
-            if self.nonstiff_count >= 6 {
+            if self.nonstiff_count >= NONSTIFF_RUN {
                 self.switch(true, h_rho);
             }
         } else {
