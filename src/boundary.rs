@@ -4,8 +4,9 @@
 //! states with their handles. Together with `fmi2/functions.rs` and `fmi3/functions.rs` this is
 //! the only place of the crate with `unsafe` code.
 
-use crate::instance::{refuse, states, Answer};
-use crate::instance::{serialize, Instance, Snapshot, Status};
+use crate::component::Companion;
+use crate::instance::{refuse, Answer, Api, Refusal};
+use crate::instance::{Instance, Saved, Status};
 use std::collections::{HashMap, HashSet};
 use std::ffi::{c_char, c_void, CStr, CString};
 use std::hash::{BuildHasherDefault, Hasher};
@@ -72,8 +73,67 @@ fn is_registered(c: Handle) -> bool {
     })
 }
 
+/// An instance as the importer holds it: the vibration table or one of its companions (the same
+/// library answers every model identifier of the plant; fmiXInstantiate picks the model by the
+/// GUID / instantiation token of the archive it was loaded from).
+#[allow(clippy::large_enum_variant)] // boxed once per instance; a second box would cost every call
+pub enum Live {
+    Table(Instance),
+    Companion(Companion),
+}
+
+impl Live {
+    /// The instance of the model whose GUID (FMI 3.0: instantiation token) is `guid`: the table
+    /// or one of its companions; the refusal, with the core to log it through, for any other.
+    pub fn for_guid(
+        guid: &str,
+        core: crate::instance::Core,
+        model_exchange: bool,
+    ) -> Result<Live, (crate::instance::Core, String)> {
+        if guid == crate::instance::variables::guid() {
+            return Ok(Live::Table(Instance::with_core(core, model_exchange)));
+        }
+        match crate::component::Kind::by_guid(guid) {
+            Some(kind) => Ok(Live::Companion(Companion::with_core(kind, core, model_exchange))),
+            None => {
+                let known: Vec<String> = std::iter::once(format!(
+                    "{} {}",
+                    crate::instance::variables::MODEL_IDENTIFIER,
+                    crate::instance::variables::guid()
+                ))
+                .chain(crate::component::KINDS.iter().map(|k| format!("{} {}", k.model().identifier(), k.guid())))
+                .collect();
+                let message =
+                    format!("{guid} does not match the GUID of any model of this library ({})", known.join(", "));
+                Err((core, message))
+            }
+        }
+    }
+}
+
+/// What the guarded entry needs of an instance of any model: its call log, its call-sequence
+/// check, its refusal log, and the all-or-nothing undo.
+pub trait Guarded {
+    fn log_call(&self, message: impl FnOnce() -> String);
+    fn log(&self, status: Status, category: &str, message: &str);
+    fn log_refusal(&self, function: &str, refusal: &Refusal);
+    fn check_state(&self, function: &str, mask: u32) -> Answer;
+    fn api(&self) -> Api;
+    /// Keep what a refused call must give back (and drop whatever a call may make stale).
+    fn checkpoint(&mut self) -> Saved;
+    fn rollback(&mut self, saved: Saved);
+    /// A panic in a body: nothing but fmiXFreeInstance is allowed any more.
+    fn make_fatal(&mut self);
+    /// The whole state for fmiXGetFMUState.
+    fn save(&self) -> Saved;
+    /// fmiXSetFMUState: refused (nothing changed) when the state cannot be this instance's.
+    fn restore(&mut self, saved: &Saved) -> Answer;
+    /// fmiXDeSerializeFMUState's parse, for this instance's model.
+    fn deserialize(&self, bytes: &[u8]) -> Answer<Saved>;
+}
+
 /// Hand a new instance to the importer.
-pub fn register(instance: Instance) -> Handle {
+pub fn register(instance: Live) -> Handle {
     let ptr = Box::into_raw(Box::new(instance)) as Handle;
     registry(|set| set.insert(ptr as usize));
     ptr
@@ -88,66 +148,100 @@ pub fn free(c: Handle, function: &str) {
             set.remove(&(c as usize))
         });
     if removed {
-        // SAFETY: it was in the registry, so it is our Box<Instance>, now removed: dropped once.
-        let instance = unsafe { Box::from_raw(c as *mut Instance) };
-        instance.log_call(|| function.to_string());
+        // SAFETY: it was in the registry, so it is our Box<Live>, now removed: dropped once.
+        let instance = unsafe { Box::from_raw(c as *mut Live) };
+        match &*instance {
+            Live::Table(i) => i.log_call(|| function.to_string()),
+            Live::Companion(i) => i.log_call(|| function.to_string()),
+        }
         free_states_of(c);
         let _ = catch_unwind(AssertUnwindSafe(move || drop(instance)));
     }
 }
 
-/// Run `body` on the instance behind `c` if the call is allowed in its state. `args` describes
-/// the call's arguments for category logCalls: `format_args!` only records references, so a
-/// call costs nothing extra while the category is off. The answer converts into the caller's
-/// status type (fmi2Status, fmi3Status).
-pub fn with_instance<S: From<Status>>(
-    c: Handle,
-    function: &str,
-    mask: u32,
-    args: std::fmt::Arguments,
-    body: impl FnOnce(&mut Instance) -> Answer,
-) -> S {
-    S::from(guarded(c, function, mask, args, Entry::Any, body))
+/// Run `body` on the instance behind `c` if the call is allowed in its state:
+/// `with_instance!(c, function, mask, args, |inst| body)`. `args` describes the call's
+/// arguments for category logCalls: `format_args!` only records references, so a call costs
+/// nothing extra while the category is off. The answer converts into the caller's status type
+/// (fmi2Status, fmi3Status). The body is compiled once for each kind of instance ([`Live`]), so
+/// each runs statically dispatched, as fast as if it were the only model.
+macro_rules! with_instance {
+    ($c:expr, $function:expr, $mask:expr, $args:expr, |$inst:pat_param| $body:expr $(,)?) => {
+        $crate::boundary::dispatch(
+            $c,
+            $function,
+            $mask,
+            $args,
+            $crate::boundary::Entry::Any,
+            |$inst: &mut $crate::instance::Instance| $body,
+            |$inst: &mut $crate::component::Companion| $body,
+        )
+    };
 }
+pub(crate) use with_instance;
 
-/// As [`with_instance`], for a body that refuses before it changes anything (it checks all its
+/// As [`with_instance!`], for a body that refuses before it changes anything (it checks all its
 /// arguments first) and changes neither the parameters nor the inputs: Model Exchange's
 /// per-evaluation calls (set time, set states, get states or derivatives), which a tool's own
 /// solver makes for every f, and the getters, which a master calls after every step. Such a call
 /// needs no copy of the instance to undo a refusal, and keeps the instance's cached derivatives,
 /// which every other call drops (issue 21).
-pub fn with_instance_checked_first<S: From<Status>>(
-    c: Handle,
-    function: &str,
-    mask: u32,
-    args: std::fmt::Arguments,
-    body: impl FnOnce(&mut Instance) -> Answer,
-) -> S {
-    S::from(guarded(c, function, mask, args, Entry::RefusesBeforeChanging, body))
+macro_rules! with_instance_checked_first {
+    ($c:expr, $function:expr, $mask:expr, $args:expr, |$inst:pat_param| $body:expr $(,)?) => {
+        $crate::boundary::dispatch(
+            $c,
+            $function,
+            $mask,
+            $args,
+            $crate::boundary::Entry::RefusesBeforeChanging,
+            |$inst: &mut $crate::instance::Instance| $body,
+            |$inst: &mut $crate::component::Companion| $body,
+        )
+    };
 }
+pub(crate) use with_instance_checked_first;
 
-#[derive(PartialEq)]
-enum Entry {
-    Any,
-    RefusesBeforeChanging,
-}
-
-fn guarded(
+/// The entry behind [`with_instance!`]: the pointer check, then the body for the instance's
+/// model.
+#[inline(always)]
+pub fn dispatch<S: From<Status>>(
     c: Handle,
     function: &str,
     mask: u32,
     args: std::fmt::Arguments,
     entry: Entry,
-    body: impl FnOnce(&mut Instance) -> Answer,
-) -> Status {
+    table: impl FnOnce(&mut Instance) -> Answer,
+    companion: impl FnOnce(&mut Companion) -> Answer,
+) -> S {
     if !is_live(c) {
         // No instance, so no logger to tell: the status is all we can give.
-        return Status::Error;
+        return S::from(Status::Error);
     }
-    // SAFETY: `c` is in the registry, so it is a live `Box<Instance>` made by an instantiate
+    // SAFETY: `c` is in the registry, so it is a live `Box<Live>` made by an instantiate
     // function; the importer uses each instance from one thread at a time (FMI 2.0.4 section
     // 2.1.5, FMI 3.0.2 section 2.2.4).
-    let instance = unsafe { &mut *(c as *mut Instance) };
+    let live = unsafe { &mut *(c as *mut Live) };
+    S::from(match live {
+        Live::Table(instance) => guarded(instance, function, mask, args, entry, table),
+        Live::Companion(instance) => guarded(instance, function, mask, args, entry, companion),
+    })
+}
+
+#[derive(PartialEq)]
+pub enum Entry {
+    Any,
+    RefusesBeforeChanging,
+}
+
+#[inline(always)]
+fn guarded<T: Guarded>(
+    instance: &mut T,
+    function: &str,
+    mask: u32,
+    args: std::fmt::Arguments,
+    entry: Entry,
+    body: impl FnOnce(&mut T) -> Answer,
+) -> Status {
     instance.log_call(|| format!("{function}({args})"));
     if let Err(refusal) = instance.check_state(function, mask) {
         instance.log_refusal(function, &refusal);
@@ -158,18 +252,15 @@ fn guarded(
     // means the same ("the FMU is in the same state as before the call", FMI 3.0.2 section
     // 2.2.3); FMI 2.0's does not: a failed FMI 2.0 step moves to Step Failed on purpose.
     // Any other call may change what the derivatives depend on (parameters, inputs, the whole
-    // state through fmiXSetFMUState): the cache goes before it runs.
-    let before = (entry == Entry::Any).then(|| {
-        instance.derivative_cache = None;
-        instance.now
-    });
+    // state through fmiXSetFMUState): the checkpoint drops cached derivatives.
+    let before = (entry == Entry::Any).then(|| instance.checkpoint());
     match catch_unwind(AssertUnwindSafe(|| body(&mut *instance))) {
         Ok(Ok(())) => Status::Ok,
         Ok(Err(refusal)) => {
-            let undone = refusal.status == Status::Error
-                || (refusal.status == Status::Discard && instance.api == crate::instance::Api::Fmi3);
+            let undone =
+                refusal.status == Status::Error || (refusal.status == Status::Discard && instance.api() == Api::Fmi3);
             if let (true, Some(before)) = (undone, before) {
-                instance.now = before;
+                instance.rollback(before);
             }
             instance.log_refusal(function, &refusal);
             refusal.status
@@ -180,7 +271,7 @@ fn guarded(
                 .map(|s| s.to_string())
                 .or_else(|| panic.downcast_ref::<String>().cloned())
                 .unwrap_or_else(|| "unknown panic".into());
-            instance.now.state = states::FATAL;
+            instance.make_fatal();
             instance.log(Status::Fatal, "logStatusError", &format!("{function}: internal error: {what}"));
             Status::Fatal
         }
@@ -284,7 +375,7 @@ impl<T: std::fmt::Debug> std::fmt::Display for Shown<'_, T> {
 /// instance's states are freed with it. Both standards' states live here, with the same rules.
 struct StateRegistry {
     next: u64,
-    live: HashMap<usize, (usize, Box<Snapshot>)>,
+    live: HashMap<usize, (usize, Box<Saved>)>,
 }
 
 static STATES: Mutex<Option<StateRegistry>> = Mutex::new(None);
@@ -296,8 +387,8 @@ fn states_registry<R>(f: impl FnOnce(&mut StateRegistry) -> R) -> R {
     f(guard.get_or_insert_with(|| StateRegistry { next: 0, live: HashMap::new() }))
 }
 
-/// The snapshot behind a live handle.
-fn saved(handle: *mut c_void) -> Answer<Snapshot> {
+/// The state behind a live handle.
+fn saved(handle: *mut c_void) -> Answer<Saved> {
     if handle.is_null() {
         return null_argument("FMUState");
     }
@@ -309,7 +400,7 @@ fn saved(handle: *mut c_void) -> Answer<Snapshot> {
 /// same instance (the importer hands one back for re-use, FMI 2.0.4 section 2.1.8, FMI 3.0.2
 /// section 2.2.6.4), else in a new state whose handle goes to `*slot`. Whatever else the slot held
 /// is never dereferenced.
-fn store(owner: Handle, slot: &mut *mut c_void, snapshot: Snapshot) {
+fn store(owner: Handle, slot: &mut *mut c_void, snapshot: Saved) {
     states_registry(|r| {
         if let Some((state_owner, snap)) = r.live.get_mut(&(*slot as usize)) {
             if *state_owner == owner as usize {
@@ -355,7 +446,7 @@ unsafe fn slot<'a>(slot: *mut *mut c_void) -> Slot<'a> {
 
 /// The live state `handle` of instance `owner`, for a handle passed where its address belongs;
 /// the warning that tolerates the mistake names `function`'s argument as the standard has it.
-fn own_handle(inst: &Instance, owner: Handle, handle: usize, function: &str, done: &str) -> Answer {
+fn own_handle(inst: &impl Guarded, owner: Handle, handle: usize, function: &str, done: &str) -> Answer {
     let known = states_registry(|r| r.live.get(&handle).map(|(state_owner, _)| *state_owner == owner as usize));
     match known {
         None => refuse(format!(
@@ -385,12 +476,12 @@ fn own_handle(inst: &Instance, owner: Handle, handle: usize, function: &str, don
 ///
 /// # Safety
 /// `slot` is null, a state handle, or points to a state slot.
-pub unsafe fn get_state(c: Handle, inst: &Instance, slot: *mut *mut c_void, function: &str) -> Answer {
+pub unsafe fn get_state(c: Handle, inst: &impl Guarded, slot: *mut *mut c_void, function: &str) -> Answer {
     if slot.is_null() {
         return null_argument("FMUState");
     }
     // SAFETY: non-null, by the caller's contract.
-    unsafe { store_in_slot(c, inst, slot, inst.now, function) }
+    unsafe { store_in_slot(c, inst, slot, inst.save(), function) }
 }
 
 /// Store `snapshot` for Get and DeSerialize where the importer's slot says: in the state its
@@ -401,9 +492,9 @@ pub unsafe fn get_state(c: Handle, inst: &Instance, slot: *mut *mut c_void, func
 /// As for [`slot`].
 unsafe fn store_in_slot(
     c: Handle,
-    inst: &Instance,
+    inst: &impl Guarded,
     slot: *mut *mut c_void,
-    snapshot: Snapshot,
+    snapshot: Saved,
     function: &str,
 ) -> Answer {
     // SAFETY: by the caller's contract; the slot's value is read, never followed.
@@ -418,18 +509,15 @@ unsafe fn store_in_slot(
 }
 
 /// fmiXSetFMUState.
-pub fn set_state(inst: &mut Instance, handle: *mut c_void) -> Answer {
-    let snapshot = saved(handle)?;
-    inst.check_snapshot(&snapshot)?;
-    inst.now = snapshot;
-    Ok(())
+pub fn set_state(inst: &mut impl Guarded, handle: *mut c_void) -> Answer {
+    inst.restore(&saved(handle)?)
 }
 
 /// fmiXFreeFMUState.
 ///
 /// # Safety
 /// `slot` is null, a state handle, or points to a state slot.
-pub unsafe fn free_state(c: Handle, inst: &Instance, slot: *mut *mut c_void, function: &str) -> Answer {
+pub unsafe fn free_state(c: Handle, inst: &impl Guarded, slot: *mut *mut c_void, function: &str) -> Answer {
     if slot.is_null() {
         return null_argument("FMUState");
     }
@@ -469,7 +557,7 @@ pub unsafe fn serialized_size(handle: *mut c_void, size: *mut usize) -> Answer {
     }
     let snapshot = saved(handle)?;
     // SAFETY: non-null pointer to the importer's variable.
-    unsafe { *size = serialize::serialize(&snapshot).len() };
+    unsafe { *size = snapshot.to_bytes().len() };
     Ok(())
 }
 
@@ -478,7 +566,7 @@ pub unsafe fn serialized_size(handle: *mut c_void, size: *mut usize) -> Answer {
 /// # Safety
 /// `bytes` points to `size` writable bytes when not null.
 pub unsafe fn serialize_state(handle: *mut c_void, bytes: *mut u8, size: usize, size_function: &str) -> Answer {
-    let data = serialize::serialize(&saved(handle)?);
+    let data = saved(handle)?.to_bytes();
     if size != data.len() {
         return refuse(format!("size = {size}, but the serialized state has {} bytes ({size_function})", data.len()));
     }
@@ -497,7 +585,7 @@ pub unsafe fn serialize_state(handle: *mut c_void, bytes: *mut u8, size: usize, 
 /// state slot.
 pub unsafe fn deserialize_state(
     c: Handle,
-    inst: &Instance,
+    inst: &impl Guarded,
     bytes: *const u8,
     size: usize,
     slot: *mut *mut c_void,
@@ -510,7 +598,7 @@ pub unsafe fn deserialize_state(
     let Some(data) = (unsafe { slice(bytes, size) }) else {
         return null_argument("serializedState");
     };
-    let snapshot = serialize::deserialize(data).or_else(|e| refuse(format!("refused: {e}")))?;
+    let snapshot = inst.deserialize(data)?;
     // SAFETY: non-null, by the caller's contract.
     unsafe { store_in_slot(c, inst, slot, snapshot, function) }
 }

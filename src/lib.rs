@@ -21,6 +21,9 @@
 //! - `boundary` (private), [`fmi2`], [`fmi3`]: the C boundaries and all of the crate's `unsafe`:
 //!   the registry of live instances and FMU states and the one guarded entry (shared), then each
 //!   standard's C types and exported functions, thin translations onto the core.
+//! - [`component`]: the table's companions in a plant (induction-motor drive, frequency
+//!   converter, foundation): small models on one shared instance core, FMUs of their own from
+//!   this same library, picked at instantiation by the archive's GUID.
 //! - [`description`]: modelDescription.xml rendered from the table of variables, with the
 //!   ModelStructure dependencies found from the model's Jacobian.
 //! - [`docs`]: the FMU's documentation page (sketch, equations, variables, start-up plot).
@@ -35,6 +38,7 @@
 
 pub mod analysis;
 mod boundary;
+pub mod component;
 pub mod description;
 pub mod docs;
 pub mod fmi2;

@@ -8,8 +8,7 @@ use super::types::*;
 use crate::boundary::{
     self, null_argument, slice, slice_mut, string, with_instance, with_instance_checked_first, Shown,
 };
-use crate::instance::variables::{self, Binding, Causality, VarType};
-use crate::instance::{refuse, states, Answer, Api, Instance, LogSink, Refusal, Status};
+use crate::instance::{refuse, states, Answer, Api, Core, LogSink, Refusal, Status};
 use std::ffi::{c_char, c_int};
 
 /// Which states each FMI 2.0 function may be called in. Taken from the state machine of the standard
@@ -98,26 +97,29 @@ pub unsafe extern "C" fn fmi2Instantiate(
         let model_exchange = fmu_type == FMI2_MODEL_EXCHANGE;
         let name_shown = name.clone().unwrap_or_else(|| "?".into());
         let sink = log_sink(&callbacks, &name_shown);
-        let instance = Instance::new(name_shown, Api::Fmi2, sink, logging_on != FMI2_FALSE, model_exchange);
-        let fail = |message: String| {
-            instance.log(Status::Error, "logStatusError", &format!("fmi2Instantiate: {message}"));
+        let core = Core::new(name_shown, Api::Fmi2, sink, logging_on != FMI2_FALSE);
+        let fail = |core: &Core, message: String| {
+            core.log(Status::Error, "logStatusError", &format!("fmi2Instantiate: {message}"));
             std::ptr::null_mut()
         };
         match name.as_deref() {
-            None | Some("") => return fail("instanceName must be a non-empty string".into()),
-            _ => {}
-        }
-        match guid.as_deref() {
-            None => return fail("fmuGUID is a null pointer".into()),
-            Some(g) if g != variables::guid() => {
-                return fail(format!("fmuGUID {g} does not match this FMU's GUID {}", variables::guid()));
-            }
+            None | Some("") => return fail(&core, "instanceName must be a non-empty string".into()),
             _ => {}
         }
         if fmu_type != FMI2_COSIMULATION && fmu_type != FMI2_MODEL_EXCHANGE {
-            return fail(format!("fmuType = {fmu_type} is not an fmi2Type"));
+            return fail(&core, format!("fmuType = {fmu_type} is not an fmi2Type"));
         }
-        instance.log_call(|| format!("fmi2Instantiate: {}", instance.name));
+        let Some(guid) = guid else {
+            return fail(&core, "fmuGUID is a null pointer".into());
+        };
+        let instance = match boundary::Live::for_guid(&guid, core, model_exchange) {
+            Ok(live) => live,
+            Err((core, message)) => return fail(&core, format!("fmuGUID {message}")),
+        };
+        match &instance {
+            boundary::Live::Table(i) => i.log_call(|| format!("fmi2Instantiate: {}", i.core.name)),
+            boundary::Live::Companion(i) => i.log_call(|| format!("fmi2Instantiate: {}", i.core.name)),
+        }
         boundary::register(instance)
     }));
     result.unwrap_or(std::ptr::null_mut())
@@ -154,7 +156,7 @@ pub unsafe extern "C" fn fmi2SetDebugLogging(
     n_categories: usize,
     categories: *const Fmi2String,
 ) -> Fmi2Status {
-    with_instance(
+    with_instance!(
         c,
         "fmi2SetDebugLogging",
         masks::SET_DEBUG_LOGGING,
@@ -176,7 +178,7 @@ pub extern "C" fn fmi2SetupExperiment(
     stop_time_defined: Fmi2Boolean,
     stop_time: Fmi2Real,
 ) -> Fmi2Status {
-    with_instance(
+    with_instance!(
         c,
         "fmi2SetupExperiment",
         masks::SETUP_EXPERIMENT,
@@ -194,26 +196,26 @@ pub extern "C" fn fmi2SetupExperiment(
 
 #[no_mangle]
 pub extern "C" fn fmi2EnterInitializationMode(c: Fmi2Component) -> Fmi2Status {
-    with_instance(c, "fmi2EnterInitializationMode", masks::ENTER_INITIALIZATION_MODE, format_args!(""), |inst| {
+    with_instance!(c, "fmi2EnterInitializationMode", masks::ENTER_INITIALIZATION_MODE, format_args!(""), |inst| {
         inst.enter_initialization_mode()
     })
 }
 
 #[no_mangle]
 pub extern "C" fn fmi2ExitInitializationMode(c: Fmi2Component) -> Fmi2Status {
-    with_instance(c, "fmi2ExitInitializationMode", masks::EXIT_INITIALIZATION_MODE, format_args!(""), |inst| {
+    with_instance!(c, "fmi2ExitInitializationMode", masks::EXIT_INITIALIZATION_MODE, format_args!(""), |inst| {
         inst.exit_initialization_mode()
     })
 }
 
 #[no_mangle]
 pub extern "C" fn fmi2Terminate(c: Fmi2Component) -> Fmi2Status {
-    with_instance(c, "fmi2Terminate", masks::TERMINATE, format_args!(""), |inst| inst.terminate())
+    with_instance!(c, "fmi2Terminate", masks::TERMINATE, format_args!(""), |inst| inst.terminate())
 }
 
 #[no_mangle]
 pub extern "C" fn fmi2Reset(c: Fmi2Component) -> Fmi2Status {
-    with_instance(c, "fmi2Reset", masks::RESET, format_args!(""), |inst| inst.reset())
+    with_instance!(c, "fmi2Reset", masks::RESET, format_args!(""), |inst| inst.reset())
 }
 
 // ---- getting and setting values -----------------------------------------------------------
@@ -229,7 +231,7 @@ macro_rules! getter {
             nvr: usize,
             value: *mut $ty,
         ) -> Fmi2Status {
-            with_instance_checked_first(
+            with_instance_checked_first!(
                 c,
                 stringify!($fname),
                 masks::GET_VALUES,
@@ -266,7 +268,7 @@ macro_rules! setter {
                 Shown(unsafe { slice(vr, nvr) }),
                 Shown(unsafe { slice(value, nvr) })
             );
-            with_instance(c, stringify!($fname), $mask, args, |inst| {
+            with_instance!(c, stringify!($fname), $mask, args, |inst| {
                 let Some(vrs) = (unsafe { slice(vr, nvr) }) else {
                     return null_argument("vr");
                 };
@@ -303,7 +305,7 @@ pub unsafe extern "C" fn fmi2GetString(
     nvr: usize,
     value: *mut Fmi2String,
 ) -> Fmi2Status {
-    with_instance(
+    with_instance!(
         c,
         "fmi2GetString",
         masks::GET_VALUES,
@@ -324,7 +326,7 @@ pub unsafe extern "C" fn fmi2SetString(
     nvr: usize,
     value: *const Fmi2String,
 ) -> Fmi2Status {
-    with_instance(
+    with_instance!(
         c,
         "fmi2SetString",
         masks::SET_OTHER,
@@ -343,7 +345,7 @@ pub unsafe extern "C" fn fmi2SetString(
 /// `state` points to an `fmi2FMUstate` slot.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetFMUstate(c: Fmi2Component, state: *mut Fmi2FmuState) -> Fmi2Status {
-    with_instance(c, "fmi2GetFMUstate", masks::FMU_STATE, format_args!("FMUstate slot = {state:?}"), |inst| {
+    with_instance!(c, "fmi2GetFMUstate", masks::FMU_STATE, format_args!("FMUstate slot = {state:?}"), |inst| {
         // SAFETY: the slot as the importer gave it.
         unsafe { boundary::get_state(c, inst, state, "fmi2GetFMUstate") }
     })
@@ -353,7 +355,7 @@ pub unsafe extern "C" fn fmi2GetFMUstate(c: Fmi2Component, state: *mut Fmi2FmuSt
 /// `state` is any value; it is looked up, never dereferenced.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SetFMUstate(c: Fmi2Component, state: Fmi2FmuState) -> Fmi2Status {
-    with_instance(c, "fmi2SetFMUstate", masks::FMU_STATE, format_args!("FMUstate = {state:?}"), |inst| {
+    with_instance!(c, "fmi2SetFMUstate", masks::FMU_STATE, format_args!("FMUstate = {state:?}"), |inst| {
         boundary::set_state(inst, state)
     })
 }
@@ -362,7 +364,7 @@ pub unsafe extern "C" fn fmi2SetFMUstate(c: Fmi2Component, state: Fmi2FmuState) 
 /// `state` points to an `fmi2FMUstate` slot.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2FreeFMUstate(c: Fmi2Component, state: *mut Fmi2FmuState) -> Fmi2Status {
-    with_instance(c, "fmi2FreeFMUstate", masks::FMU_STATE, format_args!("FMUstate slot = {state:?}"), |inst| {
+    with_instance!(c, "fmi2FreeFMUstate", masks::FMU_STATE, format_args!("FMUstate slot = {state:?}"), |inst| {
         // SAFETY: the slot as the importer gave it.
         unsafe { boundary::free_state(c, inst, state, "fmi2FreeFMUstate") }
     })
@@ -376,7 +378,7 @@ pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
     state: Fmi2FmuState,
     size: *mut usize,
 ) -> Fmi2Status {
-    with_instance(c, "fmi2SerializedFMUstateSize", masks::FMU_STATE, format_args!("FMUstate = {state:?}"), |_| {
+    with_instance!(c, "fmi2SerializedFMUstateSize", masks::FMU_STATE, format_args!("FMUstate = {state:?}"), |_| {
         // SAFETY: the pointer as the importer gave it.
         unsafe { boundary::serialized_size(state, size) }
     })
@@ -392,7 +394,7 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(
     size: usize,
 ) -> Fmi2Status {
     let args = format_args!("FMUstate = {state:?}, size = {size}");
-    with_instance(c, "fmi2SerializeFMUstate", masks::FMU_STATE, args, |_| {
+    with_instance!(c, "fmi2SerializeFMUstate", masks::FMU_STATE, args, |_| {
         // SAFETY: size bytes, by the standard's contract.
         unsafe { boundary::serialize_state(state, bytes as *mut u8, size, "fmi2SerializedFMUstateSize") }
     })
@@ -408,7 +410,7 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
     state: *mut Fmi2FmuState,
 ) -> Fmi2Status {
     let args = format_args!("size = {size}, FMUstate slot = {state:?}");
-    with_instance(c, "fmi2DeSerializeFMUstate", masks::FMU_STATE, args, |inst| {
+    with_instance!(c, "fmi2DeSerializeFMUstate", masks::FMU_STATE, args, |inst| {
         // SAFETY: size bytes and a slot, by the standard's contract.
         unsafe { boundary::deserialize_state(c, inst, bytes as *const u8, size, state, "fmi2DeSerializeFMUstate") }
     })
@@ -432,7 +434,7 @@ pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
         Shown(unsafe { slice(known, n_known) }),
         Shown(unsafe { slice(dv_known, n_known) })
     );
-    with_instance(c, "fmi2GetDirectionalDerivative", masks::DIRECTIONAL_DERIVATIVE, args, |inst| {
+    with_instance!(c, "fmi2GetDirectionalDerivative", masks::DIRECTIONAL_DERIVATIVE, args, |inst| {
         // SAFETY: the counts given, by the standard's contract.
         let Some(unknowns) = (unsafe { slice(unknown, n_unknown) }) else { return null_argument("vUnknown_ref") };
         let Some(knowns) = (unsafe { slice(known, n_known) }) else { return null_argument("vKnown_ref") };
@@ -457,7 +459,7 @@ pub struct Fmi2EventInfo {
 
 #[no_mangle]
 pub extern "C" fn fmi2EnterEventMode(c: Fmi2Component) -> Fmi2Status {
-    with_instance(c, "fmi2EnterEventMode", masks::ENTER_EVENT_MODE, format_args!(""), |inst| {
+    with_instance!(c, "fmi2EnterEventMode", masks::ENTER_EVENT_MODE, format_args!(""), |inst| {
         inst.now.state = states::EVENT_MODE;
         Ok(())
     })
@@ -469,7 +471,7 @@ pub extern "C" fn fmi2EnterEventMode(c: Fmi2Component) -> Fmi2Status {
 /// `info` points to a writable fmi2EventInfo.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2NewDiscreteStates(c: Fmi2Component, info: *mut Fmi2EventInfo) -> Fmi2Status {
-    with_instance(c, "fmi2NewDiscreteStates", masks::NEW_DISCRETE_STATES, format_args!(""), |_| {
+    with_instance!(c, "fmi2NewDiscreteStates", masks::NEW_DISCRETE_STATES, format_args!(""), |_| {
         if info.is_null() {
             return null_argument("fmi2eventInfo");
         }
@@ -490,7 +492,7 @@ pub unsafe extern "C" fn fmi2NewDiscreteStates(c: Fmi2Component, info: *mut Fmi2
 
 #[no_mangle]
 pub extern "C" fn fmi2EnterContinuousTimeMode(c: Fmi2Component) -> Fmi2Status {
-    with_instance(c, "fmi2EnterContinuousTimeMode", masks::ENTER_CONTINUOUS_TIME_MODE, format_args!(""), |inst| {
+    with_instance!(c, "fmi2EnterContinuousTimeMode", masks::ENTER_CONTINUOUS_TIME_MODE, format_args!(""), |inst| {
         inst.now.state = states::CONTINUOUS_TIME_MODE;
         Ok(())
     })
@@ -506,7 +508,7 @@ pub unsafe extern "C" fn fmi2CompletedIntegratorStep(
     terminate_simulation: *mut Fmi2Boolean,
 ) -> Fmi2Status {
     let args = format_args!("noSetFMUStatePriorToCurrentPoint = {_no_set_fmu_state_prior}");
-    with_instance(c, "fmi2CompletedIntegratorStep", masks::COMPLETED_INTEGRATOR_STEP, args, |_| {
+    with_instance!(c, "fmi2CompletedIntegratorStep", masks::COMPLETED_INTEGRATOR_STEP, args, |_| {
         if enter_event_mode.is_null() || terminate_simulation.is_null() {
             return null_argument("enterEventMode / terminateSimulation");
         }
@@ -521,7 +523,7 @@ pub unsafe extern "C" fn fmi2CompletedIntegratorStep(
 
 #[no_mangle]
 pub extern "C" fn fmi2SetTime(c: Fmi2Component, time: Fmi2Real) -> Fmi2Status {
-    with_instance_checked_first(c, "fmi2SetTime", masks::SET_TIME, format_args!("time = {time}"), |inst| {
+    with_instance_checked_first!(c, "fmi2SetTime", masks::SET_TIME, format_args!("time = {time}"), |inst| {
         inst.set_time(time)
     })
 }
@@ -540,7 +542,7 @@ macro_rules! state_vector {
         #[no_mangle]
         pub unsafe extern "C" fn $fname(c: Fmi2Component, x: $ptr, nx: usize) -> Fmi2Status {
             let args = format_args!("nx = {nx}, {} = {}", $arg, handed_in($input, x as *const Fmi2Real, nx));
-            with_instance_checked_first(c, stringify!($fname), $mask, args, |inst| {
+            with_instance_checked_first!(c, stringify!($fname), $mask, args, |inst| {
                 // SAFETY: nx elements, by the standard's contract.
                 let Some(v) = (unsafe { $slice(x, nx) }) else { return null_argument($arg) };
                 inst.$method(v)
@@ -592,7 +594,7 @@ state_vector!(
 /// `indicators` points to `ni` elements.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetEventIndicators(c: Fmi2Component, indicators: *mut Fmi2Real, ni: usize) -> Fmi2Status {
-    with_instance(c, "fmi2GetEventIndicators", masks::GET_EVENT_INDICATORS, format_args!("ni = {ni}"), |_| {
+    with_instance!(c, "fmi2GetEventIndicators", masks::GET_EVENT_INDICATORS, format_args!("ni = {ni}"), |_| {
         let _ = indicators;
         if ni == 0 {
             Ok(())
@@ -622,7 +624,7 @@ pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
         Shown(unsafe { slice(order, nvr) }),
         Shown(unsafe { slice(value, nvr) })
     );
-    with_instance(c, "fmi2SetRealInputDerivatives", masks::SET_REAL_INPUT_DERIVATIVES, args, |inst| {
+    with_instance!(c, "fmi2SetRealInputDerivatives", masks::SET_REAL_INPUT_DERIVATIVES, args, |inst| {
         // SAFETY: nvr elements each, by the standard's contract.
         let Some(vrs) = (unsafe { slice(vr, nvr) }) else {
             return null_argument("vr");
@@ -633,28 +635,7 @@ pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
         let Some(values) = (unsafe { slice(value, nvr) }) else {
             return null_argument("value");
         };
-        let mut rates = inst.now.sim.rates;
-        for ((&vr, &order), &value) in vrs.iter().zip(orders).zip(values) {
-            let Some(var) = variables::find(vr).filter(|v| v.ty == VarType::Real) else {
-                return refuse(format!("unknown Real value reference {vr}"));
-            };
-            let Binding::Input(id) = var.binding else {
-                return refuse(format!("{} is not an input", var.name));
-            };
-            debug_assert_eq!(var.causality, Causality::Input);
-            if order != 1 {
-                return refuse(format!(
-                    "derivative order {order} for {}: only order 1 is supported (maxInputDerivativeOrder 1)",
-                    var.name
-                ));
-            }
-            if !value.is_finite() {
-                return refuse(format!("derivative of {} = {value} is not finite", var.name));
-            }
-            rates[id as usize] = value;
-        }
-        inst.now.sim.rates = rates;
-        Ok(())
+        inst.set_input_derivatives(vrs, orders, values)
     })
 }
 
@@ -670,7 +651,7 @@ pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
 ) -> Fmi2Status {
     let args =
         format_args!("vr = {}, order = {}", Shown(unsafe { slice(vr, nvr) }), Shown(unsafe { slice(order, nvr) }));
-    with_instance(c, "fmi2GetRealOutputDerivatives", masks::GET_REAL_OUTPUT_DERIVATIVES, args, |inst| {
+    with_instance!(c, "fmi2GetRealOutputDerivatives", masks::GET_REAL_OUTPUT_DERIVATIVES, args, |inst| {
         // SAFETY: nvr elements each, by the standard's contract.
         let Some(vrs) = (unsafe { slice(vr, nvr) }) else {
             return null_argument("vr");
@@ -695,11 +676,11 @@ pub extern "C" fn fmi2DoStep(
     let args = format_args!(
         "currentCommunicationPoint = {current_communication_point}, communicationStepSize = {communication_step_size}, noSetFMUStatePriorToCurrentPoint = {_no_set_fmu_state_prior}"
     );
-    with_instance(c, "fmi2DoStep", masks::DO_STEP, args, |inst| {
+    with_instance!(c, "fmi2DoStep", masks::DO_STEP, args, |inst| {
         let result = inst.do_step(current_communication_point, communication_step_size);
         // Input derivatives hold for one communication step; afterwards inputs are held again
         // unless the master sets new ones.
-        inst.now.sim.rates = [0.0; crate::model::N_INPUTS];
+        inst.clear_input_derivatives();
         result
     })
 }
@@ -707,7 +688,7 @@ pub extern "C" fn fmi2DoStep(
 #[no_mangle]
 pub extern "C" fn fmi2CancelStep(c: Fmi2Component) -> Fmi2Status {
     // fmi2DoStep never returns fmi2Pending, so the state mask always refuses this call.
-    with_instance(c, "fmi2CancelStep", masks::CANCEL_STEP, format_args!(""), |_| {
+    with_instance!(c, "fmi2CancelStep", masks::CANCEL_STEP, format_args!(""), |_| {
         refuse("no asynchronous step is in progress")
     })
 }
@@ -723,7 +704,7 @@ fn not_available<T>(kind: c_int) -> Answer<T> {
 /// `value` points to a writable status when not null.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetStatus(c: Fmi2Component, kind: c_int, value: *mut c_int) -> Fmi2Status {
-    with_instance(c, "fmi2GetStatus", masks::GET_STATUS, format_args!("s = {kind}"), |_| {
+    with_instance!(c, "fmi2GetStatus", masks::GET_STATUS, format_args!("s = {kind}"), |_| {
         if value.is_null() {
             return null_argument("value");
         }
@@ -735,7 +716,7 @@ pub unsafe extern "C" fn fmi2GetStatus(c: Fmi2Component, kind: c_int, value: *mu
 /// `value` points to a writable real when not null.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetRealStatus(c: Fmi2Component, kind: c_int, value: *mut Fmi2Real) -> Fmi2Status {
-    with_instance(c, "fmi2GetRealStatus", masks::GET_STATUS, format_args!("s = {kind}"), |inst| {
+    with_instance!(c, "fmi2GetRealStatus", masks::GET_STATUS, format_args!("s = {kind}"), |inst| {
         if value.is_null() {
             return null_argument("value");
         }
@@ -753,7 +734,7 @@ pub unsafe extern "C" fn fmi2GetRealStatus(c: Fmi2Component, kind: c_int, value:
 /// `value` points to a writable integer when not null.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetIntegerStatus(c: Fmi2Component, kind: c_int, value: *mut Fmi2Integer) -> Fmi2Status {
-    with_instance(c, "fmi2GetIntegerStatus", masks::GET_STATUS, format_args!("s = {kind}"), |_| {
+    with_instance!(c, "fmi2GetIntegerStatus", masks::GET_STATUS, format_args!("s = {kind}"), |_| {
         if value.is_null() {
             return null_argument("value");
         }
@@ -765,7 +746,7 @@ pub unsafe extern "C" fn fmi2GetIntegerStatus(c: Fmi2Component, kind: c_int, val
 /// `value` points to a writable boolean when not null.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetBooleanStatus(c: Fmi2Component, kind: c_int, value: *mut Fmi2Boolean) -> Fmi2Status {
-    with_instance(c, "fmi2GetBooleanStatus", masks::GET_STATUS, format_args!("s = {kind}"), |inst| {
+    with_instance!(c, "fmi2GetBooleanStatus", masks::GET_STATUS, format_args!("s = {kind}"), |inst| {
         if value.is_null() {
             return null_argument("value");
         }
@@ -783,7 +764,7 @@ pub unsafe extern "C" fn fmi2GetBooleanStatus(c: Fmi2Component, kind: c_int, val
 /// `value` points to a writable string pointer when not null.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetStringStatus(c: Fmi2Component, kind: c_int, value: *mut Fmi2String) -> Fmi2Status {
-    with_instance(c, "fmi2GetStringStatus", masks::GET_STATUS, format_args!("s = {kind}"), |_| {
+    with_instance!(c, "fmi2GetStringStatus", masks::GET_STATUS, format_args!("s = {kind}"), |_| {
         if value.is_null() {
             return null_argument("value");
         }
@@ -802,17 +783,20 @@ mod tests {
     #[test]
     fn a_panic_in_a_body_answers_fatal_and_leaves_only_free_instance() {
         let callbacks = Fmi2CallbackFunctions::none();
-        let guid = std::ffi::CString::new(variables::guid()).unwrap();
+        let guid = std::ffi::CString::new(crate::instance::variables::guid()).unwrap();
         // SAFETY: valid C strings and callbacks that outlive the call.
         let c = unsafe {
             fmi2Instantiate(c"panics".as_ptr(), FMI2_COSIMULATION, guid.as_ptr(), std::ptr::null(), &callbacks, 0, 0)
         };
         assert!(!c.is_null());
         let status: Fmi2Status =
-            with_instance(c, "test", masks::SET_DEBUG_LOGGING, format_args!(""), |_| panic!("boom"));
+            with_instance!(c, "test", masks::SET_DEBUG_LOGGING, format_args!(""), |_| panic!("boom"));
         assert_eq!(status, Fmi2Status::Fatal);
         // SAFETY: c is live (in the registry) and used from this thread only.
-        let state = unsafe { &*(c as *const Instance) }.now.state;
+        let state = match unsafe { &*(c as *const boundary::Live) } {
+            boundary::Live::Table(i) => i.now.state,
+            boundary::Live::Companion(i) => i.now.state,
+        };
         assert_eq!(state, states::FATAL);
         assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), Fmi2Status::Error);
         assert_eq!(fmi2Reset(c), Fmi2Status::Error);

@@ -11,7 +11,7 @@ use super::types::*;
 use crate::boundary::{
     self, null_argument, slice, slice_mut, string, with_instance, with_instance_checked_first, Handle, Shown,
 };
-use crate::instance::{refuse, states, Answer, Api, Instance, LogSink, Status};
+use crate::instance::{refuse, states, Answer, Api, Core, LogSink, Status};
 use std::ffi::{c_char, c_int};
 
 /// Which states each FMI 3.0 function may be called in, from the standard's state machine
@@ -125,35 +125,34 @@ unsafe fn instantiate(
         // SAFETY: null or NUL-terminated strings from the importer.
         let name = unsafe { string(instance_name) };
         let token = unsafe { string(instantiation_token) };
-        let instance = Instance::new(
+        let core = Core::new(
             name.clone().unwrap_or_else(|| "?".into()),
             Api::Fmi3,
             log_sink(environment, log_message),
             flag(logging_on),
-            model_exchange,
         );
-        let fail = |message: String| -> Fmi3Instance {
-            instance.log(Status::Error, "logStatusError", &format!("{function}: {message}"));
+        let fail = |core: &Core, message: String| -> Fmi3Instance {
+            core.log(Status::Error, "logStatusError", &format!("{function}: {message}"));
             std::ptr::null_mut()
         };
         // FMI 3.0.2 section 2.3.1: "must have at least one character that is not a white space".
         if name.as_deref().is_none_or(|n| n.trim().is_empty()) {
-            return fail("instanceName must be a non-empty string that is not only white space".into());
+            return fail(&core, "instanceName must be a non-empty string that is not only white space".into());
         }
-        match token.as_deref() {
-            None => return fail("instantiationToken is a null pointer".into()),
-            Some(t) if t != crate::instance::variables::guid() => {
-                return fail(format!(
-                    "instantiationToken {t} does not match this FMU's {}",
-                    crate::instance::variables::guid()
-                ));
-            }
-            _ => {}
-        }
+        let Some(token) = token else {
+            return fail(&core, "instantiationToken is a null pointer".into());
+        };
         if let Some(reason) = refusal {
-            return fail(reason);
+            return fail(&core, reason);
         }
-        instance.log_call(|| format!("{function}: {}", instance.name));
+        let instance = match boundary::Live::for_guid(&token, core, model_exchange) {
+            Ok(live) => live,
+            Err((core, message)) => return fail(&core, format!("instantiationToken {message}")),
+        };
+        match &instance {
+            boundary::Live::Table(i) => i.log_call(|| format!("{function}: {}", i.core.name)),
+            boundary::Live::Companion(i) => i.log_call(|| format!("{function}: {}", i.core.name)),
+        }
         boundary::register(instance)
     })
 }
@@ -279,7 +278,7 @@ pub unsafe extern "C" fn fmi3SetDebugLogging(
     categories: *const Fmi3String,
 ) -> Fmi3Status {
     let args = format_args!("loggingOn = {logging_on}, nCategories = {n_categories}");
-    with_instance(instance, "fmi3SetDebugLogging", masks::SET_DEBUG_LOGGING, args, |inst| {
+    with_instance!(instance, "fmi3SetDebugLogging", masks::SET_DEBUG_LOGGING, args, |inst| {
         // SAFETY: n_categories entries by the standard's contract.
         let names = unsafe { boundary::categories(categories, n_categories) }?;
         inst.set_debug_logging(flag(logging_on), &names)
@@ -303,7 +302,7 @@ pub extern "C" fn fmi3EnterInitializationMode(
         "toleranceDefined = {tolerance_defined}, tolerance = {tolerance}, startTime = {start_time}, \
          stopTimeDefined = {stop_time_defined}, stopTime = {stop_time}"
     );
-    with_instance(instance, "fmi3EnterInitializationMode", masks::ENTER_INITIALIZATION_MODE, args, |inst| {
+    with_instance!(instance, "fmi3EnterInitializationMode", masks::ENTER_INITIALIZATION_MODE, args, |inst| {
         inst.setup_experiment(
             flag(tolerance_defined).then_some(tolerance),
             start_time,
@@ -315,14 +314,14 @@ pub extern "C" fn fmi3EnterInitializationMode(
 
 #[no_mangle]
 pub extern "C" fn fmi3ExitInitializationMode(instance: Fmi3Instance) -> Fmi3Status {
-    with_instance(instance, "fmi3ExitInitializationMode", masks::EXIT_INITIALIZATION_MODE, format_args!(""), |inst| {
+    with_instance!(instance, "fmi3ExitInitializationMode", masks::EXIT_INITIALIZATION_MODE, format_args!(""), |inst| {
         inst.exit_initialization_mode()
     })
 }
 
 #[no_mangle]
 pub extern "C" fn fmi3EnterEventMode(instance: Fmi3Instance) -> Fmi3Status {
-    with_instance(instance, "fmi3EnterEventMode", masks::ENTER_EVENT_MODE, format_args!(""), |inst| {
+    with_instance!(instance, "fmi3EnterEventMode", masks::ENTER_EVENT_MODE, format_args!(""), |inst| {
         inst.now.state = states::EVENT_MODE;
         Ok(())
     })
@@ -330,12 +329,12 @@ pub extern "C" fn fmi3EnterEventMode(instance: Fmi3Instance) -> Fmi3Status {
 
 #[no_mangle]
 pub extern "C" fn fmi3Terminate(instance: Fmi3Instance) -> Fmi3Status {
-    with_instance(instance, "fmi3Terminate", masks::TERMINATE, format_args!(""), |inst| inst.terminate())
+    with_instance!(instance, "fmi3Terminate", masks::TERMINATE, format_args!(""), |inst| inst.terminate())
 }
 
 #[no_mangle]
 pub extern "C" fn fmi3Reset(instance: Fmi3Instance) -> Fmi3Status {
-    with_instance(instance, "fmi3Reset", masks::RESET, format_args!(""), |inst| inst.reset())
+    with_instance!(instance, "fmi3Reset", masks::RESET, format_args!(""), |inst| inst.reset())
 }
 
 // ---- getting and setting values -----------------------------------------------------------
@@ -358,7 +357,7 @@ macro_rules! getter {
                 "valueReferences = {}, nValues = {n_values}",
                 Shown(unsafe { slice(value_references, n_value_references) })
             );
-            with_instance_checked_first(instance, stringify!($fname), masks::GET_VALUES, args, |inst| {
+            with_instance_checked_first!(instance, stringify!($fname), masks::GET_VALUES, args, |inst| {
                 scalars(n_value_references, n_values)?;
                 let Some(vrs) = (unsafe { slice(value_references, n_value_references) }) else {
                     return null_argument("valueReferences");
@@ -391,7 +390,7 @@ macro_rules! setter {
                 Shown(unsafe { slice(value_references, n_value_references) }),
                 Shown(unsafe { slice(values, n_values) })
             );
-            with_instance(instance, stringify!($fname), $mask, args, |inst| {
+            with_instance!(instance, stringify!($fname), $mask, args, |inst| {
                 scalars(n_value_references, n_values)?;
                 let Some(vrs) = (unsafe { slice(value_references, n_value_references) }) else {
                     return null_argument("valueReferences");
@@ -429,7 +428,7 @@ macro_rules! absent_type {
             n_values: usize,
         ) -> Fmi3Status {
             let args = format_args!("nValueReferences = {n_value_references}");
-            with_instance(instance, stringify!($get), masks::GET_VALUES, args, |_| {
+            with_instance!(instance, stringify!($get), masks::GET_VALUES, args, |_| {
                 // SAFETY: the counts given, by the standard's contract.
                 let vrs = unsafe { slice(value_references, n_value_references) };
                 boundary::none_of_these($name, vrs, unsafe { slice_mut(values, n_values) }.is_some())
@@ -447,7 +446,7 @@ macro_rules! absent_type {
             n_values: usize,
         ) -> Fmi3Status {
             let args = format_args!("nValueReferences = {n_value_references}");
-            with_instance(instance, stringify!($set), masks::SET_OTHER, args, |_| {
+            with_instance!(instance, stringify!($set), masks::SET_OTHER, args, |_| {
                 // SAFETY: the counts given, by the standard's contract.
                 let vrs = unsafe { slice(value_references, n_value_references) };
                 boundary::none_of_these($name, vrs, unsafe { slice(values, n_values) }.is_some())
@@ -477,7 +476,7 @@ pub unsafe extern "C" fn fmi3GetBinary(
     n_values: usize,
 ) -> Fmi3Status {
     let args = format_args!("nValueReferences = {n_value_references}");
-    with_instance(instance, "fmi3GetBinary", masks::GET_VALUES, args, |_| {
+    with_instance!(instance, "fmi3GetBinary", masks::GET_VALUES, args, |_| {
         // SAFETY: the counts given, by the standard's contract.
         let vrs = unsafe { slice(value_references, n_value_references) };
         let given =
@@ -498,7 +497,7 @@ pub unsafe extern "C" fn fmi3SetBinary(
     n_values: usize,
 ) -> Fmi3Status {
     let args = format_args!("nValueReferences = {n_value_references}");
-    with_instance(instance, "fmi3SetBinary", masks::SET_OTHER, args, |_| {
+    with_instance!(instance, "fmi3SetBinary", masks::SET_OTHER, args, |_| {
         // SAFETY: the counts given, by the standard's contract.
         let vrs = unsafe { slice(value_references, n_value_references) };
         let given = unsafe { slice(values, n_values) }.is_some() && unsafe { slice(value_sizes, n_values) }.is_some();
@@ -523,7 +522,7 @@ macro_rules! no_clocks {
         ) -> Fmi3Status {
             $(let _ = $arg;)*
             let args = format_args!("nValueReferences = {n_value_references}");
-            with_instance(instance, stringify!($fname), masks::ABSENT, args, |_| {
+            with_instance!(instance, stringify!($fname), masks::ABSENT, args, |_| {
                 // SAFETY: the count given, by the standard's contract.
                 boundary::none_of_these("Clock", unsafe { slice(value_references, n_value_references) }, true)
             })
@@ -544,7 +543,7 @@ no_clocks!(fmi3SetShiftFraction, counters: *const u64, resolutions: *const u64);
 
 /// A function this FMU does not provide: fmi3Error with the reason, in every live state.
 fn not_provided(instance: Fmi3Instance, function: &str, reason: &str) -> Fmi3Status {
-    with_instance(instance, function, masks::ABSENT, format_args!(""), |_| refuse(reason))
+    with_instance!(instance, function, masks::ABSENT, format_args!(""), |_| refuse(reason))
 }
 
 #[no_mangle]
@@ -600,14 +599,14 @@ pub unsafe extern "C" fn fmi3GetVariableDependencies(
 
 #[no_mangle]
 pub extern "C" fn fmi3EnterConfigurationMode(instance: Fmi3Instance) -> Fmi3Status {
-    with_instance(instance, "fmi3EnterConfigurationMode", masks::ENTER_CONFIGURATION_MODE, format_args!(""), |_| {
+    with_instance!(instance, "fmi3EnterConfigurationMode", masks::ENTER_CONFIGURATION_MODE, format_args!(""), |_| {
         refuse("this FMU has no structural parameters, so there is nothing to configure")
     })
 }
 
 #[no_mangle]
 pub extern "C" fn fmi3ExitConfigurationMode(instance: Fmi3Instance) -> Fmi3Status {
-    with_instance(instance, "fmi3ExitConfigurationMode", masks::EXIT_CONFIGURATION_MODE, format_args!(""), |_| {
+    with_instance!(instance, "fmi3ExitConfigurationMode", masks::EXIT_CONFIGURATION_MODE, format_args!(""), |_| {
         refuse("Configuration Mode is never entered")
     })
 }
@@ -618,7 +617,7 @@ pub extern "C" fn fmi3ExitConfigurationMode(instance: Fmi3Instance) -> Fmi3Statu
 /// `state` points to an `fmi3FMUState` slot.
 #[no_mangle]
 pub unsafe extern "C" fn fmi3GetFMUState(instance: Fmi3Instance, state: *mut Fmi3FmuState) -> Fmi3Status {
-    with_instance(instance, "fmi3GetFMUState", masks::FMU_STATE, format_args!("FMUState slot = {state:?}"), |inst| {
+    with_instance!(instance, "fmi3GetFMUState", masks::FMU_STATE, format_args!("FMUState slot = {state:?}"), |inst| {
         // SAFETY: the slot as the importer gave it.
         unsafe { boundary::get_state(instance, inst, state, "fmi3GetFMUState") }
     })
@@ -628,7 +627,7 @@ pub unsafe extern "C" fn fmi3GetFMUState(instance: Fmi3Instance, state: *mut Fmi
 /// `state` is any value; it is looked up, never dereferenced.
 #[no_mangle]
 pub unsafe extern "C" fn fmi3SetFMUState(instance: Fmi3Instance, state: Fmi3FmuState) -> Fmi3Status {
-    with_instance(instance, "fmi3SetFMUState", masks::FMU_STATE, format_args!("FMUState = {state:?}"), |inst| {
+    with_instance!(instance, "fmi3SetFMUState", masks::FMU_STATE, format_args!("FMUState = {state:?}"), |inst| {
         boundary::set_state(inst, state)
     })
 }
@@ -637,7 +636,7 @@ pub unsafe extern "C" fn fmi3SetFMUState(instance: Fmi3Instance, state: Fmi3FmuS
 /// `state` points to an `fmi3FMUState` slot.
 #[no_mangle]
 pub unsafe extern "C" fn fmi3FreeFMUState(instance: Fmi3Instance, state: *mut Fmi3FmuState) -> Fmi3Status {
-    with_instance(instance, "fmi3FreeFMUState", masks::FMU_STATE, format_args!("FMUState slot = {state:?}"), |inst| {
+    with_instance!(instance, "fmi3FreeFMUState", masks::FMU_STATE, format_args!("FMUState slot = {state:?}"), |inst| {
         // SAFETY: the slot as the importer gave it.
         unsafe { boundary::free_state(instance, inst, state, "fmi3FreeFMUState") }
     })
@@ -652,7 +651,7 @@ pub unsafe extern "C" fn fmi3SerializedFMUStateSize(
     size: *mut usize,
 ) -> Fmi3Status {
     let args = format_args!("FMUState = {state:?}");
-    with_instance(instance, "fmi3SerializedFMUStateSize", masks::FMU_STATE, args, |_| {
+    with_instance!(instance, "fmi3SerializedFMUStateSize", masks::FMU_STATE, args, |_| {
         // SAFETY: the pointer as the importer gave it.
         unsafe { boundary::serialized_size(state, size) }
     })
@@ -668,7 +667,7 @@ pub unsafe extern "C" fn fmi3SerializeFMUState(
     size: usize,
 ) -> Fmi3Status {
     let args = format_args!("FMUState = {state:?}, size = {size}");
-    with_instance(instance, "fmi3SerializeFMUState", masks::FMU_STATE, args, |_| {
+    with_instance!(instance, "fmi3SerializeFMUState", masks::FMU_STATE, args, |_| {
         // SAFETY: size bytes, by the standard's contract.
         unsafe { boundary::serialize_state(state, serialized_state, size, "fmi3SerializedFMUStateSize") }
     })
@@ -684,7 +683,7 @@ pub unsafe extern "C" fn fmi3DeserializeFMUState(
     state: *mut Fmi3FmuState,
 ) -> Fmi3Status {
     let args = format_args!("size = {size}, FMUState slot = {state:?}");
-    with_instance(instance, "fmi3DeserializeFMUState", masks::FMU_STATE, args, |inst| {
+    with_instance!(instance, "fmi3DeserializeFMUState", masks::FMU_STATE, args, |inst| {
         // SAFETY: size bytes and a slot, by the standard's contract.
         unsafe { boundary::deserialize_state(instance, inst, serialized_state, size, state, "fmi3DeserializeFMUState") }
     })
@@ -751,7 +750,7 @@ macro_rules! partial_derivative {
                 Shown(unsafe { slice(knowns, n_knowns) }),
                 Shown(unsafe { slice(seed, n_seed) })
             );
-            with_instance(instance, stringify!($fname), masks::PARTIAL_DERIVATIVES, args, |inst| {
+            with_instance!(instance, stringify!($fname), masks::PARTIAL_DERIVATIVES, args, |inst| {
                 // SAFETY: as the importer gave them.
                 let (u, k, s, out) = unsafe {
                     derivative_arguments(
@@ -806,7 +805,7 @@ pub unsafe extern "C" fn fmi3UpdateDiscreteStates(
     next_event_time_defined: *mut Fmi3Boolean,
     next_event_time: *mut Fmi3Float64,
 ) -> Fmi3Status {
-    with_instance(instance, "fmi3UpdateDiscreteStates", masks::UPDATE_DISCRETE_STATES, format_args!(""), |_| {
+    with_instance!(instance, "fmi3UpdateDiscreteStates", masks::UPDATE_DISCRETE_STATES, format_args!(""), |_| {
         if next_event_time.is_null() {
             return null_argument("nextEventTime");
         }
@@ -828,7 +827,7 @@ pub unsafe extern "C" fn fmi3UpdateDiscreteStates(
 #[no_mangle]
 pub extern "C" fn fmi3EnterContinuousTimeMode(instance: Fmi3Instance) -> Fmi3Status {
     let mask = masks::ENTER_CONTINUOUS_TIME_MODE;
-    with_instance(instance, "fmi3EnterContinuousTimeMode", mask, format_args!(""), |inst| {
+    with_instance!(instance, "fmi3EnterContinuousTimeMode", mask, format_args!(""), |inst| {
         inst.now.state = states::CONTINUOUS_TIME_MODE;
         Ok(())
     })
@@ -844,7 +843,7 @@ pub unsafe extern "C" fn fmi3CompletedIntegratorStep(
     terminate_simulation: *mut Fmi3Boolean,
 ) -> Fmi3Status {
     let args = format_args!("noSetFMUStatePriorToCurrentPoint = {no_set_fmu_state_prior}");
-    with_instance(instance, "fmi3CompletedIntegratorStep", masks::COMPLETED_INTEGRATOR_STEP, args, |_| {
+    with_instance!(instance, "fmi3CompletedIntegratorStep", masks::COMPLETED_INTEGRATOR_STEP, args, |_| {
         // SAFETY: checked for null inside; the importer's variables.
         unsafe { clear_flags(&[(enter_event_mode, "enterEventMode"), (terminate_simulation, "terminateSimulation")]) }
     })
@@ -852,7 +851,7 @@ pub unsafe extern "C" fn fmi3CompletedIntegratorStep(
 
 #[no_mangle]
 pub extern "C" fn fmi3SetTime(instance: Fmi3Instance, time: Fmi3Float64) -> Fmi3Status {
-    with_instance_checked_first(instance, "fmi3SetTime", masks::SET_TIME, format_args!("time = {time}"), |inst| {
+    with_instance_checked_first!(instance, "fmi3SetTime", masks::SET_TIME, format_args!("time = {time}"), |inst| {
         inst.set_time(time)
     })
 }
@@ -863,7 +862,7 @@ macro_rules! state_vector {
         /// The array points to `n` elements.
         #[no_mangle]
         pub unsafe extern "C" fn $fname(instance: Fmi3Instance, x: $ptr, n: usize) -> Fmi3Status {
-            with_instance_checked_first(instance, stringify!($fname), $mask, format_args!("n = {n}"), |inst| {
+            with_instance_checked_first!(instance, stringify!($fname), $mask, format_args!("n = {n}"), |inst| {
                 // SAFETY: n elements, by the standard's contract.
                 let Some(v) = (unsafe { $slice(x, n) }) else { return null_argument($arg) };
                 inst.$method(v)
@@ -905,7 +904,7 @@ state_vector!(fmi3GetNominalsOfContinuousStates, masks::GET_NOMINALS, *mut f64, 
 #[no_mangle]
 pub unsafe extern "C" fn fmi3GetEventIndicators(instance: Fmi3Instance, indicators: *mut f64, n: usize) -> Fmi3Status {
     let _ = indicators;
-    with_instance(instance, "fmi3GetEventIndicators", masks::GET_CONTINUOUS, format_args!("n = {n}"), |_| {
+    with_instance!(instance, "fmi3GetEventIndicators", masks::GET_CONTINUOUS, format_args!("n = {n}"), |_| {
         if n == 0 {
             Ok(())
         } else {
@@ -918,8 +917,9 @@ pub unsafe extern "C" fn fmi3GetEventIndicators(instance: Fmi3Instance, indicato
 ///
 /// # Safety
 /// `out` is null or points to a writable size.
-unsafe fn number(instance: Handle, function: &str, out: *mut usize, value: usize) -> Fmi3Status {
-    with_instance(instance, function, masks::GET_NUMBER_OF, format_args!(""), |_| {
+unsafe fn number(instance: Handle, function: &str, out: *mut usize, states: bool) -> Fmi3Status {
+    with_instance!(instance, function, masks::GET_NUMBER_OF, format_args!(""), |inst| {
+        let value = if states { inst.n_states() } else { 0 };
         if out.is_null() {
             return null_argument("n");
         }
@@ -934,7 +934,7 @@ unsafe fn number(instance: Handle, function: &str, out: *mut usize, value: usize
 #[no_mangle]
 pub unsafe extern "C" fn fmi3GetNumberOfEventIndicators(instance: Fmi3Instance, n: *mut usize) -> Fmi3Status {
     // SAFETY: as the importer gave it.
-    unsafe { number(instance, "fmi3GetNumberOfEventIndicators", n, 0) }
+    unsafe { number(instance, "fmi3GetNumberOfEventIndicators", n, false) }
 }
 
 /// # Safety
@@ -942,7 +942,7 @@ pub unsafe extern "C" fn fmi3GetNumberOfEventIndicators(instance: Fmi3Instance, 
 #[no_mangle]
 pub unsafe extern "C" fn fmi3GetNumberOfContinuousStates(instance: Fmi3Instance, n: *mut usize) -> Fmi3Status {
     // SAFETY: as the importer gave it.
-    unsafe { number(instance, "fmi3GetNumberOfContinuousStates", n, crate::model::N_STATES) }
+    unsafe { number(instance, "fmi3GetNumberOfContinuousStates", n, true) }
 }
 
 // ---- Co-Simulation ------------------------------------------------------------------------
@@ -951,7 +951,7 @@ pub unsafe extern "C" fn fmi3GetNumberOfContinuousStates(instance: Fmi3Instance,
 pub extern "C" fn fmi3EnterStepMode(instance: Fmi3Instance) -> Fmi3Status {
     // Only from Event Mode, which a Co-Simulation instance of this FMU never enters: the mask
     // refuses the call in every state.
-    with_instance(instance, "fmi3EnterStepMode", masks::ENTER_STEP_MODE, format_args!(""), |_| {
+    with_instance!(instance, "fmi3EnterStepMode", masks::ENTER_STEP_MODE, format_args!(""), |_| {
         refuse("no Event Mode in Co-Simulation (hasEventMode = false)")
     })
 }
@@ -974,7 +974,7 @@ pub unsafe extern "C" fn fmi3GetOutputDerivatives(
         Shown(unsafe { slice(value_references, n_value_references) }),
         Shown(unsafe { slice(orders, n_value_references) })
     );
-    with_instance(instance, "fmi3GetOutputDerivatives", masks::GET_OUTPUT_DERIVATIVES, args, |inst| {
+    with_instance!(instance, "fmi3GetOutputDerivatives", masks::GET_OUTPUT_DERIVATIVES, args, |inst| {
         scalars(n_value_references, n_values)?;
         let Some(vrs) = (unsafe { slice(value_references, n_value_references) }) else {
             return null_argument("valueReferences");
@@ -1005,7 +1005,7 @@ pub unsafe extern "C" fn fmi3DoStep(
         "currentCommunicationPoint = {current_communication_point}, communicationStepSize = \
          {communication_step_size}, noSetFMUStatePriorToCurrentPoint = {no_set_fmu_state_prior}"
     );
-    with_instance(instance, "fmi3DoStep", masks::DO_STEP, args, |inst| {
+    with_instance!(instance, "fmi3DoStep", masks::DO_STEP, args, |inst| {
         if last_successful_time.is_null() {
             return null_argument("lastSuccessfulTime");
         }

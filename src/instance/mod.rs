@@ -7,8 +7,11 @@
 //! second instance). A refused call (illegal in the current state, bad arguments, bad values)
 //! answers Error with a logged reason and changes nothing, so the instance stays usable.
 
+mod core;
 pub mod serialize;
 pub mod variables;
+
+pub use self::core::Core;
 
 use crate::model::{Inputs, Outputs, State, VibrationTable};
 use crate::simulation::{Simulation, SolverSettings};
@@ -187,11 +190,8 @@ pub struct Snapshot {
 }
 
 pub struct Instance {
-    pub name: String,
-    pub api: Api,
-    logger: Option<LogSink>,
-    logging_on: bool,
-    categories: [bool; LOG_CATEGORIES.len()],
+    /// Name, interface and logger: what every model's instance has (`core.rs`).
+    pub core: Core,
     pub now: Snapshot,
     /// The derivatives Model Exchange last asked for, at the current states: a tool may ask
     /// again at the same point (after an output, or through another function), and f is then
@@ -200,10 +200,6 @@ pub struct Instance {
     /// (`boundary::guarded`); fmiXSetTime keeps it (the model is autonomous: in Model Exchange
     /// the inputs are held, there are no input derivatives).
     pub derivative_cache: Option<State>,
-}
-
-fn category_index(name: &str) -> Option<usize> {
-    LOG_CATEGORIES.iter().position(|(c, _)| *c == name)
 }
 
 fn fresh_snapshot(model_exchange: bool) -> Snapshot {
@@ -226,116 +222,40 @@ fn fresh_snapshot(model_exchange: bool) -> Snapshot {
 
 impl Instance {
     pub fn new(name: String, api: Api, logger: Option<LogSink>, logging_on: bool, model_exchange: bool) -> Self {
-        Instance {
-            name,
-            api,
-            logger,
-            logging_on,
-            categories: [logging_on; LOG_CATEGORIES.len()],
-            now: fresh_snapshot(model_exchange),
-            derivative_cache: None,
-        }
+        Self::with_core(Core::new(name, api, logger, logging_on), model_exchange)
     }
 
-    // ---- logging -------------------------------------------------------------------------
+    pub fn with_core(core: Core, model_exchange: bool) -> Self {
+        Instance { core, now: fresh_snapshot(model_exchange), derivative_cache: None }
+    }
 
-    /// Send a message to the importer's logger: problems always, debug messages only where
-    /// switched on.
+    // ---- logging and the call sequence (the shared core) ------------------------------
+
     pub fn log(&self, status: Status, category: &str, message: &str) {
-        let Some(sink) = &self.logger else {
-            return;
-        };
-        let enabled = category_index(category).map(|i| self.categories[i]).unwrap_or(false);
-        if status == Status::Ok && !(self.logging_on && enabled) {
-            return;
-        }
-        sink(status, category, message);
+        self.core.log(status, category, message);
     }
 
     pub fn log_call(&self, message: impl FnOnce() -> String) {
-        if self.logging_on && self.categories[3] {
-            self.log(Status::Ok, "logCalls", &message());
-        }
+        self.core.log_call(message);
     }
 
     pub fn log_refusal(&self, function: &str, refusal: &Refusal) {
-        let category = match refusal.status {
-            Status::Discard => "logStatusDiscard",
-            Status::Warning => "logStatusWarning",
-            _ => "logStatusError",
-        };
-        self.log(refusal.status, category, &format!("{function}: {}", refusal.message));
+        self.core.log_refusal(function, refusal);
     }
 
     pub fn set_debug_logging(&mut self, on: bool, categories: &[String]) -> Answer {
-        if categories.is_empty() {
-            self.logging_on = on;
-            self.categories = [on; LOG_CATEGORIES.len()];
-            return Ok(());
-        }
-        let mut indices = vec![];
-        for c in categories {
-            match category_index(c) {
-                Some(i) => indices.push(i),
-                None => {
-                    let known: Vec<&str> = LOG_CATEGORIES.iter().map(|(c, _)| *c).collect();
-                    return refuse(format!("unknown log category \"{c}\" (known: {})", known.join(", ")));
-                }
-            }
-        }
-        for i in indices {
-            self.categories[i] = on;
-        }
-        if on {
-            self.logging_on = true;
-        }
-        Ok(())
+        self.core.set_debug_logging(on, categories)
     }
-
-    // ---- state machine -------------------------------------------------------------------
 
     /// Is `function` (its mask of allowed states and interface) allowed now? Inlined into every
     /// exported function: the answer is a few bit tests; the refusal's message is built apart.
     #[inline]
     pub fn check_state(&self, function: &str, mask: u32) -> Answer {
-        let wrong_interface =
-            mask & if self.now.model_exchange { states::CO_SIMULATION_ONLY } else { states::MODEL_EXCHANGE_ONLY };
-        if wrong_interface == 0 && self.now.state & mask != 0 {
-            Ok(())
-        } else {
-            self.illegal_call(function, wrong_interface != 0)
-        }
-    }
-
-    #[cold]
-    #[inline(never)]
-    fn illegal_call(&self, function: &str, wrong_interface: bool) -> Answer {
-        if wrong_interface {
-            let this = if self.now.model_exchange { "Model Exchange" } else { "Co-Simulation" };
-            refuse(format!(
-                "Illegal call sequence: {function} is not a function of the {this} interface this instance was made for"
-            ))
-        } else {
-            refuse(format!(
-                "Illegal call sequence: {function} is not allowed in state {}",
-                state_name(self.api, self.now.state)
-            ))
-        }
+        self.core.check_state(self.now.state, self.now.model_exchange, function, mask)
     }
 
     pub fn setup_experiment(&mut self, tolerance: Option<f64>, start: f64, stop: Option<f64>) -> Answer {
-        if !start.is_finite() {
-            return refuse(format!("startTime = {start} is not finite"));
-        }
-        if let Some(tol) = tolerance {
-            crate::simulation::check_tolerance(tol).or_else(refuse)?;
-        }
-        if let Some(stop) = stop {
-            if !(stop.is_finite() && stop >= start) {
-                return refuse(format!("stopTime = {stop} must be finite and not before startTime = {start}"));
-            }
-        }
-        self.now.experiment = Experiment { tolerance, start_time: start, stop_time: stop };
+        self.now.experiment = checked_experiment(tolerance, start, stop)?;
         Ok(())
     }
 
@@ -370,7 +290,7 @@ impl Instance {
             settings.tableau.name,
             if s.experiment.tolerance.is_none() {
                 "from parameter tolerance".to_string()
-            } else if self.api == Api::Fmi2 {
+            } else if self.core.api == Api::Fmi2 {
                 "from fmi2SetupExperiment".to_string()
             } else {
                 "from fmi3EnterInitializationMode".to_string()
@@ -402,7 +322,7 @@ impl Instance {
     }
 
     fn lookup_typed(&self, ty: VarType, fmi3: Option<&str>, vr: u32) -> Answer<&'static Variable> {
-        let (found, expected, actual): (_, &str, fn(&Variable) -> &'static str) = match self.api {
+        let (found, expected, actual): (_, &str, fn(&Variable) -> &'static str) = match self.core.api {
             Api::Fmi2 => (variables::find(vr), ty.name(), |v| v.ty.name()),
             Api::Fmi3 => (
                 variables::find_fmi3(vr),
@@ -415,9 +335,9 @@ impl Instance {
             ),
         };
         match found {
-            None if self.api == Api::Fmi2 => refuse(format!("unknown {expected} value reference {vr}")),
+            None if self.core.api == Api::Fmi2 => refuse(format!("unknown {expected} value reference {vr}")),
             None => refuse(format!("unknown value reference {vr}")),
-            Some(v) if v.ty != ty || (self.api == Api::Fmi3 && fmi3.is_some() && v.fmi3_type() != expected) => {
+            Some(v) if v.ty != ty || (self.core.api == Api::Fmi3 && fmi3.is_some() && v.fmi3_type() != expected) => {
                 refuse(format!("value reference {vr} is {} of type {}, not {expected}", v.name, actual(v)))
             }
             Some(v) => Ok(v),
@@ -544,7 +464,7 @@ impl Instance {
                     refuse(format!(
                         "{} is a tunable parameter: in Continuous-Time Mode only continuous inputs can be set (call {} first)",
                         var.name,
-                        self.api.call("EnterEventMode")
+                        self.core.api.call("EnterEventMode")
                     ))
                 } else {
                     Ok(())
@@ -553,7 +473,7 @@ impl Instance {
             // FMI 3.0.2 section 3.2.1 (Continuous-Time Mode) and 2.3.6 (Event Mode): the
             // importer may set continuous-time states with fmi3SetFloat64 as well.
             _ if matches!(var.binding, Binding::State(_))
-                && self.api == Api::Fmi3
+                && self.core.api == Api::Fmi3
                 && self.now.model_exchange
                 && self.now.state & (states::EVENT_MODE | states::CONTINUOUS_TIME_MODE) != 0 =>
             {
@@ -564,7 +484,7 @@ impl Instance {
                 "{} is a fixed {} and can only be set before {}",
                 var.name,
                 if var.causality == Causality::Parameter { "parameter" } else { "start value" },
-                self.api.call("ExitInitializationMode")
+                self.core.api.call("ExitInitializationMode")
             )),
             _ => Ok(()),
         }
@@ -667,19 +587,8 @@ impl Instance {
     // ---- stepping ------------------------------------------------------------------------
 
     pub fn do_step(&mut self, current: f64, step: f64) -> Answer {
-        if !(step.is_finite() && step > 0.0) {
-            return refuse(format!("communicationStepSize = {step} must be positive and finite"));
-        }
         let t = self.now.sim.time();
-        if !current.is_finite() || (current - t).abs() > 1e-9 * t.abs().max(1.0) {
-            return refuse(format!("currentCommunicationPoint = {current} does not match the FMU's time {t}"));
-        }
-        let target = current + step;
-        if let Some(stop) = self.now.experiment.stop_time {
-            if target > stop + 1e-9 * stop.abs().max(1.0) {
-                return refuse(format!("the step to {target} would pass the stop time {stop}"));
-            }
-        }
+        let target = checked_step(current, step, t, self.now.experiment.stop_time)?;
         if self.now.sim.rates.iter().any(|r| *r != 0.0) {
             // The ramp is linear, so omega0 and u_supply are monotone over the step and
             // psi = u omega_nom/omega0 too (where omega0 > 0): the end point decides.
@@ -694,7 +603,7 @@ impl Instance {
         let before = self.now.sim.integrator.stats;
         let switches_before = self.now.sim.integrator.switches;
         let result = self.now.sim.advance_to(target);
-        if self.now.sim.integrator.switches != switches_before && self.logging_on && self.categories[5] {
+        if self.now.sim.integrator.switches != switches_before && self.core.enabled(5) {
             let integ = &self.now.sim.integrator;
             let (at, h_lambda) = integ.last_switch.unwrap_or((f64::NAN, f64::NAN));
             let (now, why) = if integ.explicit {
@@ -713,7 +622,7 @@ impl Instance {
         }
         match result {
             Ok(()) => {
-                if self.logging_on && self.categories[4] {
+                if self.core.enabled(4) {
                     let s = self.now.sim.integrator.stats;
                     self.log(
                         Status::Ok,
@@ -729,7 +638,7 @@ impl Instance {
                 }
                 Ok(())
             }
-            Err(e) if self.api == Api::Fmi2 => {
+            Err(e) if self.core.api == Api::Fmi2 => {
                 // The stepper cannot go on from here: the slave asks to terminate
                 // (fmi2GetBooleanStatus(fmi2Terminated)); restoring an earlier state clears it.
                 self.now.state = states::STEP_FAILED;
@@ -756,6 +665,40 @@ impl Instance {
                 })
             }
         }
+    }
+
+    /// fmi2SetRealInputDerivatives: first derivatives of inputs for the next step, all or
+    /// nothing.
+    pub fn set_input_derivatives(&mut self, vrs: &[u32], orders: &[i32], values: &[f64]) -> Answer {
+        let mut rates = self.now.sim.rates;
+        for ((&vr, &order), &value) in vrs.iter().zip(orders).zip(values) {
+            let var = self.lookup(VarType::Real, vr)?;
+            let Binding::Input(id) = var.binding else {
+                return refuse(format!("{} is not an input", var.name));
+            };
+            if order != 1 {
+                return refuse(format!(
+                    "derivative order {order} for {}: only order 1 is supported (maxInputDerivativeOrder 1)",
+                    var.name
+                ));
+            }
+            if !value.is_finite() {
+                return refuse(format!("derivative of {} = {value} is not finite", var.name));
+            }
+            rates[id as usize] = value;
+        }
+        self.now.sim.rates = rates;
+        Ok(())
+    }
+
+    /// Input derivatives hold for one communication step; afterwards inputs are held again
+    /// unless the master sets new ones.
+    pub fn clear_input_derivatives(&mut self) {
+        self.now.sim.rates = [0.0; crate::model::N_INPUTS];
+    }
+
+    pub fn n_states(&self) -> usize {
+        crate::model::N_STATES
     }
 
     pub fn last_successful_time(&self) -> f64 {
@@ -799,7 +742,7 @@ impl Instance {
             let message = format!("state {} = {} is not finite", crate::model::STATE_NAMES[i], x[i]);
             // FMI 3.0.2 section 3.2.1 (fmi3SetContinuousStates): "fmi3Discard should be
             // returned if the FMU rejects any of the state values"; nothing is stored either way.
-            let status = if self.api == Api::Fmi3 { Status::Discard } else { Status::Error };
+            let status = if self.core.api == Api::Fmi3 { Status::Discard } else { Status::Error };
             return Err(Refusal { status, message });
         }
         self.now.sim.set_states(x);
@@ -906,19 +849,124 @@ impl Instance {
     /// FMI 2.0 state saved in Step Failed (a state FMI 3.0 does not know) does not restore into an
     /// FMI 3.0 instance.
     pub fn check_snapshot(&self, snapshot: &Snapshot) -> Answer {
-        if snapshot.model_exchange != self.now.model_exchange {
-            return refuse(
-                "the FMU state belongs to an instance of the other interface (Model Exchange / Co-Simulation)",
-            );
+        check_restorable(self.core.api, self.now.model_exchange, snapshot.model_exchange, snapshot.state)
+    }
+}
+
+/// The experiment of fmi2SetupExperiment / fmi3EnterInitializationMode, checked.
+pub fn checked_experiment(tolerance: Option<f64>, start: f64, stop: Option<f64>) -> Answer<Experiment> {
+    if !start.is_finite() {
+        return refuse(format!("startTime = {start} is not finite"));
+    }
+    if let Some(tol) = tolerance {
+        crate::simulation::check_tolerance(tol).or_else(refuse)?;
+    }
+    if let Some(stop) = stop {
+        if !(stop.is_finite() && stop >= start) {
+            return refuse(format!("stopTime = {stop} must be finite and not before startTime = {start}"));
         }
-        let fmi2_only = states::STEP_FAILED | states::STEP_CANCELED | states::STEP_IN_PROGRESS;
-        if self.api == Api::Fmi3 && snapshot.state & fmi2_only != 0 {
-            return refuse(format!(
-                "the FMU state was saved in FMI 2.0's state {}, which FMI 3.0 does not have",
-                state_name(Api::Fmi2, snapshot.state)
-            ));
+    }
+    Ok(Experiment { tolerance, start_time: start, stop_time: stop })
+}
+
+/// The target time of a communication step from `current` by `step`, for an instance at time
+/// `t` with stop time `stop`; refused when the step is not positive, does not start at the
+/// instance's time or passes the stop time.
+pub fn checked_step(current: f64, step: f64, t: f64, stop: Option<f64>) -> Answer<f64> {
+    if !(step.is_finite() && step > 0.0) {
+        return refuse(format!("communicationStepSize = {step} must be positive and finite"));
+    }
+    if !current.is_finite() || (current - t).abs() > 1e-9 * t.abs().max(1.0) {
+        return refuse(format!("currentCommunicationPoint = {current} does not match the FMU's time {t}"));
+    }
+    let target = current + step;
+    if let Some(stop) = stop {
+        if target > stop + 1e-9 * stop.abs().max(1.0) {
+            return refuse(format!("the step to {target} would pass the stop time {stop}"));
         }
+    }
+    Ok(target)
+}
+
+/// May an instance of interface `api`, made for Model Exchange or not (`model_exchange`), take an
+/// FMU state saved in call-sequence state `state` by an instance made for `saved_me`? It must
+/// come from the same interface type and be in a state this standard has: an FMI 2.0 state
+/// saved in Step Failed (a state FMI 3.0 does not know) does not restore into an FMI 3.0
+/// instance.
+pub fn check_restorable(api: Api, model_exchange: bool, saved_me: bool, state: u32) -> Answer {
+    if saved_me != model_exchange {
+        return refuse("the FMU state belongs to an instance of the other interface (Model Exchange / Co-Simulation)");
+    }
+    let fmi2_only = states::STEP_FAILED | states::STEP_CANCELED | states::STEP_IN_PROGRESS;
+    if api == Api::Fmi3 && state & fmi2_only != 0 {
+        return refuse(format!(
+            "the FMU state was saved in FMI 2.0's state {}, which FMI 3.0 does not have",
+            state_name(Api::Fmi2, state)
+        ));
+    }
+    Ok(())
+}
+
+/// A saved FMU state (fmiXGetFMUState) of any model of the plant.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[allow(clippy::large_enum_variant)] // held boxed in the state registry, copied as a whole
+pub enum Saved {
+    Table(Snapshot),
+    Companion(crate::component::CompanionSnapshot),
+}
+
+impl Saved {
+    /// fmiXSerializeFMUState's bytes.
+    pub fn to_bytes(&self) -> Vec<u8> {
+        match self {
+            Saved::Table(s) => serialize::serialize(s),
+            Saved::Companion(s) => crate::component::serialize::serialize(s),
+        }
+    }
+}
+
+impl crate::boundary::Guarded for Instance {
+    fn log_call(&self, message: impl FnOnce() -> String) {
+        self.core.log_call(message);
+    }
+    fn log(&self, status: Status, category: &str, message: &str) {
+        self.core.log(status, category, message);
+    }
+    fn log_refusal(&self, function: &str, refusal: &Refusal) {
+        self.core.log_refusal(function, refusal);
+    }
+    #[inline]
+    fn check_state(&self, function: &str, mask: u32) -> Answer {
+        Instance::check_state(self, function, mask)
+    }
+    fn api(&self) -> Api {
+        self.core.api
+    }
+    fn checkpoint(&mut self) -> Saved {
+        self.derivative_cache = None;
+        Saved::Table(self.now)
+    }
+    fn rollback(&mut self, saved: Saved) {
+        if let Saved::Table(snapshot) = saved {
+            self.now = snapshot;
+        }
+    }
+    fn make_fatal(&mut self) {
+        self.now.state = states::FATAL;
+    }
+    fn save(&self) -> Saved {
+        Saved::Table(self.now)
+    }
+    fn restore(&mut self, saved: &Saved) -> Answer {
+        let Saved::Table(snapshot) = saved else {
+            return refuse(crate::component::OTHER_MODEL);
+        };
+        self.check_snapshot(snapshot)?;
+        self.now = *snapshot;
         Ok(())
+    }
+    fn deserialize(&self, bytes: &[u8]) -> Answer<Saved> {
+        serialize::deserialize(bytes).map(Saved::Table).or_else(|e| refuse(format!("refused: {e}")))
     }
 }
 

@@ -36,69 +36,69 @@ fn fnv1a(bytes: &[u8]) -> u64 {
     hash
 }
 
-struct Writer(Vec<u8>);
+pub(crate) struct Writer(pub(crate) Vec<u8>);
 
 impl Writer {
-    fn u8(&mut self, v: u8) {
+    pub(crate) fn u8(&mut self, v: u8) {
         self.0.push(v);
     }
-    fn bool(&mut self, v: bool) {
+    pub(crate) fn bool(&mut self, v: bool) {
         self.u8(v as u8);
     }
-    fn u32(&mut self, v: u32) {
+    pub(crate) fn u32(&mut self, v: u32) {
         self.0.extend_from_slice(&v.to_le_bytes());
     }
-    fn u64(&mut self, v: u64) {
+    pub(crate) fn u64(&mut self, v: u64) {
         self.0.extend_from_slice(&v.to_le_bytes());
     }
-    fn f64(&mut self, v: f64) {
+    pub(crate) fn f64(&mut self, v: f64) {
         self.0.extend_from_slice(&v.to_le_bytes());
     }
-    fn opt(&mut self, v: Option<f64>) {
+    pub(crate) fn opt(&mut self, v: Option<f64>) {
         self.bool(v.is_some());
         self.f64(v.unwrap_or(0.0));
     }
-    fn vec(&mut self, v: &SVector<f64, N_STATES>) {
+    pub(crate) fn vec(&mut self, v: &SVector<f64, N_STATES>) {
         v.iter().for_each(|&x| self.f64(x));
     }
 }
 
-struct Reader<'a> {
-    bytes: &'a [u8],
-    pos: usize,
+pub(crate) struct Reader<'a> {
+    pub(crate) bytes: &'a [u8],
+    pub(crate) pos: usize,
 }
 
-type Parse<T> = Result<T, String>;
+pub(crate) type Parse<T> = Result<T, String>;
 
 impl Reader<'_> {
-    fn take(&mut self, n: usize) -> Parse<&[u8]> {
+    pub(crate) fn take(&mut self, n: usize) -> Parse<&[u8]> {
         let end = self.pos.checked_add(n).filter(|&e| e <= self.bytes.len()).ok_or("the state ends early")?;
         let s = &self.bytes[self.pos..end];
         self.pos = end;
         Ok(s)
     }
-    fn u8(&mut self) -> Parse<u8> {
+    pub(crate) fn u8(&mut self) -> Parse<u8> {
         Ok(self.take(1)?[0])
     }
-    fn bool(&mut self) -> Parse<bool> {
+    pub(crate) fn bool(&mut self) -> Parse<bool> {
         match self.u8()? {
             0 => Ok(false),
             1 => Ok(true),
             b => Err(format!("byte {b} where a boolean was expected")),
         }
     }
-    fn u32(&mut self) -> Parse<u32> {
+    pub(crate) fn u32(&mut self) -> Parse<u32> {
         Ok(u32::from_le_bytes(self.take(4)?.try_into().unwrap()))
     }
-    fn u64(&mut self) -> Parse<u64> {
+    pub(crate) fn u64(&mut self) -> Parse<u64> {
         Ok(u64::from_le_bytes(self.take(8)?.try_into().unwrap()))
     }
-    fn f64(&mut self) -> Parse<f64> {
+    pub(crate) fn f64(&mut self) -> Parse<f64> {
         Ok(f64::from_le_bytes(self.take(8)?.try_into().unwrap()))
     }
     /// An optional value; an absent one is written as +0.0 and must read so (one byte string
     /// per state: what is accepted serializes back to the same bytes; found by fuzzing).
-    fn opt(&mut self) -> Parse<Option<f64>> {
+    pub(crate) fn opt(&mut self) -> Parse<Option<f64>> {
         let present = self.bool()?;
         let v = self.f64()?;
         if !present && v.to_bits() != 0 {
@@ -106,7 +106,7 @@ impl Reader<'_> {
         }
         Ok(present.then_some(v))
     }
-    fn vec(&mut self) -> Parse<SVector<f64, N_STATES>> {
+    pub(crate) fn vec(&mut self) -> Parse<SVector<f64, N_STATES>> {
         let mut v = SVector::<f64, N_STATES>::zeros();
         for x in v.iter_mut() {
             *x = self.f64()?;
@@ -178,8 +178,8 @@ fn write_snapshot(w: &mut Writer, s: &Snapshot) {
     w.f64(integ.last_switch.map(|(_, hl)| hl).unwrap_or(0.0));
 }
 
-fn read_snapshot(r: &mut Reader, version: u32) -> Parse<Snapshot> {
-    let state = r.u32()?;
+/// A saved call-sequence state, if an instance can be put back into it.
+pub(crate) fn restorable_state(state: u32) -> Parse<u32> {
     let known = [
         states::INSTANTIATED,
         states::INITIALIZATION_MODE,
@@ -191,9 +191,15 @@ fn read_snapshot(r: &mut Reader, version: u32) -> Parse<Snapshot> {
         states::EVENT_MODE,
         states::CONTINUOUS_TIME_MODE,
     ];
-    if !known.contains(&state) {
-        return Err(format!("call-sequence state {state:#x} cannot be restored"));
+    if known.contains(&state) {
+        Ok(state)
+    } else {
+        Err(format!("call-sequence state {state:#x} cannot be restored"))
     }
+}
+
+fn read_snapshot(r: &mut Reader, version: u32) -> Parse<Snapshot> {
+    let state = restorable_state(r.u32()?)?;
     let n_params = r.u32()? as usize;
     if n_params != PARAMETERS.len() {
         return Err(format!("the state has {n_params} parameters, this FMU {}", PARAMETERS.len()));
@@ -376,28 +382,26 @@ pub fn frame(payload: &[u8]) -> Vec<u8> {
     frame_as(payload, FORMAT_VERSION)
 }
 
-/// A payload framed with the given format version (the tests frame older payloads so).
-pub fn frame_as(payload: &[u8], version: u32) -> Vec<u8> {
-    let mut out = Vec::with_capacity(HEADER + payload.len() + TRAILER);
-    out.extend_from_slice(MAGIC);
-    out.extend_from_slice(&version.to_le_bytes());
-    out.extend_from_slice(&(payload.len() as u32).to_le_bytes());
-    out.extend_from_slice(payload);
-    out.extend_from_slice(&fnv1a(payload).to_le_bytes());
-    out
-}
-
-/// Parse and check bytes from [`serialize`]; the error says what is wrong with them.
-pub fn deserialize(bytes: &[u8]) -> Result<Snapshot, String> {
+/// The version and payload of framed bytes with this `magic` and a version in `versions`; the
+/// error says what is wrong with them.
+pub(crate) fn unframe<'a>(
+    bytes: &'a [u8],
+    magic: &[u8; 8],
+    versions: std::ops::RangeInclusive<u32>,
+) -> Result<(u32, &'a [u8]), String> {
     if bytes.len() < HEADER + TRAILER {
         return Err(format!("{} bytes are too few for a serialized FMU state", bytes.len()));
     }
-    if &bytes[..8] != MAGIC {
+    if &bytes[..8] != magic {
         return Err("the bytes are not a serialized state of this FMU (wrong magic)".into());
     }
     let version = u32::from_le_bytes(bytes[8..12].try_into().unwrap());
-    if !(OLDEST_READ..=FORMAT_VERSION).contains(&version) {
-        return Err(format!("format version {version}; this FMU reads versions {OLDEST_READ} to {FORMAT_VERSION}"));
+    if !versions.contains(&version) {
+        return Err(format!(
+            "format version {version}; this FMU reads versions {} to {}",
+            versions.start(),
+            versions.end()
+        ));
     }
     let len = u32::from_le_bytes(bytes[12..16].try_into().unwrap()) as usize;
     if bytes.len() != HEADER + len + TRAILER {
@@ -408,6 +412,29 @@ pub fn deserialize(bytes: &[u8]) -> Result<Snapshot, String> {
     if fnv1a(payload) != sum {
         return Err("checksum mismatch: the state is corrupt".into());
     }
+    Ok((version, payload))
+}
+
+/// A payload framed with the given format version (the tests frame older payloads so).
+pub fn frame_as(payload: &[u8], version: u32) -> Vec<u8> {
+    frame_with(MAGIC, payload, version)
+}
+
+/// The frame of every serialized state of this library: `magic` (the model's), version,
+/// length, payload, checksum.
+pub(crate) fn frame_with(magic: &[u8; 8], payload: &[u8], version: u32) -> Vec<u8> {
+    let mut out = Vec::with_capacity(HEADER + payload.len() + TRAILER);
+    out.extend_from_slice(magic);
+    out.extend_from_slice(&version.to_le_bytes());
+    out.extend_from_slice(&(payload.len() as u32).to_le_bytes());
+    out.extend_from_slice(payload);
+    out.extend_from_slice(&fnv1a(payload).to_le_bytes());
+    out
+}
+
+/// Parse and check bytes from [`serialize`]; the error says what is wrong with them.
+pub fn deserialize(bytes: &[u8]) -> Result<Snapshot, String> {
+    let (version, payload) = unframe(bytes, MAGIC, OLDEST_READ..=FORMAT_VERSION)?;
     let mut reader = Reader { bytes: payload, pos: 0 };
     let snapshot = read_snapshot(&mut reader, version)?;
     if reader.pos != payload.len() {

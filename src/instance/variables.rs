@@ -144,6 +144,12 @@ pub enum Binding {
     Derived(Derived),
     /// The independent variable of FMI 3.0 (`time`): read only.
     Time,
+    /// A companion's parameter, input, computed output or state derivative, by its position in
+    /// the model's list (`component::Model`).
+    ComponentParam(usize),
+    ComponentInput(usize),
+    ComponentOutput(usize),
+    ComponentDerivative(usize),
 }
 
 #[derive(Debug, Clone)]

@@ -1,0 +1,192 @@
+//! `FrequencyConverter`: a V/f frequency converter with a speed controller, the drive's supply.
+//!
+//! A PI controller on the shaft-speed error e = speed_setpoint - speed commands the synchronous
+//! speed, with the setpoint fed forward (the motor runs a little below its synchronous speed;
+//! the integral supplies that slip):
+//!
+//! ```text
+//! c = speed_setpoint + kp e + ki z                      PI command, z the error's integral
+//! r = clamp(c, omega_min, omega_max)                    the converter's frequency range
+//! omega0' = clamp((r - omega0) / T_f, -ramp_rate, ramp_rate)
+//!                                                       first-order response, ramp-limited
+//! u_supply = clamp(omega0 / omega_nom, 0, 1)            V/f, rated voltage at most
+//! z' = e, except 0 while the command is limited (range or ramp) and e would drive it further
+//! ```
+//!
+//! The last line is the anti-windup (conditional integration, Astrom and Hagglund, "Advanced
+//! PID Control", 2006, section 3.5): while the range or the ramp limits the output, the
+//! integral stops growing in the limiting direction, so the speed does not overshoot by the
+//! windup once the limit releases. u_supply = omega0/omega_nom keeps the motor's flux at its
+//! rated value below rated frequency (model-notes 4b: the same breakdown torque at every
+//! frequency) and holds the voltage at rated above it (field weakening).
+
+use super::{CState, Model, Quantity, StateInfo, Values, MAX_OUTPUTS, MAX_STATES};
+use nalgebra::SMatrix;
+
+pub struct Converter;
+
+pub static CONVERTER: Converter = Converter;
+
+const fn q(
+    name: &'static str,
+    unit: &'static str,
+    description: &'static str,
+    start: f64,
+    min: Option<f64>,
+) -> Quantity {
+    Quantity { name, unit, description, start, min, max: None }
+}
+
+const PARAMETERS: [Quantity; 7] = [
+    q("kp", "1", "Proportional gain: synchronous-speed command per unit of speed error", 2.0, Some(0.0)),
+    q("ki", "1/s", "Integral gain of the speed controller", 10.0, Some(0.0)),
+    q("T_f", "s", "Time constant of the converter's frequency response", 0.02, Some(1e-6)),
+    q(
+        "ramp_rate",
+        "rad/s2",
+        "Largest rate of change of the synchronous speed (the converter's ramp)",
+        300.0,
+        Some(1e-6),
+    ),
+    q("omega_min", "rad/s", "Lowest synchronous speed the converter gives", 10.0, Some(1e-6)),
+    q("omega_max", "rad/s", "Highest synchronous speed the converter gives", 360.0, Some(1e-6)),
+    q(
+        "omega_nom",
+        "rad/s",
+        "Rated synchronous speed of the motor: u_supply = omega0/omega_nom up to 1 (V/f)",
+        314.0,
+        Some(1e-6),
+    ),
+];
+
+const INPUTS: [Quantity; 2] = [
+    q("speed_setpoint", "rad/s", "Shaft speed to reach", 0.0, None),
+    q("speed", "rad/s", "Measured shaft speed (the table's phi2_dot)", 0.0, None),
+];
+
+const STATES: [StateInfo; 2] = [
+    StateInfo {
+        quantity: q("omega0", "rad/s", "Synchronous speed of the supply (to the drive's omega0)", 10.0, None),
+        nominal: 300.0,
+        output: true,
+        rate_unit: "rad/s2",
+    },
+    StateInfo {
+        quantity: q("z", "rad", "Integral of the speed error (the PI controller's state)", 0.0, None),
+        nominal: 1.0,
+        output: false,
+        rate_unit: "rad/s",
+    },
+];
+
+const OUTPUTS: [Quantity; 2] = [
+    q("u_supply", "1", "Supply voltage ratio (to the drive's u_supply): omega0/omega_nom, at most 1", 0.0, None),
+    q("omega_command", "rad/s", "The PI command within the frequency range, before the ramp", 0.0, None),
+];
+
+/// The converter's law at one point: (omega0', z', u_supply, range-limited command, whether
+/// the ramp limits, whether the command is within the range).
+struct Law {
+    d_omega0: f64,
+    d_z: f64,
+    u_supply: f64,
+    command: f64,
+    ramp_free: bool,
+    range_free: bool,
+}
+
+fn law(v: &Values, y: &CState) -> Law {
+    let [kp, ki, t_f, ramp, omega_min, omega_max, omega_nom, ..] = v.p;
+    let (setpoint, speed) = (v.u[0], v.u[1]);
+    let (omega0, z) = (y[0], y[1]);
+    let e = setpoint - speed;
+    let c = setpoint + kp * e + ki * z;
+    let r = c.clamp(omega_min, omega_max);
+    let rate = (r - omega0) / t_f;
+    let d_omega0 = rate.clamp(-ramp, ramp);
+    let limited_up = c > omega_max || rate > ramp;
+    let limited_down = c < omega_min || rate < -ramp;
+    let d_z = if (e > 0.0 && limited_up) || (e < 0.0 && limited_down) { 0.0 } else { e };
+    Law {
+        d_omega0,
+        d_z,
+        u_supply: (omega0 / omega_nom).clamp(0.0, 1.0),
+        command: r,
+        ramp_free: rate.abs() < ramp,
+        range_free: (omega_min..=omega_max).contains(&c),
+    }
+}
+
+impl Model for Converter {
+    fn identifier(&self) -> &'static str {
+        "FrequencyConverter"
+    }
+    fn description(&self) -> &'static str {
+        "V/f frequency converter with a PI shaft-speed controller, frequency range, ramp limit and anti-windup: \
+         the supply (omega0, u_supply) of the InductionMotorDrive"
+    }
+    fn states(&self) -> &'static [StateInfo] {
+        &STATES
+    }
+    fn outputs(&self) -> &'static [Quantity] {
+        &OUTPUTS
+    }
+    fn inputs(&self) -> &'static [Quantity] {
+        &INPUTS
+    }
+    fn parameters(&self) -> &'static [Quantity] {
+        &PARAMETERS
+    }
+
+    fn derivatives(&self, v: &Values, y: &CState) -> CState {
+        let l = law(v, y);
+        let mut d = CState::zeros();
+        d[0] = l.d_omega0;
+        d[1] = l.d_z;
+        d
+    }
+
+    fn jacobian(&self, v: &Values, y: &CState) -> SMatrix<f64, MAX_STATES, MAX_STATES> {
+        // Piecewise linear: omega0' = (r - omega0)/T_f where the ramp is free, with
+        // dr/dz = ki where the range is free; z' does not depend on the states.
+        let l = law(v, y);
+        let (ki, t_f) = (v.p[1], v.p[2]);
+        let mut jac = SMatrix::zeros();
+        if l.ramp_free {
+            jac[(0, 0)] = -1.0 / t_f;
+            if l.range_free {
+                jac[(0, 1)] = ki / t_f;
+            }
+        }
+        jac
+    }
+
+    fn output_values(&self, v: &Values, y: &CState) -> [f64; MAX_OUTPUTS] {
+        let l = law(v, y);
+        [l.u_supply, l.command, 0.0, 0.0]
+    }
+
+    fn check(&self, v: &Values) -> Result<(), String> {
+        let (omega_min, omega_max) = (v.p[4], v.p[5]);
+        if omega_min >= omega_max {
+            return Err(format!("omega_min = {omega_min} must lie below omega_max = {omega_max}"));
+        }
+        Ok(())
+    }
+
+    fn generic_point(&self) -> (Values, CState) {
+        // Command 250 + 2*10 + 10*0.5 = 275 within the range, rate (275 - 270)/0.02 = 250 below
+        // the ramp: every dependency shows.
+        let mut v = super::start_values(self);
+        v.u[0] = 250.0;
+        v.u[1] = 240.0;
+        let mut y = CState::zeros();
+        y[0] = 270.0;
+        y[1] = 0.5;
+        (v, y)
+    }
+
+    fn default_experiment(&self) -> (f64, f64) {
+        (4.0, 1e-3)
+    }
+}

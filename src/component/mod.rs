@@ -1,0 +1,795 @@
+//! The companions of the vibration table in a plant: the induction-motor drive, the frequency
+//! converter and the foundation (issue 22), each an FMU of its own built from this same library.
+//!
+//! A companion is a [`Model`]: a small continuous system with Real parameters, inputs, states and
+//! outputs, no events. [`Companion`] is the one instance core all of them share: the same call
+//! sequence, logger and refusal rules as the table's (`instance::Core`, `boundary`), its own
+//! variable table generated from the model's lists, Model Exchange on the model's derivatives,
+//! and Co-Simulation steps by the crate's Rosenbrock stepper (Rodas5P) with the inputs held.
+//! fmiXInstantiate picks the model by the GUID (instantiation token) of the archive; every
+//! archive carries this library under its own model identifier.
+
+pub mod converter;
+pub mod drive;
+pub mod foundation;
+pub mod serialize;
+
+use crate::instance::variables::{guid_of, Binding, Causality, Initial, VarType, Variability, Variable};
+use crate::instance::{
+    refuse, states, Answer, Api, BooleanValue, Core, Experiment, IntegerValue, LogSink, Refusal, Saved, Status,
+};
+use crate::solver::{tableau, FullLu, OdeSystem, Rosenbrock, Tolerances};
+use nalgebra::{SMatrix, SVector};
+use std::sync::OnceLock;
+
+/// Room for the states of the largest companion (the foundation's six). A model with fewer
+/// leaves the rest at zero with zero derivative; see [`tolerances`] for the error norm.
+pub const MAX_STATES: usize = 6;
+/// Room for the parameters and for the inputs of any companion.
+pub const MAX_PARAMS: usize = 10;
+pub const MAX_INPUTS: usize = 4;
+pub const MAX_OUTPUTS: usize = 4;
+
+pub type CState = SVector<f64, MAX_STATES>;
+
+/// Default relative tolerance of a companion's stepper: tighter than the table's 1e-6, since a
+/// companion's steps cost little and the coupling error should be the master's alone.
+pub const DEFAULT_TOLERANCE: f64 = 1e-8;
+
+/// The refusal of a state made by another model's instance.
+pub const OTHER_MODEL: &str = "the FMU state was made by an instance of another model";
+
+/// A named Real quantity of a model: its unit, meaning, start value and admissible range.
+#[derive(Debug, Clone, Copy)]
+pub struct Quantity {
+    pub name: &'static str,
+    pub unit: &'static str,
+    pub description: &'static str,
+    pub start: f64,
+    pub min: Option<f64>,
+    pub max: Option<f64>,
+}
+
+/// A continuous state: its quantity, its nominal magnitude (the stepper's absolute weight and
+/// fmiXGetNominalsOfContinuousStates), and whether it is an output (else a local).
+#[derive(Debug, Clone, Copy)]
+pub struct StateInfo {
+    pub quantity: Quantity,
+    pub nominal: f64,
+    pub output: bool,
+    /// Unit of its time derivative.
+    pub rate_unit: &'static str,
+}
+
+/// The values a model computes with: parameters and inputs in the order of its lists.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Values {
+    pub p: [f64; MAX_PARAMS],
+    pub u: [f64; MAX_INPUTS],
+}
+
+/// A companion model. Everything is given by position in the model's lists.
+pub trait Model: Sync {
+    fn identifier(&self) -> &'static str;
+    fn description(&self) -> &'static str;
+    fn states(&self) -> &'static [StateInfo];
+    /// Outputs computed from states, inputs and parameters (beside the states that are outputs).
+    fn outputs(&self) -> &'static [Quantity];
+    fn inputs(&self) -> &'static [Quantity];
+    fn parameters(&self) -> &'static [Quantity];
+    /// dy/dt; entries past the model's states stay zero.
+    fn derivatives(&self, v: &Values, y: &CState) -> CState;
+    /// d(dy/dt)/dy.
+    fn jacobian(&self, v: &Values, y: &CState) -> SMatrix<f64, MAX_STATES, MAX_STATES>;
+    /// The computed outputs, in the order of [`Model::outputs`].
+    fn output_values(&self, v: &Values, y: &CState) -> [f64; MAX_OUTPUTS];
+    /// Is this an operating point the model means (parameters and inputs together)? Else why not.
+    fn check(&self, v: &Values) -> Result<(), String>;
+    /// A point inside the model's smooth region where every dependency that exists shows (the
+    /// ModelStructure is found there by perturbation): values and states.
+    fn generic_point(&self) -> (Values, CState);
+    /// DefaultExperiment: stop time and step size.
+    fn default_experiment(&self) -> (f64, f64) {
+        (2.0, 1e-3)
+    }
+}
+
+/// The companions, in a fixed order.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Kind {
+    Drive = 0,
+    Converter = 1,
+    Foundation = 2,
+}
+
+pub const KINDS: [Kind; 3] = [Kind::Drive, Kind::Converter, Kind::Foundation];
+
+impl Kind {
+    pub fn model(self) -> &'static dyn Model {
+        match self {
+            Kind::Drive => &drive::DRIVE,
+            Kind::Converter => &converter::CONVERTER,
+            Kind::Foundation => &foundation::FOUNDATION,
+        }
+    }
+
+    /// The companion a model identifier names.
+    pub fn by_identifier(identifier: &str) -> Option<Kind> {
+        KINDS.into_iter().find(|k| k.model().identifier() == identifier)
+    }
+
+    /// The companion whose GUID (instantiation token) this is.
+    pub fn by_guid(guid: &str) -> Option<Kind> {
+        KINDS.into_iter().find(|k| k.guid() == guid)
+    }
+
+    pub fn variables(self) -> &'static [Variable] {
+        &table(self).vars
+    }
+
+    pub fn guid(self) -> &'static str {
+        &table(self).guid
+    }
+
+    /// The variable behind a value reference (FMI 2.0 and 3.0 alike: there is no `time` variable
+    /// in a companion's FMI 2.0 description, and FMI 3.0's `time` is [`Kind::time_vr`]).
+    pub fn find(self, vr: u32) -> Option<&'static Variable> {
+        let vars = self.variables();
+        vr.checked_sub(1).and_then(|i| vars.get(i as usize))
+    }
+
+    /// FMI 3.0's `time`: the number after the last variable.
+    pub fn time_vr(self) -> u32 {
+        self.variables().len() as u32 + 1
+    }
+}
+
+struct Table {
+    vars: Vec<Variable>,
+    guid: String,
+}
+
+static TABLES: [OnceLock<Table>; 3] = [OnceLock::new(), OnceLock::new(), OnceLock::new()];
+
+fn table(kind: Kind) -> &'static Table {
+    TABLES[kind as usize].get_or_init(|| {
+        let vars = build_variables(kind.model());
+        let guid = guid_of(&vars);
+        Table { vars, guid }
+    })
+}
+
+/// The variable table of a companion: states, computed outputs, state derivatives, inputs,
+/// parameters, then `tolerance`; value references 1, 2, ... in this order (the 1-based
+/// positions, as for the table since 0.2.0).
+fn build_variables(model: &dyn Model) -> Vec<Variable> {
+    let mut vars = vec![];
+    let mut push = |name: &'static str,
+                    causality: Causality,
+                    variability: Variability,
+                    initial: Option<Initial>,
+                    binding: Binding,
+                    q: (&'static str, &'static str, Option<f64>, Option<f64>, Option<f64>)| {
+        let (unit, description, start, min, max) = q;
+        vars.push(Variable {
+            name,
+            vr: vars.len() as u32 + 1,
+            ty: VarType::Real,
+            causality,
+            variability,
+            initial,
+            binding,
+            unit,
+            description,
+            start,
+            min,
+            max,
+        });
+    };
+    for (i, s) in model.states().iter().enumerate() {
+        let q = s.quantity;
+        let causality = if s.output { Causality::Output } else { Causality::Local };
+        push(
+            q.name,
+            causality,
+            Variability::Continuous,
+            Some(Initial::Exact),
+            Binding::State(i),
+            (q.unit, q.description, Some(q.start), q.min, q.max),
+        );
+    }
+    for (k, q) in model.outputs().iter().enumerate() {
+        push(
+            q.name,
+            Causality::Output,
+            Variability::Continuous,
+            None,
+            Binding::ComponentOutput(k),
+            (q.unit, q.description, None, q.min, q.max),
+        );
+    }
+    for (i, s) in model.states().iter().enumerate() {
+        let name: &'static str = Box::leak(format!("der_{}", s.quantity.name).into_boxed_str());
+        let description: &'static str = Box::leak(format!("Time derivative of {}", s.quantity.name).into_boxed_str());
+        push(
+            name,
+            Causality::Local,
+            Variability::Continuous,
+            Some(Initial::Calculated),
+            Binding::ComponentDerivative(i),
+            (s.rate_unit, description, None, None, None),
+        );
+    }
+    for (k, q) in model.inputs().iter().enumerate() {
+        push(
+            q.name,
+            Causality::Input,
+            Variability::Continuous,
+            None,
+            Binding::ComponentInput(k),
+            (q.unit, q.description, Some(q.start), q.min, q.max),
+        );
+    }
+    for (k, q) in model.parameters().iter().enumerate() {
+        push(
+            q.name,
+            Causality::Parameter,
+            Variability::Fixed,
+            Some(Initial::Exact),
+            Binding::ComponentParam(k),
+            (q.unit, q.description, Some(q.start), q.min, q.max),
+        );
+    }
+    let (lo, hi) = crate::simulation::TOLERANCE_RANGE;
+    push(
+        "tolerance",
+        Causality::Parameter,
+        Variability::Fixed,
+        Some(Initial::Exact),
+        Binding::Tolerance,
+        (
+            "1",
+            "Relative tolerance of the built-in Rodas5P stepper, used when the master defines none",
+            Some(DEFAULT_TOLERANCE),
+            Some(lo),
+            Some(hi),
+        ),
+    );
+    vars
+}
+
+/// The start values of a model's parameters and inputs.
+pub fn start_values(model: &dyn Model) -> Values {
+    let mut v = Values { p: [0.0; MAX_PARAMS], u: [0.0; MAX_INPUTS] };
+    for (k, q) in model.parameters().iter().enumerate() {
+        v.p[k] = q.start;
+    }
+    for (k, q) in model.inputs().iter().enumerate() {
+        v.u[k] = q.start;
+    }
+    v
+}
+
+/// The start values of a model's states.
+pub fn start_state(model: &dyn Model) -> CState {
+    let mut y = CState::zeros();
+    for (i, s) in model.states().iter().enumerate() {
+        y[i] = s.quantity.start;
+    }
+    y
+}
+
+/// Is `value` within the quantity's range (finite always)? Else the refusal's reason.
+fn check_range(q: &Quantity, value: f64) -> Result<(), String> {
+    let low = q.min.is_some_and(|m| value < m);
+    let high = q.max.is_some_and(|m| value > m);
+    if !value.is_finite() {
+        Err(format!("{} = {value} is not finite", q.name))
+    } else if low || high {
+        Err(format!(
+            "{} = {value} is outside its admissible range [{}, {}]",
+            q.name,
+            q.min.map_or("-inf".into(), |m| m.to_string()),
+            q.max.map_or("inf".into(), |m| m.to_string())
+        ))
+    } else {
+        Ok(())
+    }
+}
+
+/// The stepper's weights for tolerance `tol`: relative `tol`, absolute `tol * nominal`. The
+/// error norm is the root mean square over all [`MAX_STATES`] components, of which only the
+/// model's `n` carry error (the rest stay zero): the weights are scaled by sqrt(n / MAX_STATES)
+/// so that the norm is the root mean square over the model's own states, as for the table.
+pub fn tolerances(model: &dyn Model, tol: f64) -> Tolerances<MAX_STATES> {
+    let n = model.states().len();
+    let scale = (n as f64 / MAX_STATES as f64).sqrt();
+    let mut rtol = SVector::<f64, MAX_STATES>::from_element(tol * scale);
+    let mut atol = SVector::<f64, MAX_STATES>::from_element(tol * scale);
+    for (i, s) in model.states().iter().enumerate() {
+        atol[i] = tol * s.nominal * scale;
+    }
+    for i in n..MAX_STATES {
+        rtol[i] = 0.0;
+    }
+    Tolerances { rtol, atol }
+}
+
+/// A model with held inputs as an ODE system for the stepper.
+struct Held<'a> {
+    model: &'a dyn Model,
+    values: Values,
+}
+
+impl OdeSystem<MAX_STATES> for Held<'_> {
+    type Factorisation = FullLu<MAX_STATES>;
+
+    fn rhs(&self, _t: f64, y: &CState) -> CState {
+        self.model.derivatives(&self.values, y)
+    }
+
+    fn jacobian(&self, _t: f64, y: &CState, _f: &CState) -> (SMatrix<f64, MAX_STATES, MAX_STATES>, CState) {
+        // Autonomous with held inputs: no time derivative.
+        (self.model.jacobian(&self.values, y), CState::zeros())
+    }
+}
+
+/// Everything that defines where a companion instance is: what fmiXGetFMUState saves.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CompanionSnapshot {
+    pub kind: Kind,
+    pub state: u32,
+    pub terminate_requested: bool,
+    pub model_exchange: bool,
+    pub experiment: Experiment,
+    pub tolerance_param: f64,
+    pub values: Values,
+    /// Time and states (the stepper's own, which land on every communication point), step-size
+    /// history and counters.
+    pub integrator: Rosenbrock<MAX_STATES>,
+}
+
+impl CompanionSnapshot {
+    pub fn fresh(kind: Kind, model_exchange: bool) -> Self {
+        let model = kind.model();
+        let tol = tolerances(model, DEFAULT_TOLERANCE);
+        CompanionSnapshot {
+            kind,
+            state: states::INSTANTIATED,
+            terminate_requested: false,
+            model_exchange,
+            experiment: Experiment { tolerance: None, start_time: 0.0, stop_time: None },
+            tolerance_param: DEFAULT_TOLERANCE,
+            values: start_values(model),
+            integrator: Rosenbrock::new(&tableau::RODAS5P, tol, 0.0, start_state(model)),
+        }
+    }
+}
+
+/// An instance of a companion model.
+pub struct Companion {
+    pub core: Core,
+    pub now: CompanionSnapshot,
+    /// The derivatives last asked for in Model Exchange, at the current states (as the table's).
+    derivative_cache: Option<CState>,
+}
+
+impl Companion {
+    pub fn new(kind: Kind, name: String, api: Api, logger: Option<LogSink>, logging_on: bool, me: bool) -> Self {
+        Self::with_core(kind, Core::new(name, api, logger, logging_on), me)
+    }
+
+    pub fn with_core(kind: Kind, core: Core, model_exchange: bool) -> Self {
+        Companion { core, now: CompanionSnapshot::fresh(kind, model_exchange), derivative_cache: None }
+    }
+
+    fn model(&self) -> &'static dyn Model {
+        self.now.kind.model()
+    }
+
+    pub fn n_states(&self) -> usize {
+        self.model().states().len()
+    }
+
+    // ---- logging and the call sequence ---------------------------------------------------
+
+    pub fn log(&self, status: Status, category: &str, message: &str) {
+        self.core.log(status, category, message);
+    }
+
+    pub fn log_call(&self, message: impl FnOnce() -> String) {
+        self.core.log_call(message);
+    }
+
+    pub fn set_debug_logging(&mut self, on: bool, categories: &[String]) -> Answer {
+        self.core.set_debug_logging(on, categories)
+    }
+
+    #[inline]
+    pub fn check_state(&self, function: &str, mask: u32) -> Answer {
+        self.core.check_state(self.now.state, self.now.model_exchange, function, mask)
+    }
+
+    pub fn setup_experiment(&mut self, tolerance: Option<f64>, start: f64, stop: Option<f64>) -> Answer {
+        self.now.experiment = crate::instance::checked_experiment(tolerance, start, stop)?;
+        Ok(())
+    }
+
+    pub fn enter_initialization_mode(&mut self) -> Answer {
+        self.now.state = states::INITIALIZATION_MODE;
+        Ok(())
+    }
+
+    pub fn exit_initialization_mode(&mut self) -> Answer {
+        let model = self.model();
+        let s = &mut self.now;
+        model.check(&s.values).or_else(refuse)?;
+        let tolerance = s.experiment.tolerance.unwrap_or(s.tolerance_param);
+        let y0 = s.integrator.y;
+        s.integrator = Rosenbrock::new(&tableau::RODAS5P, tolerances(model, tolerance), s.experiment.start_time, y0);
+        s.state = if s.model_exchange { states::EVENT_MODE } else { states::STEP_COMPLETE };
+        if !s.model_exchange {
+            let message = format!(
+                "{} initialized at t = {} with Rodas5P at tolerance {tolerance:e}",
+                model.identifier(),
+                s.experiment.start_time
+            );
+            self.log(Status::Ok, "logSolver", &message);
+        }
+        Ok(())
+    }
+
+    pub fn terminate(&mut self) -> Answer {
+        self.now.state = states::TERMINATED;
+        Ok(())
+    }
+
+    pub fn reset(&mut self) -> Answer {
+        self.now = CompanionSnapshot::fresh(self.now.kind, self.now.model_exchange);
+        Ok(())
+    }
+
+    // ---- values --------------------------------------------------------------------------
+
+    /// The variable behind `vr`, which must be a Real (Float64): a companion has no other type.
+    fn lookup(&self, ty: VarType, vr: u32) -> Answer<&'static Variable> {
+        let found = self.now.kind.find(vr);
+        let time = self.core.api == Api::Fmi3 && vr == self.now.kind.time_vr();
+        match (found, ty) {
+            (Some(v), VarType::Real) => Ok(v),
+            (Some(v), _) => {
+                refuse(format!("value reference {vr} is {} of type Float64 (Real), not {}", v.name, ty.name()))
+            }
+            (None, VarType::Real) if time => Ok(&TIME),
+            (None, _) if time => refuse(format!("value reference {vr} is time, of type Float64")),
+            (None, _) => refuse(format!(
+                "unknown {} value reference {vr} (this FMU's variables are Real: {}..={})",
+                ty.name(),
+                1,
+                self.now.kind.variables().len()
+            )),
+        }
+    }
+
+    fn outputs(&self) -> [f64; MAX_OUTPUTS] {
+        self.model().output_values(&self.now.values, &self.now.integrator.y)
+    }
+
+    fn derivatives(&self) -> CState {
+        self.model().derivatives(&self.now.values, &self.now.integrator.y)
+    }
+
+    pub fn get_real(&self, vrs: &[u32], values: &mut [f64]) -> Answer {
+        let mut outputs = None;
+        let mut derivatives = None;
+        for (vr, value) in vrs.iter().zip(values.iter_mut()) {
+            let var = self.lookup(VarType::Real, *vr)?;
+            *value = match var.binding {
+                Binding::State(i) => self.now.integrator.y[i],
+                Binding::ComponentOutput(k) => outputs.get_or_insert_with(|| self.outputs())[k],
+                Binding::ComponentDerivative(i) => {
+                    derivatives.get_or_insert_with(|| self.derivative_cache.unwrap_or_else(|| self.derivatives()))[i]
+                }
+                Binding::ComponentInput(k) => self.now.values.u[k],
+                Binding::ComponentParam(k) => self.now.values.p[k],
+                Binding::Tolerance => self.now.tolerance_param,
+                Binding::Time => self.now.integrator.t,
+                _ => return refuse(format!("{} is not a Real", var.name)),
+            };
+        }
+        Ok(())
+    }
+
+    pub fn get_integer<T: IntegerValue>(&self, vrs: &[u32], _values: &mut [T]) -> Answer {
+        match vrs.first() {
+            Some(&vr) => self.lookup(VarType::Integer, vr).map(|_| ()),
+            None => Ok(()),
+        }
+    }
+
+    pub fn get_boolean<T: BooleanValue>(&self, vrs: &[u32], _values: &mut [T]) -> Answer {
+        match vrs.first() {
+            Some(&vr) => self.lookup(VarType::Boolean, vr).map(|_| ()),
+            None => Ok(()),
+        }
+    }
+
+    pub fn set_integer<T: IntegerValue>(&mut self, vrs: &[u32], _values: &[T]) -> Answer {
+        match vrs.first() {
+            Some(&vr) => self.lookup(VarType::Integer, vr).map(|_| ()),
+            None => Ok(()),
+        }
+    }
+
+    pub fn set_boolean<T: BooleanValue>(&mut self, vrs: &[u32], _values: &[T]) -> Answer {
+        match vrs.first() {
+            Some(&vr) => self.lookup(VarType::Boolean, vr).map(|_| ()),
+            None => Ok(()),
+        }
+    }
+
+    fn initializing(&self) -> bool {
+        self.now.state & (states::INSTANTIATED | states::INITIALIZATION_MODE) != 0
+    }
+
+    /// Set Real values, all or nothing: every value is checked before any is stored.
+    pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Answer {
+        let model = self.model();
+        let mut next = self.now;
+        let mut inputs_changed = false;
+        let in_me_mode =
+            self.now.model_exchange && self.now.state & (states::EVENT_MODE | states::CONTINUOUS_TIME_MODE) != 0;
+        for (vr, &value) in vrs.iter().zip(values) {
+            let var = self.lookup(VarType::Real, *vr)?;
+            if !value.is_finite() {
+                return refuse(format!("{} = {value} is not finite", var.name));
+            }
+            match var.binding {
+                Binding::ComponentInput(k) => {
+                    check_range(&model.inputs()[k], value).or_else(refuse)?;
+                    inputs_changed |= next.values.u[k] != value;
+                    next.values.u[k] = value;
+                }
+                // FMI 3.0.2 sections 3.2.1 and 2.3.6: the importer may set continuous-time states
+                // in Event and Continuous-Time Mode; start values before initialization ends.
+                Binding::State(i) if self.initializing() || (in_me_mode && self.core.api == Api::Fmi3) => {
+                    next.integrator.y[i] = value;
+                }
+                Binding::ComponentParam(k) if self.initializing() => {
+                    check_range(&model.parameters()[k], value).or_else(refuse)?;
+                    next.values.p[k] = value;
+                }
+                Binding::Tolerance if self.initializing() => {
+                    crate::simulation::check_tolerance(value).or_else(refuse)?;
+                    next.tolerance_param = value;
+                }
+                Binding::State(_) | Binding::ComponentParam(_) | Binding::Tolerance => {
+                    return refuse(format!(
+                        "{} is a fixed {} and can only be set before {}",
+                        var.name,
+                        if var.causality == Causality::Parameter { "parameter" } else { "start value" },
+                        self.core.api.call("ExitInitializationMode")
+                    ))
+                }
+                _ if var.causality == Causality::Independent => {
+                    return refuse(format!(
+                        "{} is the independent variable: it is set by the step and by fmi3SetTime",
+                        var.name
+                    ))
+                }
+                _ => return refuse(format!("{} is calculated by the FMU and cannot be set", var.name)),
+            }
+        }
+        if inputs_changed && !self.initializing() {
+            model.check(&next.values).or_else(refuse)?;
+        }
+        if inputs_changed && next.state == states::STEP_COMPLETE {
+            // A jump of an input: the step-size history belongs to the old input.
+            let (t, y) = (next.integrator.t, next.integrator.y);
+            next.integrator.restart_after_jump(t, y);
+        }
+        self.now = next;
+        Ok(())
+    }
+
+    /// fmi2SetRealInputDerivatives: a companion holds its inputs over a step
+    /// (canInterpolateInputs = false).
+    pub fn set_input_derivatives(&mut self, _vrs: &[u32], _orders: &[i32], _values: &[f64]) -> Answer {
+        refuse("this FMU holds its inputs over a communication step (canInterpolateInputs = false): input derivatives are not used")
+    }
+
+    pub fn clear_input_derivatives(&mut self) {}
+
+    pub fn get_output_derivatives(&self, _vrs: &[u32], _orders: &[i32], _values: &mut [f64]) -> Answer {
+        refuse("this FMU provides no output derivatives (maxOutputDerivativeOrder = 0)")
+    }
+
+    // ---- stepping ------------------------------------------------------------------------
+
+    pub fn do_step(&mut self, current: f64, step: f64) -> Answer {
+        let t = self.now.integrator.t;
+        let target = crate::instance::checked_step(current, step, t, self.now.experiment.stop_time)?;
+        let model = self.model();
+        let sys = Held { model, values: self.now.values };
+        let before = self.now.integrator.stats;
+        match self.now.integrator.advance(&sys, target, target, false) {
+            Ok(()) => {
+                // The last step lands on the target up to rounding: the communication time is
+                // the master's.
+                self.now.integrator.t = target;
+                if self.core.enabled(4) {
+                    let s = self.now.integrator.stats;
+                    self.log(
+                        Status::Ok,
+                        "logSolver",
+                        &format!(
+                            "t = {target}: {} steps ({} rejected), {} f evaluations",
+                            s.accepted_steps - before.accepted_steps,
+                            s.rejected_steps - before.rejected_steps,
+                            s.rhs_evaluations - before.rhs_evaluations
+                        ),
+                    );
+                }
+                Ok(())
+            }
+            Err(e) if self.core.api == Api::Fmi2 => {
+                self.now.state = states::STEP_FAILED;
+                self.now.terminate_requested = true;
+                Err(Refusal {
+                    status: Status::Discard,
+                    message: format!(
+                        "{e}; the FMU stopped at t = {} (fmi2LastSuccessfulTime); restore an earlier FMU state to go on",
+                        self.now.integrator.t
+                    ),
+                })
+            }
+            Err(e) => Err(Refusal {
+                status: Status::Discard,
+                message: format!("{e}; nothing was done: the FMU is back at t = {t} as before the call"),
+            }),
+        }
+    }
+
+    pub fn last_successful_time(&self) -> f64 {
+        self.now.integrator.t
+    }
+
+    // ---- Model Exchange ------------------------------------------------------------------
+
+    fn wrong_length<T>(&self, what: &str, n: usize) -> Answer<T> {
+        refuse(format!("{what}: nx = {n}, this FMU has {} continuous states", self.n_states()))
+    }
+
+    pub fn set_time(&mut self, t: f64) -> Answer {
+        if !t.is_finite() {
+            return refuse(format!("time = {t} is not finite"));
+        }
+        self.now.integrator.t = t;
+        Ok(())
+    }
+
+    pub fn set_continuous_states(&mut self, x: &[f64]) -> Answer {
+        let n = self.n_states();
+        if x.len() != n {
+            return self.wrong_length("x", x.len());
+        }
+        if let Some(i) = x.iter().position(|v| !v.is_finite()) {
+            let status = if self.core.api == Api::Fmi3 { Status::Discard } else { Status::Error };
+            let name = self.model().states()[i].quantity.name;
+            return Err(Refusal { status, message: format!("state {name} = {} is not finite", x[i]) });
+        }
+        self.now.integrator.y.as_mut_slice()[..n].copy_from_slice(x);
+        self.derivative_cache = None;
+        Ok(())
+    }
+
+    pub fn get_continuous_states(&self, x: &mut [f64]) -> Answer {
+        let n = self.n_states();
+        if x.len() != n {
+            return self.wrong_length("x", x.len());
+        }
+        x.copy_from_slice(&self.now.integrator.y.as_slice()[..n]);
+        Ok(())
+    }
+
+    pub fn get_derivatives(&mut self, dx: &mut [f64]) -> Answer {
+        let n = self.n_states();
+        if dx.len() != n {
+            return self.wrong_length("derivatives", dx.len());
+        }
+        let d = match self.derivative_cache {
+            Some(d) => d,
+            None => *self.derivative_cache.insert(self.derivatives()),
+        };
+        dx.copy_from_slice(&d.as_slice()[..n]);
+        Ok(())
+    }
+
+    pub fn get_nominals(&self, x: &mut [f64]) -> Answer {
+        let states = self.model().states();
+        if x.len() != states.len() {
+            return self.wrong_length("x_nominal", x.len());
+        }
+        for (out, s) in x.iter_mut().zip(states) {
+            *out = s.nominal;
+        }
+        Ok(())
+    }
+
+    pub fn directional_derivative(&self, _u: &[u32], _k: &[u32], _seed: &[f64], _out: &mut [f64]) -> Answer {
+        refuse("this FMU provides no directional derivatives (providesDirectionalDerivative = false)")
+    }
+
+    pub fn adjoint_derivative(&self, _u: &[u32], _k: &[u32], _seed: &[f64], _out: &mut [f64]) -> Answer {
+        refuse("this FMU provides no adjoint derivatives (providesAdjointDerivatives = false)")
+    }
+}
+
+/// FMI 3.0's independent variable of a companion (its value reference is [`Kind::time_vr`]).
+static TIME: Variable = Variable {
+    name: "time",
+    vr: 0,
+    ty: VarType::Real,
+    causality: Causality::Independent,
+    variability: Variability::Continuous,
+    initial: None,
+    binding: Binding::Time,
+    unit: "s",
+    description: "Simulation time",
+    start: None,
+    min: None,
+    max: None,
+};
+
+impl crate::boundary::Guarded for Companion {
+    fn log_call(&self, message: impl FnOnce() -> String) {
+        self.core.log_call(message);
+    }
+    fn log(&self, status: Status, category: &str, message: &str) {
+        self.core.log(status, category, message);
+    }
+    fn log_refusal(&self, function: &str, refusal: &Refusal) {
+        self.core.log_refusal(function, refusal);
+    }
+    #[inline]
+    fn check_state(&self, function: &str, mask: u32) -> Answer {
+        Companion::check_state(self, function, mask)
+    }
+    fn api(&self) -> Api {
+        self.core.api
+    }
+    fn checkpoint(&mut self) -> Saved {
+        self.derivative_cache = None;
+        Saved::Companion(self.now)
+    }
+    fn rollback(&mut self, saved: Saved) {
+        if let Saved::Companion(snapshot) = saved {
+            self.now = snapshot;
+        }
+    }
+    fn make_fatal(&mut self) {
+        self.now.state = states::FATAL;
+    }
+    fn save(&self) -> Saved {
+        Saved::Companion(self.now)
+    }
+    fn restore(&mut self, saved: &Saved) -> Answer {
+        let Saved::Companion(snapshot) = saved else {
+            return refuse(OTHER_MODEL);
+        };
+        if snapshot.kind != self.now.kind {
+            return refuse(OTHER_MODEL);
+        }
+        crate::instance::check_restorable(
+            self.core.api,
+            self.now.model_exchange,
+            snapshot.model_exchange,
+            snapshot.state,
+        )?;
+        self.now = *snapshot;
+        Ok(())
+    }
+    fn deserialize(&self, bytes: &[u8]) -> Answer<Saved> {
+        serialize::deserialize(bytes, self.now.kind).map(Saved::Companion).or_else(|e| refuse(format!("refused: {e}")))
+    }
+}

@@ -1,0 +1,148 @@
+//! A companion's serialized FMU state: the table's frame (`instance::serialize`) with the
+//! companions' own magic, and a payload that names the model first, so that a state restores
+//! only into an instance of the model that made it.
+//!
+//! ```text
+//! payload: model u8 | call-sequence state u32 | terminate, model exchange (bool) | experiment |
+//!          tolerance | parameters (count u32, values) | inputs (count u32, values) |
+//!          integrator: t, states (count u32, values), next h, largest h, last step (h, error),
+//!          counters (5 x u64)
+//! ```
+
+use super::{check_range, tolerances, CompanionSnapshot, Kind, KINDS};
+use crate::instance::serialize::{frame_with, restorable_state, unframe, Parse, Reader, Writer};
+use crate::instance::{states, Experiment};
+use crate::solver::{tableau, Rosenbrock, Stats};
+
+const MAGIC: &[u8; 8] = b"VTCOMPST";
+pub const FORMAT_VERSION: u32 = 1;
+
+pub fn serialize(s: &CompanionSnapshot) -> Vec<u8> {
+    let model = s.kind.model();
+    let mut w = Writer(Vec::with_capacity(512));
+    w.u8(s.kind as u8);
+    w.u32(s.state);
+    w.bool(s.terminate_requested);
+    w.bool(s.model_exchange);
+    w.opt(s.experiment.tolerance);
+    w.f64(s.experiment.start_time);
+    w.opt(s.experiment.stop_time);
+    w.f64(s.tolerance_param);
+    let (np, nu, nx) = (model.parameters().len(), model.inputs().len(), model.states().len());
+    w.u32(np as u32);
+    s.values.p[..np].iter().for_each(|&v| w.f64(v));
+    w.u32(nu as u32);
+    s.values.u[..nu].iter().for_each(|&v| w.f64(v));
+    let integ = &s.integrator;
+    w.f64(integ.t);
+    w.u32(nx as u32);
+    integ.y.as_slice()[..nx].iter().for_each(|&v| w.f64(v));
+    w.opt(integ.h_next);
+    w.f64(integ.h_max);
+    w.opt(integ.last_accepted.map(|(h, _)| h));
+    w.f64(integ.last_accepted.map(|(_, e)| e).unwrap_or(0.0));
+    let st = &integ.stats;
+    for c in [st.accepted_steps, st.rejected_steps, st.rhs_evaluations, st.jacobian_evaluations, st.lu_decompositions] {
+        w.u64(c);
+    }
+    frame_with(MAGIC, &w.0, FORMAT_VERSION)
+}
+
+/// A count in the state that must be the model's.
+fn count(r: &mut Reader, what: &str, expected: usize) -> Parse<()> {
+    let n = r.u32()? as usize;
+    if n == expected {
+        Ok(())
+    } else {
+        Err(format!("the state has {n} {what}, this model {expected}"))
+    }
+}
+
+/// Parse and check bytes from [`serialize`] for an instance of model `kind`.
+pub fn deserialize(bytes: &[u8], kind: Kind) -> Result<CompanionSnapshot, String> {
+    let (_, payload) = unframe(bytes, MAGIC, FORMAT_VERSION..=FORMAT_VERSION)?;
+    let mut r = Reader { bytes: payload, pos: 0 };
+    let saved_kind = r.u8()? as usize;
+    let saved_kind = *KINDS.get(saved_kind).ok_or(format!("model {saved_kind} is unknown"))?;
+    if saved_kind != kind {
+        return Err(format!(
+            "the state is one of {}, this instance is {}",
+            saved_kind.model().identifier(),
+            kind.model().identifier()
+        ));
+    }
+    let model = kind.model();
+    let mut s = CompanionSnapshot::fresh(kind, false);
+    s.state = restorable_state(r.u32()?)?;
+    s.terminate_requested = r.bool()?;
+    s.model_exchange = r.bool()?;
+    s.experiment = Experiment { tolerance: r.opt()?, start_time: r.f64()?, stop_time: r.opt()? };
+    s.tolerance_param = r.f64()?;
+    crate::simulation::check_tolerance(s.tolerance_param)?;
+    if let Some(tol) = s.experiment.tolerance {
+        crate::simulation::check_tolerance(tol)?;
+    }
+    let experiment_ok = s.experiment.start_time.is_finite()
+        && s.experiment.stop_time.is_none_or(|t| t.is_finite() && t >= s.experiment.start_time);
+    if !experiment_ok {
+        return Err("the experiment's times are not finite or out of order".into());
+    }
+    count(&mut r, "parameters", model.parameters().len())?;
+    for (k, q) in model.parameters().iter().enumerate() {
+        s.values.p[k] = r.f64()?;
+        check_range(q, s.values.p[k])?;
+    }
+    count(&mut r, "inputs", model.inputs().len())?;
+    for (k, q) in model.inputs().iter().enumerate() {
+        s.values.u[k] = r.f64()?;
+        check_range(q, s.values.u[k])?;
+    }
+    if s.state & (states::INSTANTIATED | states::INITIALIZATION_MODE) == 0 {
+        model.check(&s.values)?;
+    }
+    let t = r.f64()?;
+    count(&mut r, "states", model.states().len())?;
+    let mut y = super::CState::zeros();
+    for v in y.iter_mut().take(model.states().len()) {
+        *v = r.f64()?;
+    }
+    let (h_next, h_max, last_h, last_err) = (r.opt()?, r.f64()?, r.opt()?, r.f64()?);
+    let stats = Stats {
+        accepted_steps: r.u64()?,
+        rejected_steps: r.u64()?,
+        rhs_evaluations: r.u64()?,
+        jacobian_evaluations: r.u64()?,
+        lu_decompositions: r.u64()?,
+    };
+    if r.pos != payload.len() {
+        return Err(format!("{} bytes left over after the state", payload.len() - r.pos));
+    }
+    let positive = |v: f64| v.is_finite() && v > 0.0;
+    let checks = [
+        (t.is_finite() && y.iter().all(|v| v.is_finite()), "the saved time or state is not finite"),
+        (h_next.is_none_or(positive), "the next step size is not positive and finite"),
+        (h_max > 0.0 && !h_max.is_nan(), "the largest step size is not positive"),
+        (
+            last_h.is_none_or(positive) && last_err.is_finite() && last_err >= 0.0,
+            "the last step's size or error is out of range",
+        ),
+        (last_h.is_some() || last_err.to_bits() == 0, "an absent last step carries an error value"),
+    ];
+    if let Some((_, why)) = checks.iter().find(|(ok, _)| !ok) {
+        return Err(why.to_string());
+    }
+    // The stepper's weights as the instance had them: the default until initialization ends
+    // (fresh), then from the experiment's tolerance or the parameter (exit_initialization_mode).
+    let tolerance = if s.state & (states::INSTANTIATED | states::INITIALIZATION_MODE) != 0 {
+        super::DEFAULT_TOLERANCE
+    } else {
+        s.experiment.tolerance.unwrap_or(s.tolerance_param)
+    };
+    let mut integrator = Rosenbrock::new(&tableau::RODAS5P, tolerances(model, tolerance), t, y);
+    integrator.h_next = h_next;
+    integrator.h_max = h_max;
+    integrator.last_accepted = last_h.map(|h| (h, last_err));
+    integrator.stats = stats;
+    s.integrator = integrator;
+    Ok(s)
+}
