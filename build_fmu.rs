@@ -20,6 +20,7 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use vibtable::analysis::Figures;
+use vibtable::component::KINDS;
 use vibtable::description;
 use vibtable::instance::variables::{self, Causality, MODEL_IDENTIFIER};
 
@@ -285,10 +286,18 @@ fn run() -> Result<(), String> {
     let library = build_library(&root)?;
     let id = opts.model_identifier.as_str();
     // The committed descriptions (FMI 2.0, and FMI 3.0 from the same variable table).
-    for (path, xml) in [
-        (description::COMMITTED_PATH, description::render()),
-        (description::COMMITTED_PATH_FMI3, description::render_fmi3()),
-    ] {
+    let mut committed_xmls = vec![
+        (description::COMMITTED_PATH.to_string(), description::render()),
+        (description::COMMITTED_PATH_FMI3.to_string(), description::render_fmi3()),
+    ];
+    for kind in KINDS {
+        let opts = description::RenderOptions { model_identifier: kind.model().identifier(), generated_at: None };
+        committed_xmls
+            .push((description::committed_component_path(kind, false), description::render_component(kind, &opts)));
+        committed_xmls
+            .push((description::committed_component_path(kind, true), description::render_component_fmi3(kind, &opts)));
+    }
+    for (path, xml) in committed_xmls {
         let committed = root.join(path);
         if std::fs::read_to_string(&committed).ok().as_deref() != Some(xml.as_str()) {
             std::fs::create_dir_all(committed.parent().unwrap()).map_err(|e| e.to_string())?;
@@ -317,14 +326,21 @@ fn run() -> Result<(), String> {
     let read = |path: &Path| std::fs::read(path).map_err(|e| format!("reading {}: {e}", path.display()));
     // One shared library exports both standards' functions: the same file for linux64 and
     // x86_64-linux, for win64 and x86_64-windows; macOS's FMI 3.0 folders take the thin slices.
-    let (mut binaries, mut binaries_fmi3) = (vec![], vec![]);
+    // (platform, folder, bytes) of every binary, FMI 2.0's and FMI 3.0's, named per archive below.
+    let (mut library_files, mut library_files_fmi3) = (vec![], vec![]);
     for b in &built {
-        let name = b.platform.binary_name(id);
-        binaries.push((format!("binaries/{}/{name}", b.platform.folder()), read(&b.fmi2)?));
+        library_files.push((b.platform, b.platform.folder().to_string(), read(&b.fmi2)?));
         for (folder, path) in &b.fmi3 {
-            binaries_fmi3.push((format!("binaries/{folder}/{name}"), read(path)?));
+            library_files_fmi3.push((b.platform, folder.to_string(), read(path)?));
         }
     }
+    let named = |files: &[(Platform, String, Vec<u8>)], id: &str| -> Vec<(String, Vec<u8>)> {
+        files
+            .iter()
+            .map(|(p, folder, bytes)| (format!("binaries/{folder}/{}", p.binary_name(id)), bytes.clone()))
+            .collect()
+    };
+    let (binaries, binaries_fmi3) = (named(&library_files, id), named(&library_files_fmi3, id));
     let (ref_csv, ref_opt) = reference_results(&Library::load(&library)?)?;
     let doc = vibtable::docs::index_html(id);
     let ls = "extra/org.fmi-standard.fmi-ls-ref";
@@ -354,6 +370,25 @@ fn run() -> Result<(), String> {
     );
     write_zip(&out_fmi3, &entries_fmi3)?;
     println!("FMU written: {} (FMI 3.0)", out_fmi3.display());
+    // The companions (issue 22): the same library under each one's model identifier (their
+    // fmiXInstantiate picks the model by the archive's GUID), their own descriptions and pages.
+    for kind in KINDS {
+        let cid = kind.model().identifier();
+        let ropts = description::RenderOptions { model_identifier: cid, generated_at: Some(&generated_at) };
+        let page = vibtable::docs::component_html(kind);
+        for (fmi3, xml, files) in [
+            (false, description::render_component(kind, &ropts), &library_files),
+            (true, description::render_component_fmi3(kind, &ropts), &library_files_fmi3),
+        ] {
+            let bins = named(files, cid);
+            let mut entries: Vec<(String, &[u8])> = vec![("modelDescription.xml".into(), xml.as_bytes())];
+            entries.extend(bins.iter().map(|(name, bytes)| (name.clone(), bytes.as_slice())));
+            entries.push(("documentation/index.html".into(), page.as_bytes()));
+            let path = companion_path(&opts.out, cid, fmi3);
+            write_zip(&path, &entries)?;
+            println!("FMU written: {}{}", path.display(), if fmi3 { " (FMI 3.0)" } else { "" });
+        }
+    }
     let doc_copy = opts.out.with_file_name("documentation").join("index.html");
     std::fs::create_dir_all(doc_copy.parent().unwrap()).map_err(|e| e.to_string())?;
     std::fs::write(&doc_copy, &doc).map_err(|e| e.to_string())?;
@@ -410,6 +445,11 @@ fn run() -> Result<(), String> {
     println!("\nFigures of model-notes section 5 (last {} s of the run):\n", vibtable::analysis::STEADY_WINDOW);
     print!("{}", figures.render_table());
     Ok(())
+}
+
+/// A companion's archive beside the table's: out/InductionMotorDrive.fmu, out/InductionMotorDrive-fmi3.fmu.
+fn companion_path(table: &Path, id: &str, fmi3: bool) -> PathBuf {
+    table.with_file_name(format!("{id}{}.fmu", if fmi3 { "-fmi3" } else { "" }))
 }
 
 /// The FMI 3.0 archive beside the FMI 2.0 one: out/VibrationTable.fmu -> out/VibrationTable-fmi3.fmu.

@@ -1,5 +1,6 @@
 //! modelDescription.xml, rendered from the table of variables.
 
+use crate::component::{self, Kind};
 use crate::instance::variables::{self, Binding, Causality, Derived, Initial, InputId, VarType, Variable};
 use crate::instance::LOG_CATEGORIES;
 use crate::model::{idx, Inputs, Params, State, VibrationTable, N_INPUTS, N_STATES};
@@ -285,21 +286,17 @@ fn write_units(xml: &mut Xml, vars: &[Variable], display: &[(&str, &str, f64)]) 
 }
 
 /// LogCategories and DefaultExperiment: the same elements in FMI 2.0 and 3.0.
-fn write_log_categories_and_experiment(xml: &mut Xml) {
+fn write_log_categories_and_experiment(xml: &mut Xml, doc: &Doc) {
     xml.open("LogCategories", &[]);
-    for (name, description) in LOG_CATEGORIES {
-        xml.empty("Category", &[("name", name.into()), ("description", description.into())]);
+    for (name, description) in LOG_CATEGORIES.iter().filter(|(name, _)| doc.table || *name != "logStepperSwitch") {
+        xml.empty("Category", &[("name", name.to_string()), ("description", description.to_string())]);
     }
     xml.close("LogCategories");
 
+    let (stop, tolerance, step) = doc.experiment;
     xml.empty(
         "DefaultExperiment",
-        &[
-            ("startTime", "0".into()),
-            ("stopTime", "2".into()),
-            ("tolerance", num(crate::simulation::DEFAULT_TOLERANCE)),
-            ("stepSize", "0.001".into()),
-        ],
+        &[("startTime", "0".into()), ("stopTime", num(stop)), ("tolerance", num(tolerance)), ("stepSize", num(step))],
     );
 }
 
@@ -311,21 +308,175 @@ pub struct RenderOptions<'a> {
     pub generated_at: Option<&'a str>,
 }
 
+/// One unknown of <ModelStructure> with the knowns it depends on.
+type Unknown<'a> = (&'a Variable, Vec<&'a Variable>);
+
+/// Everything either version's writer needs of one model: the vibration table or a companion.
+pub struct Doc<'a> {
+    description: &'static str,
+    guid: &'a str,
+    vars: &'a [Variable],
+    /// For each variable (same position): the state it is the derivative of, and a state's
+    /// nominal value.
+    derivative_of: Vec<Option<&'a Variable>>,
+    nominal: Vec<Option<f64>>,
+    outputs: Vec<Unknown<'a>>,
+    derivatives: Vec<Unknown<'a>>,
+    initial_unknowns: Vec<Unknown<'a>>,
+    /// DefaultExperiment: stop time, tolerance, step size.
+    experiment: (f64, f64, f64),
+    /// FMI 3.0's independent variable.
+    time: Variable,
+    /// The table (directional and adjoint derivatives, input and output derivatives, the
+    /// stepper switch's log category) rather than a companion.
+    table: bool,
+}
+
+/// The vibration table's description.
+fn table_doc() -> Doc<'static> {
+    let vars = variables::variables();
+    let structure = Structure::new(vars);
+    let derivative_of = vars
+        .iter()
+        .map(|v| {
+            (0..crate::model::N_STATES)
+                .find(|&i| variables::same_binding(&variables::derivative_of_state(i), &v.binding))
+                .map(|i| vars.iter().find(|w| matches!(w.binding, Binding::State(j) if j == i)).unwrap())
+        })
+        .collect();
+    let nominal = vars
+        .iter()
+        .map(|v| if let Binding::State(i) = v.binding { Some(crate::simulation::NOMINALS[i]) } else { None })
+        .collect();
+    let outputs = vars.iter().filter(|v| v.causality == Causality::Output).map(|v| (v, structure.knowns(v))).collect();
+    let derivatives = structure.derivatives.iter().map(|v| (*v, structure.knowns(v))).collect();
+    let initial_unknowns = structure.initial_unknowns().map(|v| (v, structure.initial_knowns(v))).collect();
+    Doc {
+        description: "Eccentric-pendulum vibration table (Lanets et al. 2020): 5-DOF mechanics, induction motor, \
+             built-in Rosenbrock stepper",
+        guid: variables::guid(),
+        vars,
+        derivative_of,
+        nominal,
+        outputs,
+        derivatives,
+        initial_unknowns,
+        experiment: (2.0, crate::simulation::DEFAULT_TOLERANCE, 0.001),
+        time: variables::FMI3_TIME.clone(),
+        table: true,
+    }
+}
+
+/// A companion's description. Its <ModelStructure> is found by perturbation at the model's
+/// generic point (`Model::generic_point`): an unknown depends on a known whose move by 1e-6 of
+/// its size (at least 1e-9) changes it.
+fn component_doc(kind: Kind) -> Doc<'static> {
+    let model = kind.model();
+    let vars = kind.variables();
+    let points = model.generic_points();
+    let n = model.states().len();
+    // The unknowns' values at a point: every state derivative, then every computed output.
+    let evaluate = |v: &component::Values, y: &component::CState| -> Vec<f64> {
+        let d = model.derivatives(v, y);
+        let o = model.output_values(v, y);
+        d.iter().take(n).chain(o.iter().take(model.outputs().len())).copied().collect()
+    };
+    let shifted = |x: f64| x + 1e-6 * x.abs().max(1e-3);
+    // For each known variable (a state, an input or a parameter), the unknowns it moves at any
+    // of the points.
+    let moved_by = |known: &Variable| -> Vec<bool> {
+        let mut moved = vec![false; n + model.outputs().len()];
+        for (values, y) in &points {
+            let base = evaluate(values, y);
+            let (mut v, mut z) = (*values, *y);
+            match known.binding {
+                Binding::State(i) => z[i] = shifted(z[i]),
+                Binding::ComponentInput(k) => v.u[k] = shifted(v.u[k]),
+                Binding::ComponentParam(k) => v.p[k] = shifted(v.p[k]),
+                _ => return moved,
+            }
+            for (m, (a, b)) in moved.iter_mut().zip(evaluate(&v, &z).iter().zip(&base)) {
+                *m |= a != b;
+            }
+        }
+        moved
+    };
+    let declared = |unknown: &Variable, known: &Variable| {
+        model.switching_dependencies().iter().any(|(u, ks)| *u == unknown.name && ks.contains(&known.name))
+    };
+    let row = |binding: &Binding| match binding {
+        Binding::ComponentDerivative(i) => Some(*i),
+        Binding::ComponentOutput(k) => Some(n + k),
+        _ => None,
+    };
+    let knowns_of = |v: &Variable, with_parameters: bool| -> Vec<&'static Variable> {
+        match (v.binding, row(&v.binding)) {
+            (Binding::State(_), _) => vec![vars.iter().find(|w| std::ptr::eq(*w, v)).unwrap()],
+            (_, Some(r)) => vars
+                .iter()
+                .filter(|w| {
+                    let eligible = match w.binding {
+                        Binding::State(_) | Binding::ComponentInput(_) => true,
+                        Binding::ComponentParam(_) => with_parameters,
+                        _ => false,
+                    };
+                    eligible && (moved_by(w)[r] || declared(v, w))
+                })
+                .collect(),
+            _ => vec![],
+        }
+    };
+    let derivative_of = vars
+        .iter()
+        .map(|v| if let Binding::ComponentDerivative(i) = v.binding { Some(&vars[i]) } else { None })
+        .collect();
+    let nominal = vars
+        .iter()
+        .map(|v| if let Binding::State(i) = v.binding { Some(model.states()[i].nominal) } else { None })
+        .collect();
+    let outputs = vars.iter().filter(|v| v.causality == Causality::Output).map(|v| (v, knowns_of(v, false))).collect();
+    let derivatives: Vec<Unknown> = vars
+        .iter()
+        .filter(|v| matches!(v.binding, Binding::ComponentDerivative(_)))
+        .map(|v| (v, knowns_of(v, false)))
+        .collect();
+    let initial_unknowns = vars
+        .iter()
+        .filter(|v| v.initial == Some(Initial::Calculated) && row(&v.binding).is_some())
+        .map(|v| (v, knowns_of(v, true)))
+        .collect();
+    let (stop, step) = model.default_experiment();
+    Doc {
+        description: model.description(),
+        guid: kind.guid(),
+        vars,
+        derivative_of,
+        nominal,
+        outputs,
+        derivatives,
+        initial_unknowns,
+        experiment: (stop, component::DEFAULT_TOLERANCE, step),
+        time: Variable { vr: kind.time_vr(), ..variables::FMI3_TIME.clone() },
+        table: false,
+    }
+}
+
 /// A new document with the root element open: the attributes both versions share, then the
 /// version's own (FMI 2.0's guid and event-indicator count, FMI 3.0's instantiationToken).
-fn open_description(opts: &RenderOptions, version: &str, token: (&str, String), extra: &[(&str, &str)]) -> Xml {
+fn open_description(
+    doc: &Doc,
+    opts: &RenderOptions,
+    version: &str,
+    token: (&str, String),
+    extra: &[(&str, &str)],
+) -> Xml {
     let mut xml = Xml(Writer::new_with_indent(Vec::new(), b' ', 2));
     xml.0.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None))).expect("writing to memory");
     let attrs: Vec<(&str, String)> = [
         ("fmiVersion", version.to_string()),
         ("modelName", opts.model_identifier.into()),
         token,
-        (
-            "description",
-            "Eccentric-pendulum vibration table (Lanets et al. 2020): 5-DOF mechanics, induction motor, \
-             built-in Rosenbrock stepper"
-                .into(),
-        ),
+        ("description", doc.description.into()),
         ("author", env!("CARGO_PKG_AUTHORS").into()),
         ("version", env!("CARGO_PKG_VERSION").into()),
         ("generationTool", format!("vibtable-fmu {} build_fmu", env!("CARGO_PKG_VERSION"))),
@@ -339,6 +490,16 @@ fn open_description(opts: &RenderOptions, version: &str, token: (&str, String), 
     xml
 }
 
+fn finish(xml: Xml) -> String {
+    let mut text = String::from_utf8(xml.0.into_inner()).expect("XML is UTF-8");
+    text.push('\n');
+    text
+}
+
+fn flag(b: bool) -> String {
+    b.to_string()
+}
+
 /// The committed modelDescription.xml: default model identifier, no generation time.
 pub fn render() -> String {
     render_with(&RenderOptions { model_identifier: variables::MODEL_IDENTIFIER, generated_at: None })
@@ -346,10 +507,29 @@ pub fn render() -> String {
 
 /// The complete modelDescription.xml.
 pub fn render_with(opts: &RenderOptions) -> String {
-    let vars = variables::variables();
+    render_fmi2(&table_doc(), opts)
+}
+
+/// A companion's FMI 2.0 modelDescription.xml.
+pub fn render_component(kind: Kind, opts: &RenderOptions) -> String {
+    render_fmi2(&component_doc(kind), opts)
+}
+
+/// A companion's FMI 3.0 modelDescription.xml.
+pub fn render_component_fmi3(kind: Kind, opts: &RenderOptions) -> String {
+    render_fmi3_of(&component_doc(kind), opts)
+}
+
+/// Where the committed copies of the companions' descriptions live, relative to the crate root
+/// (FMI 2.0; FMI 3.0 with `-fmi3` before `.xml`).
+pub fn committed_component_path(kind: Kind, fmi3: bool) -> String {
+    format!("modelDescription/{}{}.xml", kind.model().identifier(), if fmi3 { "-fmi3" } else { "" })
+}
+
+fn render_fmi2(doc: &Doc, opts: &RenderOptions) -> String {
+    let vars = doc.vars;
     let index_of = |v: &Variable| vars.iter().position(|w| std::ptr::eq(w, v)).unwrap() + 1;
-    let mut xml =
-        open_description(opts, "2.0", ("guid", variables::guid().into()), &[("numberOfEventIndicators", "0")]);
+    let mut xml = open_description(doc, opts, "2.0", ("guid", doc.guid.into()), &[("numberOfEventIndicators", "0")]);
     xml.empty(
         "ModelExchange",
         &[
@@ -360,7 +540,7 @@ pub fn render_with(opts: &RenderOptions) -> String {
             ("canNotUseMemoryManagementFunctions", "true".into()),
             ("canGetAndSetFMUstate", "true".into()),
             ("canSerializeFMUstate", "true".into()),
-            ("providesDirectionalDerivative", "true".into()),
+            ("providesDirectionalDerivative", flag(doc.table)),
         ],
     );
     xml.empty(
@@ -369,22 +549,22 @@ pub fn render_with(opts: &RenderOptions) -> String {
             ("modelIdentifier", opts.model_identifier.into()),
             ("needsExecutionTool", "false".into()),
             ("canHandleVariableCommunicationStepSize", "true".into()),
-            ("canInterpolateInputs", "true".into()),
-            ("maxOutputDerivativeOrder", "1".into()),
+            ("canInterpolateInputs", flag(doc.table)),
+            ("maxOutputDerivativeOrder", if doc.table { "1" } else { "0" }.into()),
             ("canRunAsynchronuously", "false".into()),
             ("canBeInstantiatedOnlyOncePerProcess", "false".into()),
             ("canNotUseMemoryManagementFunctions", "true".into()),
             ("canGetAndSetFMUstate", "true".into()),
             ("canSerializeFMUstate", "true".into()),
-            ("providesDirectionalDerivative", "true".into()),
+            ("providesDirectionalDerivative", flag(doc.table)),
         ],
     );
 
     write_units(&mut xml, vars, &[]);
-    write_log_categories_and_experiment(&mut xml);
+    write_log_categories_and_experiment(&mut xml, doc);
 
     xml.open("ModelVariables", &[]);
-    for v in vars {
+    for (k, v) in vars.iter().enumerate() {
         let mut attrs = vec![
             ("name", v.name.to_string()),
             ("valueReference", v.vr.to_string()),
@@ -399,11 +579,8 @@ pub fn render_with(opts: &RenderOptions) -> String {
         let mut type_attrs = vec![];
         if v.ty == VarType::Real {
             type_attrs.push(("unit", v.unit.to_string()));
-            if let Some(i) = (0..crate::model::N_STATES)
-                .find(|&i| variables::same_binding(&variables::derivative_of_state(i), &v.binding))
-            {
-                let state = vars.iter().position(|w| matches!(w.binding, Binding::State(j) if j == i)).unwrap() + 1;
-                type_attrs.push(("derivative", state.to_string()));
+            if let Some(state) = doc.derivative_of[k] {
+                type_attrs.push(("derivative", index_of(state).to_string()));
             }
         }
         if let Some(min) = v.min {
@@ -412,9 +589,9 @@ pub fn render_with(opts: &RenderOptions) -> String {
         if let Some(max) = v.max {
             type_attrs.push(("max", num(max)));
         }
-        if let Binding::State(i) = v.binding {
+        if let Some(nominal) = doc.nominal[k] {
             // The same nominals as fmi2GetNominalsOfContinuousStates and the stepper's weights.
-            type_attrs.push(("nominal", num(crate::simulation::NOMINALS[i])));
+            type_attrs.push(("nominal", num(nominal)));
         }
         if let Some(start) = v.start_text() {
             type_attrs.push(("start", start));
@@ -424,10 +601,8 @@ pub fn render_with(opts: &RenderOptions) -> String {
     }
     xml.close("ModelVariables");
 
-    let structure = Structure::new(vars);
-    let knowns = |v: &Variable| -> Vec<usize> { structure.knowns(v).into_iter().map(index_of).collect() };
-    let unknown = |xml: &mut Xml, v: &Variable, deps: Vec<usize>| {
-        let mut deps = deps;
+    let unknown = |xml: &mut Xml, (v, deps): &Unknown| {
+        let mut deps: Vec<usize> = deps.iter().map(|d| index_of(d)).collect();
         deps.sort_unstable();
         deps.dedup();
         let list: Vec<String> = deps.iter().map(|d| d.to_string()).collect();
@@ -438,29 +613,18 @@ pub fn render_with(opts: &RenderOptions) -> String {
         xml.empty("Unknown", &attrs);
     };
     xml.open("ModelStructure", &[]);
-    xml.open("Outputs", &[]);
-    for v in vars.iter().filter(|v| v.causality == Causality::Output) {
-        unknown(&mut xml, v, knowns(v));
+    for (element, unknowns) in
+        [("Outputs", &doc.outputs), ("Derivatives", &doc.derivatives), ("InitialUnknowns", &doc.initial_unknowns)]
+    {
+        xml.open(element, &[]);
+        for u in unknowns {
+            unknown(&mut xml, u);
+        }
+        xml.close(element);
     }
-    xml.close("Outputs");
-    xml.open("Derivatives", &[]);
-    for v in &structure.derivatives {
-        unknown(&mut xml, v, knowns(v));
-    }
-    xml.close("Derivatives");
-    // At initialization: a calculated output or state derivative depends on the start values of
-    // the states it reads (initial="exact"), on the inputs it reads and on the model parameters
-    // that change it: the same sparsity as in Continuous-Time Mode plus the parameters' probes.
-    xml.open("InitialUnknowns", &[]);
-    for v in structure.initial_unknowns() {
-        unknown(&mut xml, v, structure.initial_knowns(v).into_iter().map(index_of).collect());
-    }
-    xml.close("InitialUnknowns");
     xml.close("ModelStructure");
     xml.close("fmiModelDescription");
-    let mut text = String::from_utf8(xml.0.into_inner()).expect("XML is UTF-8");
-    text.push('\n');
-    text
+    finish(xml)
 }
 
 /// Where the committed FMI 3.0 copy lives, relative to the crate root.
@@ -480,23 +644,27 @@ pub fn render_fmi3() -> String {
 /// variables with the same value references (plus the independent `time`, last), dependencies
 /// by value reference (FMI 3.0 section 2.4.8), which are also the variables' positions.
 pub fn render_fmi3_with(opts: &RenderOptions) -> String {
-    let vars = variables::variables();
-    let mut xml = open_description(opts, "3.0", ("instantiationToken", variables::guid().into()), &[]);
+    render_fmi3_of(&table_doc(), opts)
+}
+
+fn render_fmi3_of(doc: &Doc, opts: &RenderOptions) -> String {
+    let vars = doc.vars;
+    let mut xml = open_description(doc, opts, "3.0", ("instantiationToken", doc.guid.into()), &[]);
     let common = [
         ("modelIdentifier", opts.model_identifier.to_string()),
         ("needsExecutionTool", "false".into()),
         ("canBeInstantiatedOnlyOncePerProcess", "false".into()),
         ("canGetAndSetFMUState", "true".into()),
         ("canSerializeFMUState", "true".into()),
-        ("providesDirectionalDerivatives", "true".into()),
-        ("providesAdjointDerivatives", "true".into()),
+        ("providesDirectionalDerivatives", flag(doc.table)),
+        ("providesAdjointDerivatives", flag(doc.table)),
     ];
     let me =
         [("needsCompletedIntegratorStep", "false".to_string()), ("providesEvaluateDiscreteStates", "false".into())];
     xml.empty("ModelExchange", &common.iter().cloned().chain(me).collect::<Vec<_>>());
     let cs = [
         ("canHandleVariableCommunicationStepSize", "true".to_string()),
-        ("maxOutputDerivativeOrder", "1".into()),
+        ("maxOutputDerivativeOrder", if doc.table { "1" } else { "0" }.into()),
         // No Event Mode in Co-Simulation, no intermediate update (issue: not needed).
         ("hasEventMode", "false".into()),
         ("providesIntermediateUpdate", "false".into()),
@@ -505,10 +673,10 @@ pub fn render_fmi3_with(opts: &RenderOptions) -> String {
     ];
     xml.empty("CoSimulation", &common.iter().cloned().chain(cs).collect::<Vec<_>>());
     write_units(&mut xml, vars, &DISPLAY_UNITS);
-    write_log_categories_and_experiment(&mut xml);
+    write_log_categories_and_experiment(&mut xml, doc);
 
     xml.open("ModelVariables", &[]);
-    for v in vars {
+    for (k, v) in vars.iter().enumerate() {
         let mut attrs = vec![
             ("name", v.name.to_string()),
             ("valueReference", v.vr.to_string()),
@@ -524,14 +692,11 @@ pub fn render_fmi3_with(opts: &RenderOptions) -> String {
             if let Some((_, display, _)) = DISPLAY_UNITS.iter().find(|(u, _, _)| *u == v.unit) {
                 attrs.push(("displayUnit", display.to_string()));
             }
-            if let Some(i) = (0..crate::model::N_STATES)
-                .find(|&i| variables::same_binding(&variables::derivative_of_state(i), &v.binding))
-            {
-                let state = vars.iter().find(|w| matches!(w.binding, Binding::State(j) if j == i)).unwrap();
+            if let Some(state) = doc.derivative_of[k] {
                 attrs.push(("derivative", state.vr.to_string()));
             }
-            if let Binding::State(i) = v.binding {
-                attrs.push(("nominal", num(crate::simulation::NOMINALS[i])));
+            if let Some(nominal) = doc.nominal[k] {
+                attrs.push(("nominal", num(nominal)));
             }
         }
         if let Some(min) = v.min {
@@ -547,7 +712,7 @@ pub fn render_fmi3_with(opts: &RenderOptions) -> String {
     }
     // The independent variable last: its value reference is the number after the last FMI 2.0
     // variable and equals its position, like every other (issue 24).
-    let time = &variables::FMI3_TIME;
+    let time = &doc.time;
     xml.empty(
         time.fmi3_type(),
         &[
@@ -561,9 +726,11 @@ pub fn render_fmi3_with(opts: &RenderOptions) -> String {
     );
     xml.close("ModelVariables");
 
-    let structure = Structure::new(vars);
-    let unknown = |xml: &mut Xml, element: &str, v: &Variable, deps: Vec<&Variable>| {
-        let list: Vec<String> = deps.iter().map(|d| d.vr.to_string()).collect();
+    let unknown = |xml: &mut Xml, element: &str, (v, deps): &Unknown| {
+        let mut deps: Vec<u32> = deps.iter().map(|d| d.vr).collect();
+        deps.sort_unstable();
+        deps.dedup();
+        let list: Vec<String> = deps.iter().map(|d| d.to_string()).collect();
         let mut attrs = vec![("valueReference", v.vr.to_string()), ("dependencies", list.join(" "))];
         if !list.is_empty() {
             attrs.push(("dependenciesKind", vec!["dependent"; list.len()].join(" ")));
@@ -571,20 +738,18 @@ pub fn render_fmi3_with(opts: &RenderOptions) -> String {
         xml.empty(element, &attrs);
     };
     xml.open("ModelStructure", &[]);
-    for v in vars.iter().filter(|v| v.causality == Causality::Output) {
-        unknown(&mut xml, "Output", v, structure.knowns(v));
-    }
-    for v in &structure.derivatives {
-        unknown(&mut xml, "ContinuousStateDerivative", v, structure.knowns(v));
-    }
-    for v in structure.initial_unknowns() {
-        unknown(&mut xml, "InitialUnknown", v, structure.initial_knowns(v));
+    for (element, unknowns) in [
+        ("Output", &doc.outputs),
+        ("ContinuousStateDerivative", &doc.derivatives),
+        ("InitialUnknown", &doc.initial_unknowns),
+    ] {
+        for u in unknowns {
+            unknown(&mut xml, element, u);
+        }
     }
     xml.close("ModelStructure");
     xml.close("fmiModelDescription");
-    let mut text = String::from_utf8(xml.0.into_inner()).expect("XML is UTF-8");
-    text.push('\n');
-    text
+    finish(xml)
 }
 
 /// Markers around the generated variable list in README.md.
@@ -640,6 +805,21 @@ mod tests {
     }
 
     #[test]
+    fn committed_companion_descriptions_are_current() {
+        for kind in crate::component::KINDS {
+            let opts = RenderOptions { model_identifier: kind.model().identifier(), generated_at: None };
+            for (fmi3, xml) in [(false, render_component(kind, &opts)), (true, render_component_fmi3(kind, &opts))] {
+                let path = committed_component_path(kind, fmi3);
+                let committed = std::fs::read_to_string(std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(&path));
+                assert!(
+                    committed.ok().as_deref() == Some(xml.as_str()),
+                    "{path} is stale: run `cargo run --release --bin build_fmu` and commit the result"
+                );
+            }
+        }
+    }
+
+    #[test]
     fn readme_lists_the_current_variables() {
         let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("README.md");
         let readme = std::fs::read_to_string(path).expect("README.md");
@@ -649,7 +829,8 @@ mod tests {
 
     #[test]
     fn every_unit_has_a_definition() {
-        for v in variables::variables().iter().filter(|v| v.ty == VarType::Real) {
+        let companions = crate::component::KINDS.iter().flat_map(|k| k.variables());
+        for v in variables::variables().iter().chain(companions).filter(|v| v.ty == VarType::Real) {
             assert!(base_unit(v.unit).is_some(), "{}: unit {}", v.name, v.unit);
         }
     }

@@ -106,8 +106,12 @@ pub fn startup_svg(samples: &[(f64, [f64; 6])]) -> String {
 }
 
 fn variable_rows() -> String {
+    rows_of(variables::variables())
+}
+
+fn rows_of(vars: &[variables::Variable]) -> String {
     let mut rows = String::new();
-    for v in variables::variables() {
+    for v in vars {
         rows += &format!(
             "<tr><td><code>{}</code></td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
             escape(v.name),
@@ -279,6 +283,42 @@ dependencies at run time (they are in the model description).</p>
         sketch = SKETCH_SVG,
         rows = variable_rows(),
         version = env!("CARGO_PKG_VERSION"),
+    )
+}
+
+/// A companion FMU's documentation page: what it is, its equations (the module documentation of
+/// its model, where they are written once), how it connects to the table, and its variables.
+pub fn component_html(kind: crate::component::Kind) -> String {
+    let model = kind.model();
+    let id = model.identifier();
+    let equations = match kind {
+        crate::component::Kind::Drive => crate::component::drive::EQUATIONS,
+        crate::component::Kind::Converter => crate::component::converter::EQUATIONS,
+        crate::component::Kind::Foundation => crate::component::foundation::EQUATIONS,
+    };
+    format!(
+        r#"<!DOCTYPE html>
+<html lang="en"><head><meta charset="utf-8"><title>{id}: a companion of the vibration-table FMU</title>
+<style>body{{font-family:sans-serif;max-width:62em;margin:2em auto;padding:0 1em;line-height:1.45;color:#222}}
+table{{border-collapse:collapse;font-size:0.9em}}td,th{{border:1px solid #ccc;padding:2px 6px;text-align:left;vertical-align:top}}
+pre{{background:#f6f6f6;padding:0.6em;overflow-x:auto}}h2{{border-bottom:1px solid #ddd}}</style></head>
+<body>
+<h1>{id}</h1>
+<p>{description}. Version {version}, from the same library as the VibrationTable FMU (one shared
+library answers every model identifier of the plant; it picks the model by this archive's GUID).
+FMI 2.0 and FMI 3.0, Co-Simulation (its own Rodas5P stepper, inputs held over a communication
+step) and Model Exchange.</p>
+<h2>Equations</h2>
+<pre>{equations}</pre>
+<h2>Variables</h2>
+<table><tr><th>name</th><th>causality</th><th>variability</th><th>unit</th><th>start</th><th>description</th></tr>
+{rows}</table>
+</body></html>
+"#,
+        description = escape(model.description()),
+        version = env!("CARGO_PKG_VERSION"),
+        equations = escape(equations),
+        rows = rows_of(kind.variables()),
     )
 }
 

@@ -25,6 +25,16 @@ use nalgebra::SMatrix;
 
 pub struct Converter;
 
+/// The equations and connections, as the documentation page shows them.
+pub const EQUATIONS: &str = "e = speed_setpoint - speed
+c = speed_setpoint + kp e + ki z                     PI command (setpoint fed forward)
+omega_command = clamp(c, omega_min, omega_max)
+omega0' = clamp((omega_command - omega0) / T_f, -ramp_rate, ramp_rate)
+z' = e, or 0 while the range or the ramp limits the command and e drives it further (anti-windup)
+u_supply = clamp(omega0 / omega_nom, 0, 1)            V/f, at most rated voltage
+
+Connections: speed <- table phi2_dot; omega0, u_supply -> InductionMotorDrive.";
+
 pub static CONVERTER: Converter = Converter;
 
 const fn q(
@@ -174,16 +184,35 @@ impl Model for Converter {
         Ok(())
     }
 
-    fn generic_point(&self) -> (Values, CState) {
-        // Command 250 + 2*10 + 10*0.5 = 275 within the range, rate (275 - 270)/0.02 = 250 below
-        // the ramp: every dependency shows.
-        let mut v = super::start_values(self);
-        v.u[0] = 250.0;
-        v.u[1] = 240.0;
-        let mut y = CState::zeros();
-        y[0] = 270.0;
-        y[1] = 0.5;
-        (v, y)
+    fn generic_points(&self) -> Vec<(Values, CState)> {
+        let point = |setpoint: f64, speed: f64, omega0: f64, z: f64| {
+            let mut v = super::start_values(self);
+            v.u[0] = setpoint;
+            v.u[1] = speed;
+            let mut y = CState::zeros();
+            y[0] = omega0;
+            y[1] = z;
+            (v, y)
+        };
+        vec![
+            // Command 250 + 2*10 + 10*0.5 = 275 within the range, rate (275 - 270)/0.02 = 250
+            // below the ramp.
+            point(250.0, 240.0, 270.0, 0.5),
+            // Command 350 + 2*50 + 10*0.5 = 455 above omega_max = 360, rate (360 - 359)/0.02 = 50.
+            point(350.0, 300.0, 359.0, 0.5),
+            // Command 12 - 2*8 + 10*0.1 = -3 below omega_min = 10, rate (10 - 10.5)/0.02 = -25.
+            point(12.0, 20.0, 10.5, 0.1),
+            // Within the range, ramp-limited: rate (275 - 100)/0.02 = 8750 > 300.
+            point(250.0, 240.0, 100.0, 0.5),
+        ]
+    }
+
+    /// z' switches between e and 0 on conditions that involve the states and most parameters.
+    fn switching_dependencies(&self) -> &'static [(&'static str, &'static [&'static str])] {
+        &[(
+            "der_z",
+            &["omega0", "z", "speed_setpoint", "speed", "kp", "ki", "T_f", "ramp_rate", "omega_min", "omega_max"],
+        )]
     }
 
     fn default_experiment(&self) -> (f64, f64) {

@@ -16,6 +16,15 @@ use std::sync::LazyLock;
 
 pub struct Drive;
 
+/// The equations and connections, as the documentation page shows them.
+pub const EQUATIONS: &str = "psi = u_supply omega_nom / omega0,   a = (omega0 - shaft_speed) / (s_k omega_nom)
+T_D flux_X' = psi - flux_X + a flux_Y
+T_D flux_Y' =     - flux_Y - a flux_X
+M = -2 Mmax psi flux_Y,   P_shaft = M shaft_speed           (model-notes 4 and 4b)
+
+Connections: shaft_speed <- table phi2_dot; M -> table M_ext (external_torque = true);
+omega0, u_supply <- FrequencyConverter.";
+
 pub static DRIVE: Drive = Drive;
 
 /// The motor's parameters, taken from the table's declarations: names, defaults, units,
@@ -192,12 +201,12 @@ impl Model for Drive {
         motor::check_supply(&Self::params(v), &supply)
     }
 
-    fn generic_point(&self) -> (Values, CState) {
+    fn generic_points(&self) -> Vec<(Values, CState)> {
         let mut v = super::start_values(self);
         v.u = [250.0, 300.0, 0.95, 0.0];
         let mut y = CState::zeros();
         y[0] = 0.5;
         y[1] = -0.3;
-        (v, y)
+        vec![(v, y)]
     }
 }

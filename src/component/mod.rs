@@ -85,9 +85,15 @@ pub trait Model: Sync {
     fn output_values(&self, v: &Values, y: &CState) -> [f64; MAX_OUTPUTS];
     /// Is this an operating point the model means (parameters and inputs together)? Else why not.
     fn check(&self, v: &Values) -> Result<(), String>;
-    /// A point inside the model's smooth region where every dependency that exists shows (the
-    /// ModelStructure is found there by perturbation): values and states.
-    fn generic_point(&self) -> (Values, CState);
+    /// Points, one in each of the model's smooth regions, where every dependency that exists
+    /// shows (the ModelStructure is found there by perturbation: the union over the points):
+    /// values and states.
+    fn generic_points(&self) -> Vec<(Values, CState)>;
+    /// Dependencies that no perturbation finds because the unknown jumps where the known moves
+    /// (a switch's condition): (unknown, knowns) by name.
+    fn switching_dependencies(&self) -> &'static [(&'static str, &'static [&'static str])] {
+        &[]
+    }
     /// DefaultExperiment: stop time and step size.
     fn default_experiment(&self) -> (f64, f64) {
         (2.0, 1e-3)
@@ -203,7 +209,7 @@ fn build_variables(model: &dyn Model) -> Vec<Variable> {
             q.name,
             Causality::Output,
             Variability::Continuous,
-            None,
+            Some(Initial::Calculated),
             Binding::ComponentOutput(k),
             (q.unit, q.description, None, q.min, q.max),
         );
