@@ -799,3 +799,136 @@ impl crate::boundary::Guarded for Companion {
         serialize::deserialize(bytes, self.now.kind).map(Saved::Companion).or_else(|e| refuse(format!("refused: {e}")))
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Points spread around each generic point: states and inputs moved by up to +-30 % (a fixed
+    /// pseudo-random sequence), so the checks below see more than the points the XML used.
+    fn around(model: &dyn Model) -> Vec<(Values, CState)> {
+        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        let mut next = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            0.7 + 0.6 * (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut points = vec![];
+        for (v, y) in model.generic_points() {
+            for _ in 0..20 {
+                let (mut v, mut y) = (v, y);
+                v.u.iter_mut().for_each(|u| *u *= next());
+                y.iter_mut().for_each(|x| *x *= next());
+                points.push((v, y));
+            }
+        }
+        points
+    }
+
+    /// The analytic Jacobian against central differences of the derivatives (a different method).
+    #[test]
+    fn every_jacobian_matches_central_differences() {
+        for kind in KINDS {
+            let model = kind.model();
+            for (v, y) in around(model) {
+                let jac = model.jacobian(&v, &y);
+                for j in 0..model.states().len() {
+                    let h = 1e-6 * y[j].abs().max(model.states()[j].nominal);
+                    let (mut up, mut down) = (y, y);
+                    up[j] += h;
+                    down[j] -= h;
+                    let fd = (model.derivatives(&v, &up) - model.derivatives(&v, &down)) / (2.0 * h);
+                    for i in 0..MAX_STATES {
+                        let scale = fd[i].abs().max(jac[(i, j)].abs()).max(1e-9);
+                        assert!(
+                            (fd[i] - jac[(i, j)]).abs() <= 1e-5 * scale,
+                            "{} d f{i}/d y{j}: {} against {}",
+                            model.identifier(),
+                            jac[(i, j)],
+                            fd[i]
+                        );
+                    }
+                }
+            }
+        }
+    }
+
+    /// No unknown moves with a known that its ModelStructure entry (found at the generic points)
+    /// leaves out, at any of the points around them.
+    #[test]
+    fn the_description_lists_every_dependency_seen_around_the_generic_points() {
+        for kind in KINDS {
+            let model = kind.model();
+            let xml = crate::description::render_component(
+                kind,
+                &crate::description::RenderOptions { model_identifier: model.identifier(), generated_at: None },
+            );
+            let listed = |index: u32| -> Vec<u32> {
+                let tag = format!("<Unknown index=\"{index}\" dependencies=\"");
+                let outputs_and_derivatives = &xml[..xml.find("<InitialUnknowns>").unwrap()];
+                let at = outputs_and_derivatives.rfind(&tag).unwrap_or_else(|| panic!("{index} not listed"));
+                let rest = &outputs_and_derivatives[at + tag.len()..];
+                rest[..rest.find('"').unwrap()].split_whitespace().map(|d| d.parse().unwrap()).collect()
+            };
+            let n = model.states().len();
+            for (v, y) in around(model) {
+                let base_d = model.derivatives(&v, &y);
+                let base_o = model.output_values(&v, &y);
+                for known in kind.variables() {
+                    let (mut w, mut z) = (v, y);
+                    match known.binding {
+                        Binding::State(i) => z[i] += 1e-6 * z[i].abs().max(1e-3),
+                        Binding::ComponentInput(k) => w.u[k] += 1e-6 * w.u[k].abs().max(1e-3),
+                        _ => continue,
+                    }
+                    let (d, o) = (model.derivatives(&w, &z), model.output_values(&w, &z));
+                    for unknown in kind.variables() {
+                        let moved = match unknown.binding {
+                            Binding::ComponentDerivative(i) => d[i] != base_d[i],
+                            Binding::ComponentOutput(k) => o[k] != base_o[k],
+                            _ => false,
+                        };
+                        if moved {
+                            assert!(
+                                listed(unknown.vr).contains(&known.vr),
+                                "{}: {} moves with {} (not listed)",
+                                model.identifier(),
+                                unknown.name,
+                                known.name
+                            );
+                        }
+                    }
+                    assert!(n <= MAX_STATES);
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn every_model_fits_the_room_and_starts_at_an_operating_point() {
+        for kind in KINDS {
+            let model = kind.model();
+            assert!(model.states().len() <= MAX_STATES);
+            assert!(model.parameters().len() <= MAX_PARAMS);
+            assert!(model.inputs().len() <= MAX_INPUTS);
+            assert!(model.outputs().len() <= MAX_OUTPUTS);
+            assert_eq!(model.check(&start_values(model)), Ok(()), "{}", model.identifier());
+            assert_eq!(Kind::by_identifier(model.identifier()), Some(kind));
+            assert_eq!(Kind::by_guid(kind.guid()), Some(kind));
+        }
+    }
+
+    /// The weights make the norm the RMS over the model's own states: an error of exactly its
+    /// tolerance in every one of them is 1.
+    #[test]
+    fn the_tolerances_weigh_only_the_models_states() {
+        let model = Kind::Drive.model();
+        let tol = tolerances(model, 1e-6);
+        let n = model.states().len() as f64;
+        let per_state = 1e-6 * model.states()[0].nominal;
+        let norm: f64 = (0..2).map(|i| (per_state / tol.atol[i]).powi(2)).sum::<f64>() / MAX_STATES as f64;
+        assert!((norm.sqrt() - 1.0).abs() < 1e-12, "{}", norm.sqrt());
+        assert!((tol.atol[0] / per_state - (n / MAX_STATES as f64).sqrt()).abs() < 1e-15);
+    }
+}

@@ -1,0 +1,241 @@
+//! The companion FMUs (issue 22) through the library's C API, as an importer loads them: the
+//! physics against closed forms derived here (not from the code under test), the refusal rules,
+//! and FMU states that restore only into their own model.
+#![allow(clippy::disallowed_methods)] // host side: closed forms with the platform's functions
+
+mod common;
+
+use common::importer::Slave;
+use common::library;
+use vibtable::component::Kind;
+use vibtable::fmi2::types::{Fmi2Status, FMI2_MODEL_EXCHANGE};
+
+fn vr(kind: Kind, name: &str) -> u32 {
+    kind.variables().iter().find(|v| v.name == name).unwrap_or_else(|| panic!("{name}")).vr
+}
+
+/// An initialized Co-Simulation instance of `kind` with the given start values.
+fn started(kind: Kind, start: &[(&str, f64)], tolerance: f64) -> Slave<'static> {
+    let s = Slave::instantiate(library(), "companion", kind.guid(), false).expect("instantiate");
+    for (name, value) in start {
+        assert_eq!(s.set_real(&[vr(kind, name)], &[*value]), Fmi2Status::Ok, "{name}: {}", s.last_message());
+    }
+    assert_eq!(s.setup_experiment(Some(tolerance), 0.0, None), Fmi2Status::Ok);
+    assert_eq!(s.enter_initialization_mode(), Fmi2Status::Ok);
+    assert_eq!(s.exit_initialization_mode(), Fmi2Status::Ok, "{}", s.last_message());
+    s
+}
+
+fn get(s: &Slave, kind: Kind, name: &str) -> f64 {
+    let mut v = [0.0];
+    assert_eq!(s.get_real(&[vr(kind, name)], &mut v), Fmi2Status::Ok, "{name}: {}", s.last_message());
+    v[0]
+}
+
+fn steps(s: &Slave, from: f64, h: f64, n: usize) -> f64 {
+    for k in 0..n {
+        assert_eq!(s.do_step(from + k as f64 * h, h), Fmi2Status::Ok, "{}", s.last_message());
+    }
+    from + n as f64 * h
+}
+
+/// With the shaft speed held, the flux Z = X + iY obeys T_D Z' = psi - (1 + i a) Z (model-notes
+/// 4b): Z(t) = Zs + (Z0 - Zs) exp(-(1 + i a) t / T_D), Zs = psi / (1 + i a).
+#[test]
+fn the_drive_flux_follows_the_closed_form_for_a_held_speed() {
+    let k = Kind::Drive;
+    let (w, omega0, u) = (250.0, 300.0, 0.95);
+    let s = started(k, &[("shaft_speed", w), ("omega0", omega0), ("u_supply", u)], 1e-10);
+    let (t_d, s_k, omega_nom, mmax) = (0.0072, 1.0 / (314.0 * 0.0072), 314.0, 18.7);
+    let a = (omega0 - w) / (s_k * omega_nom);
+    let psi = u * omega_nom / omega0;
+    let mut t = 0.0;
+    for _ in 0..8 {
+        t = steps(&s, t, 0.005, 1);
+        // Zs = psi (1 - i a) / (1 + a^2); Z0 = 0.
+        let (zs_re, zs_im) = (psi / (1.0 + a * a), -psi * a / (1.0 + a * a));
+        let decay = (-t / t_d).exp();
+        let (c, sn) = ((a * t / t_d).cos(), (a * t / t_d).sin());
+        // (Z0 - Zs) exp(-i a t/T_D) = -(zs_re + i zs_im)(c - i sn)
+        let x = zs_re - decay * (zs_re * c + zs_im * sn);
+        let y = zs_im - decay * (zs_im * c - zs_re * sn);
+        let (gx, gy) = (get(&s, k, "flux_X"), get(&s, k, "flux_Y"));
+        assert!((gx - x).abs() < 1e-8 && (gy - y).abs() < 1e-8, "t = {t}: ({gx}, {gy}) against ({x}, {y})");
+        let torque = get(&s, k, "M");
+        assert!((torque + 2.0 * mmax * psi * gy).abs() < 1e-12, "M = -2 Mmax psi Y");
+        assert!((get(&s, k, "P_shaft") - torque * w).abs() < 1e-9);
+    }
+    // Long after, the static Kloss torque of model-notes 4b: 2 Mmax psi^2 a / (1 + a^2).
+    steps(&s, t, 0.05, 10);
+    let kloss = 2.0 * mmax * psi * psi * a / (1.0 + a * a);
+    assert!((get(&s, k, "M") - kloss).abs() < 1e-8 * kloss, "{} against {kloss}", get(&s, k, "M"));
+}
+
+/// One axis of the foundation under a held force F: m q'' + c q' + k q = F from rest, with
+/// c = 2 zeta sqrt(k m) (underdamped): q = F/k (1 - e^(-zeta wn t) (cos wd t + zeta wn / wd sin wd t)).
+#[test]
+fn a_foundation_axis_follows_the_damped_oscillator_under_a_held_force() {
+    let k = Kind::Foundation;
+    let force = 1000.0;
+    let s = started(k, &[("F_y", force)], 1e-10);
+    let (m, stiffness, zeta): (f64, f64, f64) = (2000.0, 1.0e6, 0.05);
+    let wn = (stiffness / m).sqrt();
+    let wd = wn * (1.0 - zeta * zeta).sqrt();
+    let mut t = 0.0;
+    let mut largest = 0.0f64;
+    for _ in 0..40 {
+        t = steps(&s, t, 0.01, 1);
+        let e = (-zeta * wn * t).exp();
+        let q = force / stiffness * (1.0 - e * ((wd * t).cos() + zeta * wn / wd * (wd * t).sin()));
+        let rate = force / stiffness * e * (wn * wn / wd) * (wd * t).sin();
+        largest = largest.max((get(&s, k, "y") - q).abs() / (force / stiffness));
+        assert!((get(&s, k, "y_dot") - rate).abs() < 1e-7 * force / stiffness * wn, "t = {t}");
+        // The other axes are not excited.
+        assert_eq!((get(&s, k, "x"), get(&s, k, "phi")), (0.0, 0.0));
+    }
+    assert!(largest < 1e-7, "largest relative deviation of y: {largest:e}");
+    // Energy: kinetic plus spring, from the states.
+    let (q, v) = (get(&s, k, "y"), get(&s, k, "y_dot"));
+    let energy = 0.5 * m * v * v + 0.5 * stiffness * q * q;
+    assert!((get(&s, k, "E") - energy).abs() <= 1e-12 * energy.max(1e-300));
+    let c = 2.0 * zeta * (stiffness * m).sqrt();
+    assert!((get(&s, k, "P_soil") - c * v * v).abs() <= 1e-12 * (c * v * v).max(1e-300));
+}
+
+/// The converter's ramp, first-order response and anti-windup, each against its closed form.
+#[test]
+fn the_converter_ramps_responds_with_its_time_constant_and_does_not_wind_up() {
+    let k = Kind::Converter;
+    // Speed held 10 rad/s below the setpoint: the command 300 + 2*10 = 320 lies far above
+    // omega0 = 10, so the ramp limits: omega0 = 10 + 300 t exactly, and the integral, held by
+    // the anti-windup, stays 0 while the ramp limits.
+    let s = started(k, &[("speed_setpoint", 300.0), ("speed", 290.0)], 1e-10);
+    let mut t = 0.0;
+    for _ in 0..9 {
+        t = steps(&s, t, 0.1, 1);
+        assert!((get(&s, k, "omega0") - (10.0 + 300.0 * t)).abs() < 1e-6, "t = {t}: {}", get(&s, k, "omega0"));
+        assert_eq!(get(&s, k, "z"), 0.0, "t = {t}: the integral winds up during the ramp");
+    }
+    // Past the ramp the integral runs (z' = e = 10) until the command 320 + 10 z reaches
+    // omega_max = 360, then stops: z = (360 - 300 - 2*10)/10 = 4, omega0 -> 360, u_supply = 1.
+    steps(&s, t, 0.1, 30);
+    assert!((get(&s, k, "z") - 4.0).abs() < 1e-5, "z = {}", get(&s, k, "z"));
+    assert!((get(&s, k, "omega0") - 360.0).abs() < 1e-5, "omega0 = {}", get(&s, k, "omega0"));
+    assert_eq!(get(&s, k, "u_supply"), 1.0);
+    assert_eq!(get(&s, k, "omega_command"), 360.0);
+
+    // No error, z = 1: command 300 + 10 = 310; from omega0 = 305 the rate (310 - 305)/0.02 = 250
+    // stays below the ramp: omega0 = 310 - 5 exp(-t / T_f), u_supply = omega0/314.
+    let s = started(k, &[("speed_setpoint", 300.0), ("speed", 300.0), ("z", 1.0), ("omega0", 305.0)], 1e-10);
+    let mut t = 0.0;
+    for _ in 0..10 {
+        t = steps(&s, t, 0.01, 1);
+        let expected = 310.0 - 5.0 * (-t / 0.02).exp();
+        assert!((get(&s, k, "omega0") - expected).abs() < 1e-7, "t = {t}");
+        assert!((get(&s, k, "u_supply") - get(&s, k, "omega0") / 314.0).abs() < 1e-15);
+        assert_eq!(get(&s, k, "z"), 1.0);
+    }
+}
+
+/// Model Exchange: the derivatives an importer's solver reads are those of the equations.
+#[test]
+fn model_exchange_gives_the_equations_derivatives() {
+    let k = Kind::Foundation;
+    let s = Slave::instantiate_as(library(), "me", k.guid(), false, FMI2_MODEL_EXCHANGE).expect("instantiate");
+    assert_eq!(s.set_real(&[vr(k, "F_x")], &[500.0]), Fmi2Status::Ok);
+    assert_eq!(s.setup_experiment(None, 0.0, None), Fmi2Status::Ok);
+    assert_eq!(s.enter_initialization_mode(), Fmi2Status::Ok);
+    assert_eq!(s.exit_initialization_mode(), Fmi2Status::Ok);
+    let fns = &library().fns;
+    let x = [1e-4, -2e-4, 3e-5, 1e-3, 2e-3, -1e-3];
+    let mut dx = [0.0; 6];
+    // SAFETY: live instance, arrays of the model's 6 states.
+    unsafe {
+        assert_eq!((fns.enter_continuous_time_mode)(s.component), Fmi2Status::Ok);
+        assert_eq!((fns.set_continuous_states)(s.component, x.as_ptr(), 6), Fmi2Status::Ok);
+        assert_eq!((fns.get_derivatives)(s.component, dx.as_mut_ptr(), 6), Fmi2Status::Ok);
+        let mut wrong = [0.0; 12];
+        assert_eq!((fns.get_derivatives)(s.component, wrong.as_mut_ptr(), 12), Fmi2Status::Error);
+    }
+    let (m, kk, zeta, j, arm2): (f64, f64, f64, f64, f64) = (2000.0, 1.0e6, 0.05, 2000.0 * 3.25 / 12.0, 0.1875);
+    let c = 2.0 * zeta * (kk * m).sqrt();
+    let (k_phi, c_phi) = (kk * arm2, 2.0 * zeta * (kk * arm2 * j).sqrt());
+    let expected = [
+        x[3],
+        x[4],
+        x[5],
+        (500.0 - kk * x[0] - c * x[3]) / m,
+        (-kk * x[1] - c * x[4]) / m,
+        (-k_phi * x[2] - c_phi * x[5]) / j,
+    ];
+    for (got, want) in dx.iter().zip(expected) {
+        assert!((got - want).abs() <= 1e-13 * want.abs().max(1e-12), "{dx:?} against {expected:?}");
+    }
+}
+
+#[test]
+fn bad_values_are_refused_with_a_reason_and_change_nothing() {
+    let k = Kind::Drive;
+    let s = started(k, &[("shaft_speed", 200.0)], 1e-8);
+    steps(&s, 0.0, 0.01, 3);
+    let before = s.serialized_state().unwrap();
+    let (omega0, u, mmax) = (vr(k, "omega0"), vr(k, "u_supply"), vr(k, "Mmax"));
+    let cases: [(&[u32], &[f64], &str); 5] = [
+        (&[omega0], &[0.0], "must be positive"),
+        (&[u, omega0], &[1.0, 100.0], "stator flux ratio"),
+        (&[u], &[f64::NAN], "not finite"),
+        (&[mmax], &[20.0], "can only be set before"),
+        (&[vr(k, "M")], &[1.0], "calculated by the FMU"),
+    ];
+    for (vrs, values, why) in cases {
+        assert_eq!(s.set_real(vrs, values), Fmi2Status::Error, "{why}");
+        assert!(s.last_message().contains(why), "{why}: {}", s.last_message());
+        assert_eq!(s.serialized_state().unwrap(), before, "{why}: the refused call changed the instance");
+    }
+    assert_eq!(s.get_integer(&[1], &mut [0]), Fmi2Status::Error);
+    assert!(s.last_message().contains("Real"), "{}", s.last_message());
+    assert_eq!(s.get_real(&[999], &mut [0.0]), Fmi2Status::Error);
+    // A step that does not start at the FMU's time.
+    assert_eq!(s.do_step(1.0, 0.01), Fmi2Status::Error);
+    assert_eq!(s.serialized_state().unwrap(), before);
+}
+
+/// A state restores into an instance of its own model only; there it goes on bit for bit.
+#[test]
+fn fmu_states_restore_into_their_own_model_and_go_on_bit_for_bit() {
+    let drive = started(Kind::Drive, &[("shaft_speed", 280.0)], 1e-8);
+    steps(&drive, 0.0, 0.01, 5);
+    let saved = drive.serialized_state().unwrap();
+    steps(&drive, 0.05, 0.01, 5);
+    let uninterrupted = get(&drive, Kind::Drive, "M");
+
+    let other = started(Kind::Drive, &[], 1e-8);
+    assert_eq!(other.restore_serialized(&saved), Fmi2Status::Ok, "{}", other.last_message());
+    steps(&other, 0.05, 0.01, 5);
+    assert_eq!(get(&other, Kind::Drive, "M").to_bits(), uninterrupted.to_bits());
+
+    let converter = started(Kind::Converter, &[], 1e-8);
+    assert_eq!(converter.restore_serialized(&saved), Fmi2Status::Error);
+    assert!(converter.last_message().contains("InductionMotorDrive"), "{}", converter.last_message());
+    let table = common::initialized(&[], None);
+    assert_eq!(table.restore_serialized(&saved), Fmi2Status::Error);
+    let table_state = table.serialized_state().unwrap();
+    assert_eq!(drive.restore_serialized(&table_state), Fmi2Status::Error);
+    // Corrupt bytes.
+    let mut corrupt = saved.clone();
+    corrupt[30] ^= 1;
+    assert_eq!(other.restore_serialized(&corrupt), Fmi2Status::Error);
+    assert!(other.last_message().contains("checksum"), "{}", other.last_message());
+}
+
+#[test]
+fn each_companion_answers_only_its_own_guid_and_tells_the_others() {
+    for kind in vibtable::component::KINDS {
+        assert!(Slave::instantiate(library(), "ok", kind.guid(), false).is_ok());
+    }
+    let err = Slave::instantiate(library(), "x", "{00000000-0000-0000-0000-000000000000}", false).err().unwrap();
+    let text = &err[0].text;
+    for id in ["VibrationTable", "InductionMotorDrive", "FrequencyConverter", "Foundation"] {
+        assert!(text.contains(id), "{text}");
+    }
+}
