@@ -24,7 +24,7 @@ trap '"$wineserver" -k 2>/dev/null || true' EXIT
 
 echo "== Windows: unit and C-ABI tests under Wine"
 "${cross[@]}" test --profile cross-test -Zbuild-std=std,panic_unwind --target "$target" --no-fail-fast --lib \
-  --test c_api --test bad_input --test call_sequence --test robustness --test no_alloc --test fmi3 --test importer_habits
+  --test c_api --test bad_input --test call_sequence --test robustness --test no_alloc --test fmi3 --test importer_habits --test companions
 
 echo "== Linux <-> Windows: start-up figures and serialized FMU states"
 exchange="$root/target/exchange"
