@@ -10,6 +10,8 @@
 mod importer;
 #[path = "build_fmu/platforms.rs"]
 mod platforms;
+#[path = "build_fmu/ssp.rs"]
+mod ssp;
 #[allow(dead_code)]
 #[path = "build_fmu/startup.rs"]
 mod startup;
@@ -388,6 +390,15 @@ fn run() -> Result<(), String> {
             write_zip(&path, &entries)?;
             println!("FMU written: {}{}", path.display(), if fmi3 { " (FMI 3.0)" } else { "" });
         }
+    }
+    // The plant as SSP packages of these FMUs (issue 22).
+    let fmu_dir = opts.out.parent().unwrap_or(Path::new("."));
+    for package in ssp::packages() {
+        let entries = ssp::entries(&package, &opts.out)?;
+        let refs: Vec<(String, &[u8])> = entries.iter().map(|(n, b)| (n.clone(), b.as_slice())).collect();
+        let path = fmu_dir.join(format!("{}.ssp", package.name));
+        write_zip(&path, &refs)?;
+        println!("SSP package written: {}", path.display());
     }
     let doc_copy = opts.out.with_file_name("documentation").join("index.html");
     std::fs::create_dir_all(doc_copy.parent().unwrap()).map_err(|e| e.to_string())?;

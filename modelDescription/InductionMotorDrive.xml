@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="InductionMotorDrive" guid="{d1df58a0-7443-139e-68c5-ef309d64ca68}" description="Induction motor (Kloss characteristic, rotor-flux form, model-notes 4 and 4b) as a drive for the vibration table: shaft speed and supply in, torque out" author="vibtable-fmu developers" version="0.2.0" generationTool="vibtable-fmu 0.2.0 build_fmu" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="InductionMotorDrive" guid="{dde2c89f-7633-b26c-6c2e-b2bd156c7372}" description="Induction motor (Kloss characteristic, rotor-flux form, model-notes 4 and 4b) as a drive for the vibration table: shaft speed and supply in, torque out" author="vibtable-fmu developers" version="0.2.0" generationTool="vibtable-fmu 0.2.0 build_fmu" variableNamingConvention="flat" numberOfEventIndicators="0">
   <ModelExchange modelIdentifier="InductionMotorDrive" needsExecutionTool="false" completedIntegratorStepNotNeeded="true" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <CoSimulation modelIdentifier="InductionMotorDrive" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
@@ -37,57 +37,71 @@
     <ScalarVariable name="flux_Y" valueReference="2" description="Rotor flux, imaginary part (normalised); M = -2 Mmax psi flux_Y" causality="local" variability="continuous" initial="exact">
       <Real unit="1" nominal="1" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="M" valueReference="3" description="Electromagnetic torque on the shaft (to the table&apos;s M_ext)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="M" valueReference="3" description="Torque on the table&apos;s shaft (to its M_ext): the motor&apos;s less the load torque" causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m"/>
     </ScalarVariable>
-    <ScalarVariable name="P_shaft" valueReference="4" description="Mechanical power delivered to the shaft, M * shaft_speed" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="M_motor" valueReference="4" description="Electromagnetic torque of the motor" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <ScalarVariable name="P_shaft" valueReference="5" description="Mechanical power the motor delivers to the shaft, M_motor * shaft_speed" causality="output" variability="continuous" initial="calculated">
       <Real unit="W"/>
     </ScalarVariable>
-    <ScalarVariable name="der_flux_X" valueReference="5" description="Time derivative of flux_X" causality="local" variability="continuous" initial="calculated">
+    <ScalarVariable name="der_flux_X" valueReference="6" description="Time derivative of flux_X" causality="local" variability="continuous" initial="calculated">
       <Real unit="1/s" derivative="1"/>
     </ScalarVariable>
-    <ScalarVariable name="der_flux_Y" valueReference="6" description="Time derivative of flux_Y" causality="local" variability="continuous" initial="calculated">
+    <ScalarVariable name="der_flux_Y" valueReference="7" description="Time derivative of flux_Y" causality="local" variability="continuous" initial="calculated">
       <Real unit="1/s" derivative="2"/>
     </ScalarVariable>
-    <ScalarVariable name="shaft_speed" valueReference="7" description="Speed of the shaft the motor drives (the table&apos;s phi2_dot)" causality="input" variability="continuous">
+    <ScalarVariable name="shaft_speed" valueReference="8" description="Speed of the shaft the motor drives (the table&apos;s phi2_dot)" causality="input" variability="continuous">
       <Real unit="rad/s" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="omega0" valueReference="8" description="Synchronous speed of the supply (2 pi f for the 2-pole motor); must be positive" causality="input" variability="continuous">
+    <ScalarVariable name="omega0" valueReference="9" description="Synchronous speed of the supply (2 pi f for the 2-pole motor); must be positive" causality="input" variability="continuous">
       <Real unit="rad/s" min="0" start="314"/>
     </ScalarVariable>
-    <ScalarVariable name="u_supply" valueReference="9" description="Supply voltage ratio: 1 rated, 0 switched off (V/f: omega0/omega_nom)" causality="input" variability="continuous">
+    <ScalarVariable name="u_supply" valueReference="10" description="Supply voltage ratio: 1 rated, 0 switched off (V/f: omega0/omega_nom)" causality="input" variability="continuous">
       <Real unit="1" min="0" start="1"/>
     </ScalarVariable>
-    <ScalarVariable name="Mmax" valueReference="10" description="Breakdown (maximum) torque of the induction motor" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="Mmax" valueReference="11" description="Breakdown (maximum) torque of the induction motor" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N.m" min="0" start="18.7"/>
     </ScalarVariable>
-    <ScalarVariable name="T_D" valueReference="11" description="Electromagnetic time constant of the motor" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="T_D" valueReference="12" description="Electromagnetic time constant of the motor" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="0" start="0.0072"/>
     </ScalarVariable>
-    <ScalarVariable name="s_k" valueReference="12" description="Critical slip of the motor (Kloss) at rated frequency; default 1/(omega_nom*T_D)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="s_k" valueReference="13" description="Critical slip of the motor (Kloss) at rated frequency; default 1/(omega_nom*T_D)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" min="0" start="0.44232130219391363"/>
     </ScalarVariable>
-    <ScalarVariable name="omega_nom" valueReference="13" description="Rated synchronous speed of the motor (rated supply frequency times 2 pi for 2 poles): s_k, Mmax and the rated flux refer to it" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="omega_nom" valueReference="14" description="Rated synchronous speed of the motor (rated supply frequency times 2 pi for 2 poles): s_k, Mmax and the rated flux refer to it" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad/s" min="0" start="314"/>
     </ScalarVariable>
-    <ScalarVariable name="tolerance" valueReference="14" description="Relative tolerance of the built-in Rodas5P stepper, used when the master defines none" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="M_load" valueReference="15" description="Load torque on the shaft beside the table (a brake), switched on at t_load; 0: no load" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m" min="0" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="t_load" valueReference="16" description="Time the load torque starts to rise" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="t_rise" valueReference="17" description="Time the load torque takes to rise from 0 to M_load (linearly)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0.000000001" start="0.01"/>
+    </ScalarVariable>
+    <ScalarVariable name="tolerance" valueReference="18" description="Relative tolerance of the built-in Rodas5P stepper, used when the master defines none" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" min="0.00000000000001" max="0.1" start="0.00000001"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="3" dependencies="2 8 9" dependenciesKind="dependent dependent dependent"/>
-      <Unknown index="4" dependencies="2 7 8 9" dependenciesKind="dependent dependent dependent dependent"/>
+      <Unknown index="3" dependencies="2 9 10" dependenciesKind="dependent dependent dependent"/>
+      <Unknown index="4" dependencies="2 9 10" dependenciesKind="dependent dependent dependent"/>
+      <Unknown index="5" dependencies="2 8 9 10" dependenciesKind="dependent dependent dependent dependent"/>
     </Outputs>
     <Derivatives>
-      <Unknown index="5" dependencies="1 2 7 8 9" dependenciesKind="dependent dependent dependent dependent dependent"/>
-      <Unknown index="6" dependencies="1 2 7 8" dependenciesKind="dependent dependent dependent dependent"/>
+      <Unknown index="6" dependencies="1 2 8 9 10" dependenciesKind="dependent dependent dependent dependent dependent"/>
+      <Unknown index="7" dependencies="1 2 8 9" dependenciesKind="dependent dependent dependent dependent"/>
     </Derivatives>
     <InitialUnknowns>
-      <Unknown index="3" dependencies="2 8 9 10 13" dependenciesKind="dependent dependent dependent dependent dependent"/>
-      <Unknown index="4" dependencies="2 7 8 9 10 13" dependenciesKind="dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="5" dependencies="1 2 7 8 9 11 12 13" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="6" dependencies="1 2 7 8 11 12 13" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="3" dependencies="2 9 10 11 14 15 16 17" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="4" dependencies="2 9 10 11 14" dependenciesKind="dependent dependent dependent dependent dependent"/>
+      <Unknown index="5" dependencies="2 8 9 10 11 14" dependenciesKind="dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="6" dependencies="1 2 8 9 10 12 13 14" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="7" dependencies="1 2 8 9 12 13 14" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -11,7 +11,7 @@ use quick_xml::Writer;
 pub const COMMITTED_PATH: &str = "modelDescription/modelDescription.xml";
 
 /// SI base-unit exponents (kg, m, s, rad) of every unit the table uses.
-fn base_unit(unit: &str) -> Option<[i32; 4]> {
+pub fn base_unit(unit: &str) -> Option<[i32; 4]> {
     Some(match unit {
         "1" => [0, 0, 0, 0],
         "m" => [0, 1, 0, 0],
@@ -378,7 +378,7 @@ fn component_doc(kind: Kind) -> Doc<'static> {
     // The unknowns' values at a point: every state derivative, then every computed output.
     let evaluate = |v: &component::Values, y: &component::CState| -> Vec<f64> {
         let d = model.derivatives(v, y);
-        let o = model.output_values(v, y);
+        let o = model.output_values(0.5, v, y);
         d.iter().take(n).chain(o.iter().take(model.outputs().len())).copied().collect()
     };
     let shifted = |x: f64| x + 1e-6 * x.abs().max(1e-3);

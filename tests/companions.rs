@@ -71,6 +71,21 @@ fn the_drive_flux_follows_the_closed_form_for_a_held_speed() {
     assert!((get(&s, k, "M") - kloss).abs() < 1e-8 * kloss, "{} against {kloss}", get(&s, k, "M"));
 }
 
+/// The load step on the shaft: M = M_motor - M_load r(t), r rising linearly from t_load over
+/// t_rise (here 1.5 N m from 0.1 s over 0.02 s: none at 0.1, half at 0.11, all from 0.12).
+#[test]
+fn the_drive_load_torque_rises_as_declared() {
+    let k = Kind::Drive;
+    let start = [("shaft_speed", 280.0), ("M_load", 1.5), ("t_load", 0.1), ("t_rise", 0.02)];
+    let s = started(k, &start, 1e-8);
+    let mut t = 0.0;
+    for (until, share) in [(0.1, 0.0), (0.11, 0.5), (0.12, 1.0), (0.2, 1.0)] {
+        t = steps(&s, t, 0.01, ((until - t) / 0.01f64).round() as usize);
+        let (net, motor) = (get(&s, k, "M"), get(&s, k, "M_motor"));
+        assert!((net - (motor - 1.5 * share)).abs() < 1e-12, "t = {t}: M = {net}, M_motor = {motor}");
+    }
+}
+
 /// One axis of the foundation under a held force F: m q'' + c q' + k q = F from rest, with
 /// c = 2 zeta sqrt(k m) (underdamped): q = F/k (1 - e^(-zeta wn t) (cos wd t + zeta wn / wd sin wd t)).
 #[test]
@@ -180,9 +195,8 @@ fn bad_values_are_refused_with_a_reason_and_change_nothing() {
     steps(&s, 0.0, 0.01, 3);
     let before = s.serialized_state().unwrap();
     let (omega0, u, mmax) = (vr(k, "omega0"), vr(k, "u_supply"), vr(k, "Mmax"));
-    let cases: [(&[u32], &[f64], &str); 5] = [
-        (&[omega0], &[0.0], "must be positive"),
-        (&[u, omega0], &[1.0, 100.0], "stator flux ratio"),
+    let cases: [(&[u32], &[f64], &str); 4] = [
+        (&[omega0], &[-1.0], "outside its admissible range"),
         (&[u], &[f64::NAN], "not finite"),
         (&[mmax], &[20.0], "can only be set before"),
         (&[vr(k, "M")], &[1.0], "calculated by the FMU"),
@@ -192,11 +206,25 @@ fn bad_values_are_refused_with_a_reason_and_change_nothing() {
         assert!(s.last_message().contains(why), "{why}: {}", s.last_message());
         assert_eq!(s.serialized_state().unwrap(), before, "{why}: the refused call changed the instance");
     }
+    // A supply that is no operating point of the motor is taken (a master sets connected
+    // inputs one at a time) and refused by the step, which then changes nothing.
+    assert_eq!(s.set_real(&[u, omega0], &[1.0, 100.0]), Fmi2Status::Ok);
+    let pending = s.serialized_state().unwrap();
+    assert_eq!(s.do_step(0.03, 0.01), Fmi2Status::Error);
+    assert!(s.last_message().contains("stator flux ratio"), "{}", s.last_message());
+    assert_eq!(s.serialized_state().unwrap(), pending);
+    assert_eq!(s.set_real(&[omega0], &[0.0]), Fmi2Status::Ok);
+    assert_eq!(s.do_step(0.03, 0.01), Fmi2Status::Error);
+    assert!(s.last_message().contains("must be positive"), "{}", s.last_message());
+    assert_eq!(s.set_real(&[u, omega0], &[1.0, 314.0]), Fmi2Status::Ok);
+    assert_eq!(s.do_step(0.03, 0.01), Fmi2Status::Ok);
+    let before = s.serialized_state().unwrap();
     assert_eq!(s.get_integer(&[1], &mut [0]), Fmi2Status::Error);
     assert!(s.last_message().contains("Real"), "{}", s.last_message());
     assert_eq!(s.get_real(&[999], &mut [0.0]), Fmi2Status::Error);
     // A step that does not start at the FMU's time.
     assert_eq!(s.do_step(1.0, 0.01), Fmi2Status::Error);
+    assert!(s.last_message().contains("does not match"), "{}", s.last_message());
     assert_eq!(s.serialized_state().unwrap(), before);
 }
 

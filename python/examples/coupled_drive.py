@@ -1,5 +1,5 @@
 """External drive: the table in `external_torque` mode coupled to an induction-motor FMU (the
-same motor equations, python/fmus/InductionMotor.py) gives the same start-up as the built-in
+same motor equations, the native InductionMotorDrive FMU) gives the same start-up as the built-in
 motor. Runs both masters (fmpy loop, libcosim) over communication steps from 1e-4 to 1e-2 s and
 reports how the coupling error grows. Writes out/examples/coupled_drive.csv, ..._errors.csv and
 coupled_drive.png.

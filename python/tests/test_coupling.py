@@ -1,5 +1,5 @@
 """Coupling scenarios against the packaged FMU, each with two masters (fmpy's FMU2Slave loop and
-libcosim): an external motor-drive FMU, a PI frequency controller with a load put on during the
+libcosim): the native motor-drive FMU, the converter's speed control with a load put on during the
 run, and start / run / stop with the supply switch. They run the example scripts' code."""
 
 import pathlib
@@ -35,16 +35,21 @@ def test_external_motor_fmu_reproduces_the_built_in_motor(drive, master):
 
 
 @pytest.mark.parametrize("master", MASTERS)
-def test_frequency_controller_reaches_and_holds_the_acceleration_target(tmp_path, fmu_path, master):
+def test_the_converter_holds_the_speed_for_the_acceleration_target_through_a_load(tmp_path, fmu_path, master):
     f = frequency_control.main(outdir=tmp_path, master=master)
-    target = frequency_control.TARGET
+    setpoint, target = frequency_control.SETPOINT, frequency_control.TARGET
+    # The PI speed controller holds the setpoint before and after the load (0.2 %).
+    assert abs(f["speed_before"] / setpoint - 1) < 2e-3 and abs(f["speed_after"] / setpoint - 1) < 2e-3, f
+    # At that speed the paper's machine gives the target acceleration (Omega^2 scaling, 2 %).
     assert abs(f["before"] / target - 1) < 0.02, f
-    assert abs(f["after"] / target - 1) < 0.02, f
-    # A heavier table needs a faster shaft for the same acceleration (above resonance: ~ Omega^2).
-    assert f["omega_after"] > f["omega_before"] + 10, f
-    # The controller is a V/f converter: rated flux below the rated frequency, 1 above it.
-    for omega, u in [(f["omega_before"], f["u_before"]), (f["omega_after"], f["u_after"])]:
-        assert abs(u - min(1.0, omega / 314.0)) < 0.01, f
+    # 150 kg more on a 466.8 kg vibrating mass: above resonance the amplitude falls about as the
+    # mass ratio (model-notes 3: y1 ~ m3 eps / m), here to 0.75-0.80 of it.
+    assert 0.70 < f["after"] / f["before"] < 0.85, f
+    # The converter is V/f: u_supply = omega0 / 314 below the rated frequency; the motor slips, so
+    # the synchronous speed lies above the shaft speed.
+    for omega, u, speed in [(f["omega_before"], f["u_before"], f["speed_before"]),
+                            (f["omega_after"], f["u_after"], f["speed_after"])]:
+        assert abs(u - min(1.0, omega / 314.0)) < 1e-3 and omega > speed, f
 
 
 @pytest.mark.parametrize("master", MASTERS)

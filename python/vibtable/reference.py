@@ -62,7 +62,9 @@ def _table_factory(**overrides):
     m23 = m2 + m3
     m = m1 + m23
 
-    def rhs(y, base):
+    def rhs(y, base, supply=None, load=0.0):
+        """`supply`: (omega0, u_supply) when a converter sets them, else the parameters';
+        `load`: a load torque on the shaft."""
         x1, y1, phi1, phi2, phi3 = y[0:5]
         dx1, dy1, dphi1, dphi2, dphi3 = y[5:10]
         X, Y = y[10], y[11]
@@ -81,7 +83,9 @@ def _table_factory(**overrides):
         M[3, 4] = m3 * H23 * eps * s2
         M[4, 4] = p["J3"] + m3 * H23 ** 2
         M = np.triu(M) + np.triu(M, 1).T
-        torque, dX, dY = _motor(p, dphi2, X, Y)
+        motor_p = p if supply is None else dict(p, omega0=supply[0], u_supply=supply[1])
+        torque, dX, dY = _motor(motor_p, dphi2, X, Y)
+        torque -= load
         w2 = dphi2 ** 2
         if p["gravity_as_printed"]:
             Fg1, Fg2 = _gravity_as_printed(p, m3, phi1, c2, phi3)
@@ -207,5 +211,44 @@ def rhs_on_foundation(foundation=None, **overrides):
         acc = [(loads[k] - stiffness * base[k] - damping * base[3 + k]) / inertia
                for k, (inertia, stiffness, damping) in enumerate(axes)]
         return np.concatenate([table(y, base), base[3:6], acc])
+
+    return rhs
+
+
+# ---- the table with its drive: converter, motor and a load step, as one system ----------------
+
+CONVERTER = dict(kp=2.0, ki=10.0, T_f=0.02, ramp_rate=300.0, omega_min=10.0, omega_max=360.0, omega_nom=314.0,
+                 speed_setpoint=0.0, omega0_start=10.0)
+LOAD = dict(M_load=0.0, t_load=0.0, t_rise=0.01)
+
+
+def converter_law(c, speed, omega0, z):
+    """The V/f converter with a PI speed controller as its documentation page states it (the
+    FrequencyConverter FMU, issue 22): (omega0', z', u_supply)."""
+    e = c["speed_setpoint"] - speed
+    command = c["speed_setpoint"] + c["kp"] * e + c["ki"] * z
+    r = min(max(command, c["omega_min"]), c["omega_max"])
+    rate = (r - omega0) / c["T_f"]
+    d_omega0 = min(max(rate, -c["ramp_rate"]), c["ramp_rate"])
+    limited_up = command > c["omega_max"] or rate > c["ramp_rate"]
+    limited_down = command < c["omega_min"] or rate < -c["ramp_rate"]
+    d_z = 0.0 if (e > 0 and limited_up) or (e < 0 and limited_down) else e
+    return d_omega0, d_z, min(max(omega0 / c["omega_nom"], 0.0), 1.0)
+
+
+def rhs_with_drive(converter=None, load=None, **overrides):
+    """The table (small-angle model), its motor (notes 4b) on the converter's supply, the
+    converter's two states and a load torque M_load r(t) on the shaft (r rising linearly from
+    t_load over t_rise): one system of 14 states, the table's 12 then (omega0, z)."""
+    c = dict(CONVERTER, **(converter or {}))
+    ld = dict(LOAD, **(load or {}))
+    table = _table_factory(**overrides)
+    fixed = np.zeros(6)
+
+    def rhs(t, y):
+        omega0, z = y[12], y[13]
+        d_omega0, d_z, u = converter_law(c, y[8], omega0, z)
+        rise = min(max((t - ld["t_load"]) / ld["t_rise"], 0.0), 1.0)
+        return np.concatenate([table(y[:12], fixed, supply=(omega0, u), load=ld["M_load"] * rise), [d_omega0, d_z]])
 
     return rhs

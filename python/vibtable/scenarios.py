@@ -1,7 +1,13 @@
-"""The coupling scenarios that the example scripts and the tests run, as `System`s."""
+"""The coupling scenarios that the example scripts and the tests run, as `System`s. The plant's
+structure (which FMUs, how they connect, their values) comes from the SSP packages build_fmu
+writes (`vibtable.ssp`), not from a second description here; a scenario only records what it
+needs, changes a value or schedules an event."""
 
-from .cosim import System, build_companion
+from dataclasses import replace
+
+from .cosim import System
 from .paths import TABLE_FMU
+from . import ssp
 
 TABLE_RECORD = ["phi2_dot", "y1", "y1_ddot", "M", "omega0", "u_supply"]
 
@@ -11,29 +17,41 @@ def builtin_motor(table=TABLE_FMU):
     return System(fmus={"table": table}, record=[("table", v) for v in TABLE_RECORD])
 
 
-def external_drive(table=TABLE_FMU, motor=None):
-    """The table in external_torque mode, driven by the InductionMotor FMU."""
-    motor = motor or build_companion("InductionMotor")
-    return System(
-        fmus={"table": table, "motor": motor},
-        start={"table": {"external_torque": True}},
-        connections=[("table", "phi2_dot", "motor", "w"), ("motor", "M", "table", "M_ext")],
-        record=[("table", v) for v in TABLE_RECORD] + [("motor", "M")],
-    )
+def plant_drive(table=TABLE_FMU):
+    """The drive package (out/VibrationTablePlant-drive.ssp) as it is: the table driven by the
+    InductionMotorDrive FMU on the FrequencyConverter FMU's supply, speed setpoint 290 rad/s,
+    a 1.5 N m load torque on the shaft from 4 s."""
+    system = ssp.read(ssp.DRIVE_SSP)
+    return replace(system, fmus=dict(system.fmus, table=table))
 
 
-def frequency_control(table=TABLE_FMU, controller=None, target=24.5, load_time=4.0, load=150.0):
-    """A PI controller sets omega0, with V/f voltage u_supply, to reach a vertical acceleration
-    amplitude; a load is put on the table at `load_time`."""
-    controller = controller or build_companion("FrequencyController")
-    return System(
-        fmus={"table": table, "controller": controller},
-        start={"controller": {"target": target}},
-        connections=[("table", "y1_ddot", "controller", "acceleration"), ("controller", "omega0", "table", "omega0"),
-                     ("controller", "u_supply", "table", "u_supply")],
-        events=[(load_time, "table", "m_load", load)],
-        record=[("table", v) for v in TABLE_RECORD] + [("controller", "amplitude")],
-    )
+def _with(system, start=None, drop=(), record=None, events=()):
+    """`system` without the components `drop`, with start values `start` added."""
+    fmus = {k: v for k, v in system.fmus.items() if k not in drop}
+    connections = [c for c in system.connections if c[0] in fmus and c[2] in fmus]
+    merged = {k: dict(v) for k, v in system.start.items() if k in fmus}
+    for inst, values in (start or {}).items():
+        merged.setdefault(inst, {}).update(values)
+    return System(fmus=fmus, start=merged, connections=connections, events=list(events),
+                  record=system.record if record is None else record)
+
+
+def external_drive(table=TABLE_FMU):
+    """The table in external_torque mode driven by the InductionMotorDrive FMU on the rated supply
+    (its inputs' start values: omega0 = 314 rad/s, u_supply = 1), no load: the drive package
+    without its converter and load step."""
+    return _with(plant_drive(table), drop=("converter",), start={"drive": {"M_load": 0.0}},
+                 record=[("table", v) for v in TABLE_RECORD] + [("drive", "M")])
+
+
+def frequency_control(setpoint, table=TABLE_FMU, load_time=4.0, load=150.0):
+    """The drive package's plant under speed control: the converter's PI holds the shaft speed at
+    `setpoint` with the V/f voltage, no load torque on the shaft; a load of `load` kg is put on
+    the table at `load_time` (m_load is tunable)."""
+    record = [("table", v) for v in ("phi2_dot", "y1", "y1_ddot")] + [
+        ("converter", "omega0"), ("converter", "u_supply"), ("drive", "M")]
+    return _with(plant_drive(table), start={"drive": {"M_load": 0.0}, "converter": {"speed_setpoint": setpoint}},
+                 events=[(load_time, "table", "m_load", load)], record=record)
 
 
 def start_stop(table=TABLE_FMU, off_time=3.0):
@@ -45,33 +63,18 @@ def start_stop(table=TABLE_FMU, off_time=3.0):
     )
 
 
-# The two-way coupling with a foundation FMU: the table's loads drive the foundation, the
-# foundation's motion and rates drive the table's isolators (model-notes 3b).
-FOUNDATION_CONNECTIONS = [
-    ("table", "F_found_x", "foundation", "F_x"),
-    ("table", "F_found_y", "foundation", "F_y"),
-    ("table", "M_found", "foundation", "M"),
-    ("foundation", "x", "table", "x_found"),
-    ("foundation", "y", "table", "y_found"),
-    ("foundation", "phi", "table", "phi_found"),
-    ("foundation", "x_dot", "table", "x_found_dot"),
-    ("foundation", "y_dot", "table", "y_found_dot"),
-    ("foundation", "phi_dot", "table", "phi_found_dot"),
-]
 FOUNDATION_RECORD = ["x", "y", "phi", "x_dot", "y_dot", "phi_dot", "E", "P_soil"]
 
 
-def on_foundation(table=TABLE_FMU, foundation=None, k_soil=1.0e6, off_time=None, extra_record=()):
-    """The table on the Foundation FMU (a block on soil springs and dampers), coupled both ways;
-    the supply cut at `off_time` for a run-down (None: it stays on)."""
-    foundation = foundation or build_companion("Foundation")
+def on_foundation(table=TABLE_FMU, k_soil=1.0e6, off_time=None, extra_record=()):
+    """The foundation package (out/VibrationTablePlant-foundation.ssp): the table on the
+    Foundation FMU (a block on soil springs and dampers), coupled both ways, with soil
+    stiffness `k_soil`; the supply cut at `off_time` for a run-down (None: it stays on)."""
+    system = ssp.read(ssp.FOUNDATION_SSP)
     record = [("table", v) for v in ["x1", "y1", "phi1", "phi2_dot", "x1_dot", "y1_dot", "phi1_dot", "M",
                                      "F_found_x", "F_found_y", "M_found", "P_motor", "P_dissipated", "E_mech",
                                      *extra_record]]
-    return System(
-        fmus={"table": table, "foundation": foundation},
-        start={"foundation": {"k_soil": k_soil}},
-        connections=list(FOUNDATION_CONNECTIONS),
-        events=[] if off_time is None else [(off_time, "table", "u_supply", 0.0)],
-        record=record + [("foundation", v) for v in FOUNDATION_RECORD],
-    )
+    system = replace(system, fmus=dict(system.fmus, table=table))
+    return _with(system, start={"foundation": {"k_soil": k_soil}},
+                 events=[] if off_time is None else [(off_time, "table", "u_supply", 0.0)],
+                 record=record + [("foundation", v) for v in FOUNDATION_RECORD])

@@ -171,7 +171,7 @@ impl Model for Converter {
         jac
     }
 
-    fn output_values(&self, v: &Values, y: &CState) -> [f64; MAX_OUTPUTS] {
+    fn output_values(&self, _t: f64, v: &Values, y: &CState) -> [f64; MAX_OUTPUTS] {
         let l = law(v, y);
         [l.u_supply, l.command, 0.0, 0.0]
     }

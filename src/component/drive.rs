@@ -6,8 +6,13 @@
 //!
 //! ```text
 //! psi = u_supply omega_nom / omega0,   a = (omega0 - w) / (s_k omega_nom)
-//! T_D X' = psi - X + a Y,   T_D Y' = -Y - a X,   M = -2 Mmax psi Y
+//! T_D X' = psi - X + a Y,   T_D Y' = -Y - a X,   M_motor = -2 Mmax psi Y
+//! M = M_motor - M_load r(t),   r = 0 before t_load, rising linearly to 1 over t_rise
 //! ```
+//! M_load is a load torque on the shaft beside the table (a brake on the test rig: the load step
+//! of a drive test, as Modelica's Rotational.Sources.TorqueStep), off by default (M_load = 0).
+//! Its rise over t_rise keeps the output continuous in time, so that a Model Exchange importer
+//! needs no time event.
 
 use super::{CState, Model, Quantity, StateInfo, Values, MAX_OUTPUTS, MAX_STATES};
 use crate::model::{motor, Params};
@@ -20,7 +25,8 @@ pub struct Drive;
 pub const EQUATIONS: &str = "psi = u_supply omega_nom / omega0,   a = (omega0 - shaft_speed) / (s_k omega_nom)
 T_D flux_X' = psi - flux_X + a flux_Y
 T_D flux_Y' =     - flux_Y - a flux_X
-M = -2 Mmax psi flux_Y,   P_shaft = M shaft_speed           (model-notes 4 and 4b)
+M_motor = -2 Mmax psi flux_Y,   P_shaft = M_motor shaft_speed   (model-notes 4 and 4b)
+M = M_motor - M_load r(t),  r = clamp((t - t_load)/t_rise, 0, 1)  (a load torque step on the shaft)
 
 Connections: shaft_speed <- table phi2_dot; M -> table M_ext (external_torque = true);
 omega0, u_supply <- FrequencyConverter.";
@@ -30,6 +36,34 @@ pub static DRIVE: Drive = Drive;
 /// The motor's parameters, taken from the table's declarations: names, defaults, units,
 /// descriptions and lower bounds are the table's.
 const PARAMETER_NAMES: [&str; 4] = ["Mmax", "T_D", "s_k", "omega_nom"];
+
+/// The load step's parameters, after the motor's four.
+const LOAD: [Quantity; 3] = [
+    Quantity {
+        name: "M_load",
+        unit: "N.m",
+        description: "Load torque on the shaft beside the table (a brake), switched on at t_load; 0: no load",
+        start: 0.0,
+        min: Some(0.0),
+        max: None,
+    },
+    Quantity {
+        name: "t_load",
+        unit: "s",
+        description: "Time the load torque starts to rise",
+        start: 0.0,
+        min: None,
+        max: None,
+    },
+    Quantity {
+        name: "t_rise",
+        unit: "s",
+        description: "Time the load torque takes to rise from 0 to M_load (linearly)",
+        start: 0.01,
+        min: Some(1e-9),
+        max: None,
+    },
+];
 
 static PARAMETERS: LazyLock<Vec<Quantity>> = LazyLock::new(|| {
     PARAMETER_NAMES
@@ -45,6 +79,7 @@ static PARAMETERS: LazyLock<Vec<Quantity>> = LazyLock::new(|| {
                 max: None,
             }
         })
+        .chain(LOAD)
         .collect()
 });
 
@@ -77,11 +112,19 @@ const STATES: [StateInfo; 2] = [
     },
 ];
 
-const OUTPUTS: [Quantity; 2] = [
+const OUTPUTS: [Quantity; 3] = [
     Quantity {
         name: "M",
         unit: "N.m",
-        description: "Electromagnetic torque on the shaft (to the table's M_ext)",
+        description: "Torque on the table's shaft (to its M_ext): the motor's less the load torque",
+        start: 0.0,
+        min: None,
+        max: None,
+    },
+    Quantity {
+        name: "M_motor",
+        unit: "N.m",
+        description: "Electromagnetic torque of the motor",
         start: 0.0,
         min: None,
         max: None,
@@ -89,7 +132,7 @@ const OUTPUTS: [Quantity; 2] = [
     Quantity {
         name: "P_shaft",
         unit: "W",
-        description: "Mechanical power delivered to the shaft, M * shaft_speed",
+        description: "Mechanical power the motor delivers to the shaft, M_motor * shaft_speed",
         start: 0.0,
         min: None,
         max: None,
@@ -179,9 +222,11 @@ impl Model for Drive {
         jac
     }
 
-    fn output_values(&self, v: &Values, y: &CState) -> [f64; MAX_OUTPUTS] {
+    fn output_values(&self, t: f64, v: &Values, y: &CState) -> [f64; MAX_OUTPUTS] {
         let torque = motor::torque(&Self::params(v), &Self::supply(v), y[1]);
-        [torque, torque * v.u[0], 0.0, 0.0]
+        let (m_load, t_load, t_rise) = (v.p[4], v.p[5], v.p[6]);
+        let rise = ((t - t_load) / t_rise).clamp(0.0, 1.0);
+        [torque - m_load * rise, torque, torque * v.u[0], 0.0]
     }
 
     fn check(&self, v: &Values) -> Result<(), String> {
@@ -204,6 +249,9 @@ impl Model for Drive {
     fn generic_points(&self) -> Vec<(Values, CState)> {
         let mut v = super::start_values(self);
         v.u = [250.0, 300.0, 0.95, 0.0];
+        // The structure is probed at t = 0.5 (description.rs): inside the load's rise.
+        v.p[4] = 2.0;
+        v.p[5] = 0.495;
         let mut y = CState::zeros();
         y[0] = 0.5;
         y[1] = -0.3;

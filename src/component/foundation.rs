@@ -136,7 +136,7 @@ impl Model for Foundation {
         jac
     }
 
-    fn output_values(&self, v: &Values, y: &CState) -> [f64; MAX_OUTPUTS] {
+    fn output_values(&self, _t: f64, v: &Values, y: &CState) -> [f64; MAX_OUTPUTS] {
         let (mut energy, mut power) = (0.0, 0.0);
         for (i, (inertia, stiffness, damping)) in axes(v).into_iter().enumerate() {
             let (q, rate) = (y[i], y[3 + i]);

@@ -81,8 +81,8 @@ pub trait Model: Sync {
     fn derivatives(&self, v: &Values, y: &CState) -> CState;
     /// d(dy/dt)/dy.
     fn jacobian(&self, v: &Values, y: &CState) -> SMatrix<f64, MAX_STATES, MAX_STATES>;
-    /// The computed outputs, in the order of [`Model::outputs`].
-    fn output_values(&self, v: &Values, y: &CState) -> [f64; MAX_OUTPUTS];
+    /// The computed outputs at time `t`, in the order of [`Model::outputs`].
+    fn output_values(&self, t: f64, v: &Values, y: &CState) -> [f64; MAX_OUTPUTS];
     /// Is this an operating point the model means (parameters and inputs together)? Else why not.
     fn check(&self, v: &Values) -> Result<(), String>;
     /// Points, one in each of the model's smooth regions, where every dependency that exists
@@ -478,7 +478,7 @@ impl Companion {
     }
 
     fn outputs(&self) -> [f64; MAX_OUTPUTS] {
-        self.model().output_values(&self.now.values, &self.now.integrator.y)
+        self.model().output_values(self.now.integrator.t, &self.now.values, &self.now.integrator.y)
     }
 
     fn derivatives(&self) -> CState {
@@ -586,9 +586,9 @@ impl Companion {
                 _ => return refuse(format!("{} is calculated by the FMU and cannot be set", var.name)),
             }
         }
-        if inputs_changed && !self.initializing() {
-            model.check(&next.values).or_else(refuse)?;
-        }
+        // The operating point as a whole (the drive's supply: omega0 and u_supply together) is
+        // checked where it is used, by the step: a master that sets connected inputs one at a
+        // time (fmpy's loop, libcosim) passes through combinations no step will see.
         if inputs_changed && next.state == states::STEP_COMPLETE {
             // A jump of an input: the step-size history belongs to the old input.
             let (t, y) = (next.integrator.t, next.integrator.y);
@@ -616,6 +616,9 @@ impl Companion {
         let t = self.now.integrator.t;
         let target = crate::instance::checked_step(current, step, t, self.now.experiment.stop_time)?;
         let model = self.model();
+        if let Err(why) = model.check(&self.now.values) {
+            return refuse(format!("{why}; nothing was done (set the inputs to an operating point, then step)"));
+        }
         let sys = Held { model, values: self.now.values };
         let before = self.now.integrator.stats;
         match self.now.integrator.advance(&sys, target, target, false) {
@@ -874,7 +877,7 @@ mod tests {
             let n = model.states().len();
             for (v, y) in around(model) {
                 let base_d = model.derivatives(&v, &y);
-                let base_o = model.output_values(&v, &y);
+                let base_o = model.output_values(0.5, &v, &y);
                 for known in kind.variables() {
                     let (mut w, mut z) = (v, y);
                     match known.binding {
@@ -882,7 +885,7 @@ mod tests {
                         Binding::ComponentInput(k) => w.u[k] += 1e-6 * w.u[k].abs().max(1e-3),
                         _ => continue,
                     }
-                    let (d, o) = (model.derivatives(&w, &z), model.output_values(&w, &z));
+                    let (d, o) = (model.derivatives(&w, &z), model.output_values(0.5, &w, &z));
                     for unknown in kind.variables() {
                         let moved = match unknown.binding {
                             Binding::ComponentDerivative(i) => d[i] != base_d[i],

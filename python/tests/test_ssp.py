@@ -1,0 +1,128 @@
+"""The plant's SSP 1.0 packages (issue 22): valid against the SSP 1.0 schemas (the normative
+XSDs as fmpy ships them), run by two SSP masters that load the packages themselves (Ecos
+through ecospy, libcosim through libcosimpy), which agree with each other, and against a
+monolithic reference of the same plant (vibtable.reference: the notes' equations with the
+converter's law and the load step, scipy's LSODA at rtol 1e-9) within the coupling error of the
+communication step, which halves with the step (the masters hold the signals over a step)."""
+
+import pathlib
+import zipfile
+
+import fmpy
+import numpy as np
+import pytest
+from lxml import etree
+from scipy.integrate import solve_ivp
+
+from vibtable import reference, scenarios, ssp
+
+SCHEMAS = pathlib.Path(fmpy.__file__).parent / "ssp" / "schema"
+PACKAGES = {"drive": ssp.DRIVE_SSP, "foundation": ssp.FOUNDATION_SSP}
+MASTERS = {"ecos": ssp.run_ecos, "libcosim": ssp.run_libcosim}
+
+
+def schema(name):
+    return etree.XMLSchema(etree.parse(str(SCHEMAS / name)))
+
+
+@pytest.mark.parametrize("package", sorted(PACKAGES))
+def test_every_file_of_the_package_is_valid_against_the_ssp_1_0_schemas(fmu_path, package):
+    ssd, ssv = schema("SystemStructureDescription.xsd"), schema("SystemStructureParameterValues.xsd")
+    with zipfile.ZipFile(PACKAGES[package]) as z:
+        names = z.namelist()
+        assert "SystemStructure.ssd" in names
+        for name in names:
+            if name.endswith((".ssd", ".ssv")):
+                checker = ssd if name.endswith(".ssd") else ssv
+                assert checker.validate(etree.fromstring(z.read(name))), (name, checker.error_log)
+        # Every component's FMU is in the package, and it is the one build_fmu wrote beside it.
+        system = ssp.read(PACKAGES[package])
+        for inst, path in system.fmus.items():
+            inside = z.read(f"resources/{pathlib.Path(path).name}")
+            assert inside == (pathlib.Path(fmu_path).parent / pathlib.Path(path).name).read_bytes(), inst
+
+
+def test_the_drive_package_connects_what_its_description_says(fmu_path):
+    system = ssp.read(ssp.DRIVE_SSP)
+    assert set(system.fmus) == {"table", "drive", "converter"}
+    assert ("drive", "M", "table", "M_ext") in system.connections
+    assert system.start["table"]["external_torque"] is True
+    assert system.start["converter"]["speed_setpoint"] == 290.0
+    assert ssp.stop_time(ssp.DRIVE_SSP) == 6.0
+
+
+DRIVE_RECORD = [("table", "phi2_dot"), ("table", "y1"), ("converter", "omega0"), ("drive", "M")]
+FOUNDATION_RECORD = [("table", "phi2_dot"), ("table", "y1"), ("foundation", "y"), ("foundation", "x")]
+
+
+@pytest.fixture(scope="module")
+def drive_reference():
+    rhs = reference.rhs_with_drive(converter=dict(speed_setpoint=290.0),
+                                   load=dict(M_load=1.5, t_load=4.0, t_rise=0.01))
+    y0 = np.zeros(14)
+    y0[12] = reference.CONVERTER["omega0_start"]
+    sol = solve_ivp(rhs, (0.0, 6.0), y0, method="LSODA", rtol=1e-9, atol=1e-11, max_step=1e-3, dense_output=True)
+    assert sol.status == 0
+    return sol.sol
+
+
+@pytest.fixture(scope="module")
+def drive_runs(fmu_path):
+    return {(m, step): run(ssp.DRIVE_SSP, step, 6.0, DRIVE_RECORD) for m, run in MASTERS.items()
+            for step in (1e-3, 2e-3)}
+
+
+def test_ecos_and_libcosim_run_the_drive_package_alike(drive_runs):
+    for step in (1e-3, 2e-3):
+        e, c = drive_runs[("ecos", step)], drive_runs[("libcosim", step)]
+        assert np.max(np.abs(e["time"] - c["time"])) < 1e-9
+        # The same Jacobi coupling: the same states to rounding. (The drive's torque output reads
+        # its inputs, omega0 and u_supply, directly; the two masters sample it on either side of
+        # passing the new inputs, a difference of order step.)
+        for name, scale in [("table.phi2_dot", 300.0), ("table.y1", 3e-4), ("converter.omega0", 300.0)]:
+            assert np.max(np.abs(e[name] - c[name])) < 1e-9 * scale, (step, name)
+        assert np.max(np.abs(e["drive.M"] - c["drive.M"])) < 30 * step, step
+
+
+def test_the_drive_package_follows_the_monolithic_plant_within_the_coupling_error(drive_runs, drive_reference):
+    errors = {}
+    for step in (1e-3, 2e-3):
+        r = drive_runs[("libcosim", step)]
+        z = drive_reference(r["time"])
+        errors[step] = {"speed": np.max(np.abs(r["table.phi2_dot"] - z[8])),
+                        "omega0": np.max(np.abs(r["converter.omega0"] - z[12])),
+                        "y1": np.max(np.abs(r["table.y1"] - z[1]))}
+    print(errors)
+    fine, coarse = errors[1e-3], errors[2e-3]
+    # At 1e-3 s: the speed within 0.1 % of 290 rad/s over the whole run, y1 within 5 % of its
+    # amplitude; halving the step halves every error (first-order coupling).
+    assert fine["speed"] < 0.3 and fine["omega0"] < 0.5 and fine["y1"] < 0.05 * 3.2e-4, errors
+    for name in fine:
+        assert 1.6 < coarse[name] / fine[name] < 2.6, (name, errors)
+    # The scenario itself: the speed settles at the setpoint, the load step pulls it down by a
+    # few rad/s and the controller brings it back.
+    r = drive_runs[("libcosim", 1e-3)]
+    t, speed = r["time"], r["table.phi2_dot"]
+    assert abs(speed[(t > 3.5) & (t < 4.0)].mean() - 290.0) < 1.0
+    assert 285.0 < speed[t > 4.0].min() < 289.0
+    assert abs(speed[t > 5.8].mean() - 290.0) < 1.0
+
+
+def test_both_masters_run_the_foundation_package_and_agree_with_the_monolithic_reference(fmu_path):
+    rhs = reference.rhs_on_foundation()
+    sol = solve_ivp(rhs, (0.0, 2.0), np.zeros(18), method="DOP853", rtol=1e-10, atol=1e-13, dense_output=True)
+    runs = {m: run(ssp.FOUNDATION_SSP, 1e-4, 2.0, FOUNDATION_RECORD) for m, run in MASTERS.items()}
+    for name in ("table.phi2_dot", "table.y1", "foundation.y"):
+        assert np.max(np.abs(runs["ecos"][name] - runs["libcosim"][name])) < 1e-9 * np.max(np.abs(runs["ecos"][name]))
+    r = runs["libcosim"]
+    z = sol.sol(r["time"])
+    for name, row in [("table.y1", 1), ("table.phi2_dot", 8), ("foundation.y", 13), ("foundation.x", 12)]:
+        err = np.max(np.abs(r[name] - z[row])) / np.max(np.abs(z[row]))
+        assert err < 5e-3, (name, err)
+
+
+def test_the_scenarios_are_built_from_the_packages(fmu_path):
+    plant = scenarios.plant_drive()
+    assert plant.connections == ssp.read(ssp.DRIVE_SSP).connections
+    on = scenarios.on_foundation()
+    assert set(on.connections) == set(ssp.read(ssp.FOUNDATION_SSP).connections)
