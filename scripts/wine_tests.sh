@@ -4,7 +4,10 @@
 #      Debian's rustc-web (-Zbuild-std, profile cross-test: release without LTO, quick to link)
 #      and run by Wine (.cargo/config.toml's runner);
 #   2. the cross-platform exchange (tests/exchange.rs): Linux writes its start-up figures and a
-#      serialized FMU state, Windows restores Linux's and checks, Linux restores Windows' and checks.
+#      serialized FMU state, Windows restores Linux's and checks, Linux restores Windows' and checks;
+#   3. the drive package (out/VibrationTablePlant-drive.ssp, tests/ssp_plant.rs) run by a small
+#      SSP master on the package's own linux64 binaries, then on its win64 binaries under Wine,
+#      each comparing its trajectory with the other's bit for bit (needs build_fmu's output).
 # Needs the cross toolchains: bash scripts/setup_cross.sh.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
@@ -35,3 +38,9 @@ cargo test --release --quiet --test exchange -- --nocapture
 VIBTABLE_EXCHANGE_PEERS=linux "${cross[@]}" test --profile cross-test -Zbuild-std=std,panic_unwind --target "$target" \
   --quiet --test exchange -- --nocapture
 VIBTABLE_EXCHANGE_PEERS=windows cargo test --release --quiet --test exchange -- --nocapture
+
+echo "== Linux <-> Windows: the drive package on each platform's binaries"
+cargo test --release --quiet --test ssp_plant -- --ignored --nocapture
+VIBTABLE_EXCHANGE_PEERS=linux "${cross[@]}" test --profile cross-test -Zbuild-std=std,panic_unwind --target "$target" \
+  --quiet --test ssp_plant -- --ignored --nocapture
+VIBTABLE_EXCHANGE_PEERS=windows cargo test --release --quiet --test ssp_plant -- --ignored --nocapture

@@ -1,5 +1,6 @@
 """The table on a soft floor: the vibration-table FMU coupled both ways with a foundation FMU
-(python/fmus/Foundation.py: a 2000 kg block on soil springs and dampers in x, y and rocking).
+(the native Foundation FMU, out/Foundation.fmu: a 2000 kg block on soil springs and dampers in x, y and
+rocking; the plant of out/VibrationTablePlant-foundation.ssp).
 The table's isolator loads (F_found_x, F_found_y, M_found) drive the block; the block's motion
 and rates (x, y, phi and their rates) drive the table's base-motion inputs (x_found ...
 phi_found_dot). Start-up, operation, supply off at 3 s and run-down through the isolators'

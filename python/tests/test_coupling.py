@@ -6,6 +6,7 @@ import pathlib
 import runpy
 from types import SimpleNamespace
 
+import numpy as np
 import pytest
 
 EXAMPLES = pathlib.Path(__file__).resolve().parents[1] / "examples"
@@ -63,3 +64,26 @@ def test_start_run_stop_has_no_prolonged_transient(tmp_path, fmu_path, master):
     assert f["peak_rundown"] <= 1.001 * f["steady_amplitude"], f
     assert f["resonance_amplitude"] < 0.5 * f["steady_amplitude"], f
     assert f["settled_time"] - start_stop.OFF < 15.0, f
+
+
+def test_a_foreign_pythonfmu_partner_still_couples(tmp_path, fmu_path):
+    """A coupling partner nobody here compiled: python/fmus/InductionMotor.py, the motor's
+    equations written in Python and built with pythonfmu (its flux integrated exactly for the
+    held speed), in place of the native InductionMotorDrive; both masters couple it, and the
+    start-up agrees with the native drive's to the accuracy of their integrators."""
+    import vibtable as vt
+    from vibtable import scenarios
+    from vibtable.cosim import System, build_companion
+
+    native = scenarios.external_drive()
+    foreign = System(fmus={"table": native.fmus["table"], "motor": build_companion("InductionMotor")},
+                     start={"table": {"external_torque": True}},
+                     connections=[("table", "phi2_dot", "motor", "w"), ("motor", "M", "table", "M_ext")],
+                     record=[("table", "phi2_dot"), ("table", "y1"), ("motor", "M")])
+    ours = vt.run_fmpy(native, 1e-3, 1.0)
+    for run in (vt.run_fmpy, vt.run_cosim):
+        theirs = run(foreign, 1e-3, 1.0)
+        k = len(theirs["time"])
+        ref = {name: ours[name][-k:] for name in ("table.phi2_dot", "table.y1")}
+        assert np.max(np.abs(theirs["table.phi2_dot"] - ref["table.phi2_dot"])) < 1e-4 * 300.0
+        assert np.max(np.abs(theirs["table.y1"] - ref["table.y1"])) < 1e-3 * 3.2e-4

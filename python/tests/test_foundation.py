@@ -1,5 +1,5 @@
 """Two-way coupling with a foundation FMU (issue: base-motion inputs, model-notes 3b), against
-the packaged FMU: the table and python/fmus/Foundation.py (a 2000 kg block on soil springs and
+the packaged FMU: the table and the native Foundation FMU (a 2000 kg block on soil springs and
 dampers) coupled both ways in both masters, against a monolithic reference of the same system
 (vibtable.reference: the notes' equations with the block's degrees of freedom, DOP853 at rtol
 1e-11): convergence as the communication step shrinks (the order of the masters' Jacobi coupling
