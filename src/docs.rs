@@ -224,6 +224,21 @@ M_found   = 2cy Hi3^2 (phi1 - phi0) + 2muy Hi3^2 (phi1' - phi0')</pre>
 delay (declared in ModelStructure); a foundation without mass that feeds its motion through
 directly closes an algebraic loop, which the master breaks by its communication step.</p>
 
+<h2>In a plant: companion FMUs and SSP packages</h2>
+<p>The same release builds the table's partners as FMUs of their own from this same library (it
+picks the model by the archive's GUID): <code>InductionMotorDrive</code> (this motor with the shaft
+speed and the supply as inputs, torque out, and a load torque step), <code>FrequencyConverter</code>
+(V/f with a PI speed controller, ramp limit and anti-windup) and <code>Foundation</code> (the block on
+soil above). Two SSP 1.0 packages put them together:
+<code>VibrationTablePlant-drive.ssp</code> (this FMU with <code>external_torque = true</code>, the drive and
+the converter: start-up to 290 rad/s, a 1.5 N m load from 4 s) and
+<code>VibrationTablePlant-foundation.ssp</code> (this FMU on the foundation, both ways). Open one in any
+SSP 1.0 tool: OMEdit (<i>File &gt; Open Model</i>, then <i>Simulate</i>), OMSimulator
+(<code>oms.importFile(...)</code>), Ecos (<code>EcosSimulation(ssp_path=...)</code>, <code>init(0, "default")</code>:
+every parameter set is named <code>default</code>) or libcosim (<code>CosimExecution.from_ssp_file</code>), with a
+communication step of 1e-3 s or less. The packages sit beside this FMU in the build's
+<code>out/</code> folder; the archive itself carries only this FMU.</p>
+
 <h2>Solver</h2>
 <p>Adaptive Rosenbrock method, Rodas5P by default (order 5(4), 8 stages, dense output of order 4;
 Steinebach 2023), or Rodas4 / Rodas4P (Hairer and Wanner) with <code>solver_method</code> 1 / 2, or
@@ -310,6 +325,12 @@ FMI 2.0 and FMI 3.0, Co-Simulation (its own Rodas5P stepper, inputs held over a 
 step) and Model Exchange.</p>
 <h2>Equations</h2>
 <pre>{equations}</pre>
+<h2>In a plant</h2>
+<p>The SSP 1.0 packages <code>VibrationTablePlant-drive.ssp</code> (table, drive, converter) and
+<code>VibrationTablePlant-foundation.ssp</code> (table, foundation), which the same build writes, connect
+this FMU as the connections above say. Open one in any SSP 1.0 tool (OMEdit: <i>File &gt; Open
+Model</i>; Ecos: <code>init(0, "default")</code>, the name of every parameter set; libcosim:
+<code>from_ssp_file</code>) with a communication step of 1e-3 s or less.</p>
 <h2>Variables</h2>
 <table><tr><th>name</th><th>causality</th><th>variability</th><th>unit</th><th>start</th><th>description</th></tr>
 {rows}</table>
@@ -332,6 +353,7 @@ mod tests {
         for heading in [
             "<h2>The machine</h2>",
             "<h2>Equations</h2>",
+            "<h2>In a plant: companion FMUs and SSP packages</h2>",
             "<h2>Solver</h2>",
             "<h2>FMI 2.0 and FMI 3.0</h2>",
             "<h2>Variables</h2>",
@@ -342,5 +364,17 @@ mod tests {
             assert!(page.contains(&format!("<code>{}</code>", v.name)), "{}", v.name);
         }
         assert_eq!(page.matches("<svg").count(), 2);
+    }
+
+    #[test]
+    fn every_companion_page_lists_its_variables_and_links_nowhere() {
+        for kind in crate::component::KINDS {
+            let page = component_html(kind);
+            for v in kind.variables() {
+                assert!(page.contains(&format!("<code>{}</code>", v.name)), "{}", v.name);
+            }
+            assert!(page.contains("<h2>Equations</h2>") && page.contains("<h2>In a plant</h2>"));
+            assert!(!page.contains("href=") && !page.contains("src=\"http"), "self-contained");
+        }
     }
 }
