@@ -6,10 +6,9 @@
 //! SystemStructureParameterValues.xsd define them; the Python tests validate the files
 //! against those schemas (the copies fmpy ships).
 
-use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, Event};
-use quick_xml::Writer;
 use std::path::Path;
 use vibtable::component::Kind;
+use vibtable::description::Xml;
 use vibtable::instance::variables::{self, Causality, VarType, Variable};
 
 const SSD: &str = "http://ssp-standard.org/SSP1/SystemStructureDescription";
@@ -107,36 +106,6 @@ fn variable(model: &str, name: &str) -> Result<&'static Variable, String> {
         None => variables::variables(),
     };
     vars.iter().find(|v| v.name == name).ok_or(format!("{model} has no variable {name}"))
-}
-
-fn element<'a>(name: &'a str, attrs: &[(&'a str, String)]) -> BytesStart<'a> {
-    let mut e = BytesStart::new(name);
-    for (k, v) in attrs {
-        e.push_attribute((*k, v.as_str()));
-    }
-    e
-}
-
-struct Xml(Writer<Vec<u8>>);
-
-impl Xml {
-    fn new() -> Xml {
-        let mut w = Writer::new_with_indent(Vec::new(), b' ', 2);
-        w.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None))).expect("writing to memory");
-        Xml(w)
-    }
-    fn empty(&mut self, name: &str, attrs: &[(&str, String)]) {
-        self.0.write_event(Event::Empty(element(name, attrs))).expect("writing to memory");
-    }
-    fn open(&mut self, name: &str, attrs: &[(&str, String)]) {
-        self.0.write_event(Event::Start(element(name, attrs))).expect("writing to memory");
-    }
-    fn close(&mut self, name: &str) {
-        self.0.write_event(Event::End(BytesEnd::new(name))).expect("writing to memory");
-    }
-    fn finish(self) -> String {
-        String::from_utf8(self.0.into_inner()).expect("UTF-8") + "\n"
-    }
 }
 
 /// The ssc type element of a variable: ssc:Real with its unit, ssc:Boolean, ssc:Integer.
@@ -276,14 +245,9 @@ pub fn ssd(package: &Package) -> Result<String, String> {
     units.dedup();
     xml.open("ssd:Units", &[]);
     for unit in units {
-        let exps = vibtable::description::base_unit(unit).ok_or(format!("unit {unit} has no definition"))?;
+        let attrs =
+            vibtable::description::base_unit_attributes(unit).ok_or(format!("unit {unit} has no definition"))?;
         xml.open("ssc:Unit", &[("name", unit.into())]);
-        let attrs: Vec<(&str, String)> = ["kg", "m", "s", "rad"]
-            .iter()
-            .zip(exps)
-            .filter(|(_, e)| *e != 0)
-            .map(|(n, e)| (*n, e.to_string()))
-            .collect();
         xml.empty("ssc:BaseUnit", &attrs);
         xml.close("ssc:Unit");
     }

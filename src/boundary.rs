@@ -114,11 +114,21 @@ impl Live {
 /// What the guarded entry needs of an instance of any model: its call log, its call-sequence
 /// check, its refusal log, and the all-or-nothing undo.
 pub trait Guarded {
-    fn log_call(&self, message: impl FnOnce() -> String);
-    fn log(&self, status: Status, category: &str, message: &str);
-    fn log_refusal(&self, function: &str, refusal: &Refusal);
+    /// Name, interface and logger.
+    fn core(&self) -> &crate::instance::Core;
     fn check_state(&self, function: &str, mask: u32) -> Answer;
-    fn api(&self) -> Api;
+    fn log_call(&self, message: impl FnOnce() -> String) {
+        self.core().log_call(message);
+    }
+    fn log(&self, status: Status, category: &str, message: &str) {
+        self.core().log(status, category, message);
+    }
+    fn log_refusal(&self, function: &str, refusal: &Refusal) {
+        self.core().log_refusal(function, refusal);
+    }
+    fn api(&self) -> Api {
+        self.core().api
+    }
     /// Keep what a refused call must give back (and drop whatever a call may make stale).
     fn checkpoint(&mut self) -> Saved;
     fn rollback(&mut self, saved: Saved);
@@ -166,19 +176,27 @@ pub fn free(c: Handle, function: &str) {
 /// (fmi2Status, fmi3Status). The body is compiled once for each kind of instance ([`Live`]), so
 /// each runs statically dispatched, as fast as if it were the only model.
 macro_rules! with_instance {
-    ($c:expr, $function:expr, $mask:expr, $args:expr, |$inst:pat_param| $body:expr $(,)?) => {
+    ($($call:tt)*) => {
+        $crate::boundary::dispatch_with!($crate::boundary::Entry::Any, $($call)*)
+    };
+}
+pub(crate) use with_instance;
+
+/// The expansion both entries share: the body once per kind of instance.
+macro_rules! dispatch_with {
+    ($entry:expr, $c:expr, $function:expr, $mask:expr, $args:expr, |$inst:pat_param| $body:expr $(,)?) => {
         $crate::boundary::dispatch(
             $c,
             $function,
             $mask,
             $args,
-            $crate::boundary::Entry::Any,
+            $entry,
             |$inst: &mut $crate::instance::Instance| $body,
             |$inst: &mut $crate::component::Companion| $body,
         )
     };
 }
-pub(crate) use with_instance;
+pub(crate) use dispatch_with;
 
 /// As [`with_instance!`], for a body that refuses before it changes anything (it checks all its
 /// arguments first) and changes neither the parameters nor the inputs: Model Exchange's
@@ -187,16 +205,8 @@ pub(crate) use with_instance;
 /// needs no copy of the instance to undo a refusal, and keeps the instance's cached derivatives,
 /// which every other call drops (issue 21).
 macro_rules! with_instance_checked_first {
-    ($c:expr, $function:expr, $mask:expr, $args:expr, |$inst:pat_param| $body:expr $(,)?) => {
-        $crate::boundary::dispatch(
-            $c,
-            $function,
-            $mask,
-            $args,
-            $crate::boundary::Entry::RefusesBeforeChanging,
-            |$inst: &mut $crate::instance::Instance| $body,
-            |$inst: &mut $crate::component::Companion| $body,
-        )
+    ($($call:tt)*) => {
+        $crate::boundary::dispatch_with!($crate::boundary::Entry::RefusesBeforeChanging, $($call)*)
     };
 }
 pub(crate) use with_instance_checked_first;

@@ -36,6 +36,20 @@ pub fn base_unit(unit: &str) -> Option<[i32; 4]> {
     })
 }
 
+/// The BaseUnit attributes of `unit`: its nonzero exponents of kg, m, s, rad (the same in FMI
+/// and SSP).
+pub fn base_unit_attributes(unit: &str) -> Option<Vec<(&'static str, String)>> {
+    let exps = base_unit(unit)?;
+    Some(
+        ["kg", "m", "s", "rad"]
+            .into_iter()
+            .zip(exps)
+            .filter(|(_, e)| *e != 0)
+            .map(|(n, e)| (n, e.to_string()))
+            .collect(),
+    )
+}
+
 /// Which states and inputs each derived quantity depends on, found numerically at a generic
 /// state (every coordinate away from zero and symmetry) for every structural variant of the
 /// model (gravity as printed or not, built-in motor or external torque, small-angle or exact
@@ -245,17 +259,36 @@ fn element<'a>(name: &'a str, attrs: &[(&'a str, String)]) -> BytesStart<'a> {
     e
 }
 
-struct Xml(Writer<Vec<u8>>);
+/// An indented XML document in memory (also the packager's SSP files).
+pub struct Xml(Writer<Vec<u8>>);
 
 impl Xml {
-    fn empty(&mut self, name: &str, attrs: &[(&str, String)]) {
+    /// A new document with its declaration.
+    pub fn new() -> Xml {
+        let mut w = Writer::new_with_indent(Vec::new(), b' ', 2);
+        w.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None))).expect("writing to memory");
+        Xml(w)
+    }
+    pub fn empty(&mut self, name: &str, attrs: &[(&str, String)]) {
         self.0.write_event(Event::Empty(element(name, attrs))).expect("writing to memory");
     }
-    fn open(&mut self, name: &str, attrs: &[(&str, String)]) {
+    pub fn open(&mut self, name: &str, attrs: &[(&str, String)]) {
         self.0.write_event(Event::Start(element(name, attrs))).expect("writing to memory");
     }
-    fn close(&mut self, name: &str) {
+    pub fn close(&mut self, name: &str) {
         self.0.write_event(Event::End(BytesEnd::new(name))).expect("writing to memory");
+    }
+    /// The text, ending with a newline.
+    pub fn finish(self) -> String {
+        let mut text = String::from_utf8(self.0.into_inner()).expect("XML is UTF-8");
+        text.push('\n');
+        text
+    }
+}
+
+impl Default for Xml {
+    fn default() -> Self {
+        Xml::new()
     }
 }
 
@@ -268,14 +301,8 @@ fn write_units(xml: &mut Xml, vars: &[Variable], display: &[(&str, &str, f64)]) 
     units.dedup();
     xml.open("UnitDefinitions", &[]);
     for unit in units {
-        let exps = base_unit(unit).unwrap_or_else(|| panic!("unit {unit} has no base-unit definition"));
+        let attrs = base_unit_attributes(unit).unwrap_or_else(|| panic!("unit {unit} has no base-unit definition"));
         xml.open("Unit", &[("name", unit.into())]);
-        let attrs: Vec<(&str, String)> = ["kg", "m", "s", "rad"]
-            .iter()
-            .zip(exps)
-            .filter(|(_, e)| *e != 0)
-            .map(|(n, e)| (*n, e.to_string()))
-            .collect();
         xml.empty("BaseUnit", &attrs);
         for (_, name, factor) in display.iter().filter(|(u, _, _)| *u == unit) {
             xml.empty("DisplayUnit", &[("name", name.to_string()), ("factor", num(*factor))]);
@@ -470,8 +497,7 @@ fn open_description(
     token: (&str, String),
     extra: &[(&str, &str)],
 ) -> Xml {
-    let mut xml = Xml(Writer::new_with_indent(Vec::new(), b' ', 2));
-    xml.0.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None))).expect("writing to memory");
+    let mut xml = Xml::new();
     let attrs: Vec<(&str, String)> = [
         ("fmiVersion", version.to_string()),
         ("modelName", opts.model_identifier.into()),
@@ -488,12 +514,6 @@ fn open_description(
     .collect();
     xml.open("fmiModelDescription", &attrs);
     xml
-}
-
-fn finish(xml: Xml) -> String {
-    let mut text = String::from_utf8(xml.0.into_inner()).expect("XML is UTF-8");
-    text.push('\n');
-    text
 }
 
 fn flag(b: bool) -> String {
@@ -624,7 +644,7 @@ fn render_fmi2(doc: &Doc, opts: &RenderOptions) -> String {
     }
     xml.close("ModelStructure");
     xml.close("fmiModelDescription");
-    finish(xml)
+    xml.finish()
 }
 
 /// Where the committed FMI 3.0 copy lives, relative to the crate root.
@@ -749,7 +769,7 @@ fn render_fmi3_of(doc: &Doc, opts: &RenderOptions) -> String {
     }
     xml.close("ModelStructure");
     xml.close("fmiModelDescription");
-    finish(xml)
+    xml.finish()
 }
 
 /// Markers around the generated variable list in README.md.

@@ -20,7 +20,7 @@
 //! rated value below rated frequency (model-notes 4b: the same breakdown torque at every
 //! frequency) and holds the voltage at rated above it (field weakening).
 
-use super::{CState, Model, Quantity, StateInfo, Values, MAX_OUTPUTS, MAX_STATES};
+use super::{quantity as q, CState, Model, Quantity, StateInfo, Values, MAX_OUTPUTS, MAX_STATES};
 use nalgebra::SMatrix;
 
 pub struct Converter;
@@ -36,16 +36,6 @@ u_supply = clamp(omega0 / omega_nom, 0, 1)            V/f, at most rated voltage
 Connections: speed <- table phi2_dot; omega0, u_supply -> InductionMotorDrive.";
 
 pub static CONVERTER: Converter = Converter;
-
-const fn q(
-    name: &'static str,
-    unit: &'static str,
-    description: &'static str,
-    start: f64,
-    min: Option<f64>,
-) -> Quantity {
-    Quantity { name, unit, description, start, min, max: None }
-}
 
 const PARAMETERS: [Quantity; 7] = [
     q("kp", "1", "Proportional gain: synchronous-speed command per unit of speed error", 2.0, Some(0.0)),

@@ -14,7 +14,7 @@
 //! Its rise over t_rise keeps the output continuous in time, so that a Model Exchange importer
 //! needs no time event.
 
-use super::{CState, Model, Quantity, StateInfo, Values, MAX_OUTPUTS, MAX_STATES};
+use super::{quantity as q, CState, Model, Quantity, StateInfo, Values, MAX_OUTPUTS, MAX_STATES};
 use crate::model::{motor, Params};
 use nalgebra::SMatrix;
 use std::sync::LazyLock;
@@ -39,37 +39,22 @@ const PARAMETER_NAMES: [&str; 4] = ["Mmax", "T_D", "s_k", "omega_nom"];
 
 /// The load step's parameters, after the motor's four.
 const LOAD: [Quantity; 3] = [
-    Quantity {
-        name: "M_load",
-        unit: "N.m",
-        description: "Load torque on the shaft beside the table (a brake), switched on at t_load; 0: no load",
-        start: 0.0,
-        min: Some(0.0),
-        max: None,
-    },
-    Quantity {
-        name: "t_load",
-        unit: "s",
-        description: "Time the load torque starts to rise",
-        start: 0.0,
-        min: None,
-        max: None,
-    },
-    Quantity {
-        name: "t_rise",
-        unit: "s",
-        description: "Time the load torque takes to rise from 0 to M_load (linearly)",
-        start: 0.01,
-        min: Some(1e-9),
-        max: None,
-    },
+    q(
+        "M_load",
+        "N.m",
+        "Load torque on the shaft beside the table (a brake), switched on at t_load; 0: no load",
+        0.0,
+        Some(0.0),
+    ),
+    q("t_load", "s", "Time the load torque starts to rise", 0.0, None),
+    q("t_rise", "s", "Time the load torque takes to rise from 0 to M_load (linearly)", 0.01, Some(1e-9)),
 ];
 
 static PARAMETERS: LazyLock<Vec<Quantity>> = LazyLock::new(|| {
     PARAMETER_NAMES
         .iter()
         .map(|name| {
-            let info = Params::find(name).expect("a motor parameter of the table");
+            let info = motor_param(name);
             Quantity {
                 name: info.name,
                 unit: info.unit,
@@ -85,27 +70,13 @@ static PARAMETERS: LazyLock<Vec<Quantity>> = LazyLock::new(|| {
 
 const STATES: [StateInfo; 2] = [
     StateInfo {
-        quantity: Quantity {
-            name: "flux_X",
-            unit: "1",
-            description: "Rotor flux, real part (normalised to rated flux)",
-            start: 0.0,
-            min: None,
-            max: None,
-        },
+        quantity: q("flux_X", "1", "Rotor flux, real part (normalised to rated flux)", 0.0, None),
         nominal: 1.0,
         output: false,
         rate_unit: "1/s",
     },
     StateInfo {
-        quantity: Quantity {
-            name: "flux_Y",
-            unit: "1",
-            description: "Rotor flux, imaginary part (normalised); M = -2 Mmax psi flux_Y",
-            start: 0.0,
-            min: None,
-            max: None,
-        },
+        quantity: q("flux_Y", "1", "Rotor flux, imaginary part (normalised); M = -2 Mmax psi flux_Y", 0.0, None),
         nominal: 1.0,
         output: false,
         rate_unit: "1/s",
@@ -113,66 +84,34 @@ const STATES: [StateInfo; 2] = [
 ];
 
 const OUTPUTS: [Quantity; 3] = [
-    Quantity {
-        name: "M",
-        unit: "N.m",
-        description: "Torque on the table's shaft (to its M_ext): the motor's less the load torque",
-        start: 0.0,
-        min: None,
-        max: None,
-    },
-    Quantity {
-        name: "M_motor",
-        unit: "N.m",
-        description: "Electromagnetic torque of the motor",
-        start: 0.0,
-        min: None,
-        max: None,
-    },
-    Quantity {
-        name: "P_shaft",
-        unit: "W",
-        description: "Mechanical power the motor delivers to the shaft, M_motor * shaft_speed",
-        start: 0.0,
-        min: None,
-        max: None,
-    },
+    q("M", "N.m", "Torque on the table's shaft (to its M_ext): the motor's less the load torque", 0.0, None),
+    q("M_motor", "N.m", "Electromagnetic torque of the motor", 0.0, None),
+    q("P_shaft", "W", "Mechanical power the motor delivers to the shaft, M_motor * shaft_speed", 0.0, None),
 ];
 
 const INPUTS: [Quantity; 3] = [
-    Quantity {
-        name: "shaft_speed",
-        unit: "rad/s",
-        description: "Speed of the shaft the motor drives (the table's phi2_dot)",
-        start: 0.0,
-        min: None,
-        max: None,
-    },
-    Quantity {
-        name: "omega0",
-        unit: "rad/s",
-        description: "Synchronous speed of the supply (2 pi f for the 2-pole motor); must be positive",
-        start: 314.0,
-        min: Some(0.0),
-        max: None,
-    },
-    Quantity {
-        name: "u_supply",
-        unit: "1",
-        description: "Supply voltage ratio: 1 rated, 0 switched off (V/f: omega0/omega_nom)",
-        start: 1.0,
-        min: Some(0.0),
-        max: None,
-    },
+    q("shaft_speed", "rad/s", "Speed of the shaft the motor drives (the table's phi2_dot)", 0.0, None),
+    q(
+        "omega0",
+        "rad/s",
+        "Synchronous speed of the supply (2 pi f for the 2-pole motor); must be positive",
+        314.0,
+        Some(0.0),
+    ),
+    q("u_supply", "1", "Supply voltage ratio: 1 rated, 0 switched off (V/f: omega0/omega_nom)", 1.0, Some(0.0)),
 ];
+
+/// The table's declaration of motor parameter `name`.
+fn motor_param(name: &str) -> &'static crate::model::ParamInfo {
+    Params::find(name).expect("a motor parameter of the table")
+}
 
 impl Drive {
     /// The table's parameter set with the motor's four from `v` (the rest unused here).
     fn params(v: &Values) -> Params {
         let mut p = Params::default();
         for (k, name) in PARAMETER_NAMES.iter().enumerate() {
-            let info = Params::find(name).expect("a motor parameter of the table");
-            (info.set)(&mut p, v.p[k]);
+            (motor_param(name).set)(&mut p, v.p[k]);
         }
         p
     }
@@ -231,7 +170,7 @@ impl Model for Drive {
 
     fn check(&self, v: &Values) -> Result<(), String> {
         for (k, name) in PARAMETER_NAMES.iter().enumerate() {
-            let info = Params::find(name).expect("a motor parameter of the table");
+            let info = motor_param(name);
             if !info.range.contains(v.p[k]) {
                 return Err(format!("{name} = {} is outside its admissible range {}", v.p[k], info.range.describe()));
             }

@@ -10,7 +10,7 @@
 //! ```
 //! with k = k_soil, and rocking_arm2 = L^2/12 for springs spread evenly under a base of length L.
 
-use super::{CState, Model, Quantity, StateInfo, Values, MAX_OUTPUTS, MAX_STATES};
+use super::{quantity as q, CState, Model, Quantity, StateInfo, Values, MAX_OUTPUTS, MAX_STATES};
 use nalgebra::SMatrix;
 
 pub struct Foundation;
@@ -25,16 +25,6 @@ Connections: F_x, F_y, M <- table F_found_x, F_found_y, M_found;
 x, y, phi, x_dot, y_dot, phi_dot -> table x_found, y_found, phi_found, x_found_dot, y_found_dot, phi_found_dot.";
 
 pub static FOUNDATION: Foundation = Foundation;
-
-const fn q(
-    name: &'static str,
-    unit: &'static str,
-    description: &'static str,
-    start: f64,
-    min: Option<f64>,
-) -> Quantity {
-    Quantity { name, unit, description, start, min, max: None }
-}
 
 /// A 2000 kg block, 1.5 m x 1.0 m in the rocking plane, on soil of 1e6 N/m per axis with 5 %
 /// damping (the former Python foundation's values).

@@ -50,6 +50,17 @@ pub struct Quantity {
     pub max: Option<f64>,
 }
 
+/// A quantity without an upper bound (all of the companions' are so).
+pub const fn quantity(
+    name: &'static str,
+    unit: &'static str,
+    description: &'static str,
+    start: f64,
+    min: Option<f64>,
+) -> Quantity {
+    Quantity { name, unit, description, start, min, max: None }
+}
+
 /// A continuous state: its quantity, its nominal magnitude (the stepper's absolute weight and
 /// fmiXGetNominalsOfContinuousStates), and whether it is an output (else a local).
 #[derive(Debug, Clone, Copy)]
@@ -735,37 +746,15 @@ impl Companion {
 }
 
 /// FMI 3.0's independent variable of a companion (its value reference is [`Kind::time_vr`]).
-static TIME: Variable = Variable {
-    name: "time",
-    vr: 0,
-    ty: VarType::Real,
-    causality: Causality::Independent,
-    variability: Variability::Continuous,
-    initial: None,
-    binding: Binding::Time,
-    unit: "s",
-    description: "Simulation time",
-    start: None,
-    min: None,
-    max: None,
-};
+static TIME: Variable = crate::instance::variables::time_variable(0);
 
 impl crate::boundary::Guarded for Companion {
-    fn log_call(&self, message: impl FnOnce() -> String) {
-        self.core.log_call(message);
-    }
-    fn log(&self, status: Status, category: &str, message: &str) {
-        self.core.log(status, category, message);
-    }
-    fn log_refusal(&self, function: &str, refusal: &Refusal) {
-        self.core.log_refusal(function, refusal);
+    fn core(&self) -> &Core {
+        &self.core
     }
     #[inline]
     fn check_state(&self, function: &str, mask: u32) -> Answer {
         Companion::check_state(self, function, mask)
-    }
-    fn api(&self) -> Api {
-        self.core.api
     }
     fn checkpoint(&mut self) -> Saved {
         self.derivative_cache = None;

@@ -12,7 +12,7 @@
 use super::{check_range, tolerances, CompanionSnapshot, Kind, KINDS};
 use crate::instance::serialize::{frame_with, restorable_state, unframe, Parse, Reader, Writer};
 use crate::instance::{states, Experiment};
-use crate::solver::{tableau, Rosenbrock, Stats};
+use crate::solver::{tableau, Rosenbrock};
 
 const MAGIC: &[u8; 8] = b"VTCOMPST";
 pub const FORMAT_VERSION: u32 = 1;
@@ -37,14 +37,7 @@ pub fn serialize(s: &CompanionSnapshot) -> Vec<u8> {
     w.f64(integ.t);
     w.u32(nx as u32);
     integ.y.as_slice()[..nx].iter().for_each(|&v| w.f64(v));
-    w.opt(integ.h_next);
-    w.f64(integ.h_max);
-    w.opt(integ.last_accepted.map(|(h, _)| h));
-    w.f64(integ.last_accepted.map(|(_, e)| e).unwrap_or(0.0));
-    let st = &integ.stats;
-    for c in [st.accepted_steps, st.rejected_steps, st.rhs_evaluations, st.jacobian_evaluations, st.lu_decompositions] {
-        w.u64(c);
-    }
+    w.history(integ);
     frame_with(MAGIC, &w.0, FORMAT_VERSION)
 }
 
@@ -106,14 +99,7 @@ pub fn deserialize(bytes: &[u8], kind: Kind) -> Result<CompanionSnapshot, String
     for v in y.iter_mut().take(model.states().len()) {
         *v = r.f64()?;
     }
-    let (h_next, h_max, last_h, last_err) = (r.opt()?, r.f64()?, r.opt()?, r.f64()?);
-    let stats = Stats {
-        accepted_steps: r.u64()?,
-        rejected_steps: r.u64()?,
-        rhs_evaluations: r.u64()?,
-        jacobian_evaluations: r.u64()?,
-        lu_decompositions: r.u64()?,
-    };
+    let (h_next, h_max, last_h, last_err, stats) = r.history()?;
     if r.pos != payload.len() {
         return Err(format!("{} bytes left over after the state", payload.len() - r.pos));
     }

@@ -926,21 +926,12 @@ impl Saved {
 }
 
 impl crate::boundary::Guarded for Instance {
-    fn log_call(&self, message: impl FnOnce() -> String) {
-        self.core.log_call(message);
-    }
-    fn log(&self, status: Status, category: &str, message: &str) {
-        self.core.log(status, category, message);
-    }
-    fn log_refusal(&self, function: &str, refusal: &Refusal) {
-        self.core.log_refusal(function, refusal);
+    fn core(&self) -> &Core {
+        &self.core
     }
     #[inline]
     fn check_state(&self, function: &str, mask: u32) -> Answer {
         Instance::check_state(self, function, mask)
-    }
-    fn api(&self) -> Api {
-        self.core.api
     }
     fn checkpoint(&mut self) -> Saved {
         self.derivative_cache = None;

@@ -61,7 +61,25 @@ impl Writer {
     pub(crate) fn vec(&mut self, v: &SVector<f64, N_STATES>) {
         v.iter().for_each(|&x| self.f64(x));
     }
+    /// A stepper's step-size history and counters: next h, largest h, the last accepted step
+    /// (h, error; 0 for the error of an absent one) and the five counters. Every model's state
+    /// has them in this order.
+    pub(crate) fn history<const N: usize>(&mut self, integ: &Rosenbrock<N>) {
+        self.opt(integ.h_next);
+        self.f64(integ.h_max);
+        self.opt(integ.last_accepted.map(|(h, _)| h));
+        self.f64(integ.last_accepted.map(|(_, e)| e).unwrap_or(0.0));
+        let st = &integ.stats;
+        for c in
+            [st.accepted_steps, st.rejected_steps, st.rhs_evaluations, st.jacobian_evaluations, st.lu_decompositions]
+        {
+            self.u64(c);
+        }
+    }
 }
+
+/// What [`Writer::history`] writes: (next h, largest h, last h, last error, counters).
+pub(crate) type History = (Option<f64>, f64, Option<f64>, f64, Stats);
 
 pub(crate) struct Reader<'a> {
     pub(crate) bytes: &'a [u8],
@@ -106,6 +124,17 @@ impl Reader<'_> {
         }
         Ok(present.then_some(v))
     }
+    pub(crate) fn history(&mut self) -> Parse<History> {
+        let (h_next, h_max, last_h, last_err) = (self.opt()?, self.f64()?, self.opt()?, self.f64()?);
+        let stats = Stats {
+            accepted_steps: self.u64()?,
+            rejected_steps: self.u64()?,
+            rhs_evaluations: self.u64()?,
+            jacobian_evaluations: self.u64()?,
+            lu_decompositions: self.u64()?,
+        };
+        Ok((h_next, h_max, last_h, last_err, stats))
+    }
     pub(crate) fn vec(&mut self) -> Parse<SVector<f64, N_STATES>> {
         let mut v = SVector::<f64, N_STATES>::zeros();
         for x in v.iter_mut() {
@@ -141,14 +170,7 @@ fn write_snapshot(w: &mut Writer, s: &Snapshot) {
     w.vec(&integ.tol.atol);
     w.f64(integ.t);
     w.vec(&integ.y);
-    w.opt(integ.h_next);
-    w.f64(integ.h_max);
-    w.opt(integ.last_accepted.map(|(h, _)| h));
-    w.f64(integ.last_accepted.map(|(_, e)| e).unwrap_or(0.0));
-    let st = &integ.stats;
-    for c in [st.accepted_steps, st.rejected_steps, st.rhs_evaluations, st.jacobian_evaluations, st.lu_decompositions] {
-        w.u64(c);
-    }
+    w.history(integ);
     w.f64(sim.t_comm);
     w.vec(&sim.y_comm);
     w.bool(sim.interpolate);
@@ -240,17 +262,7 @@ fn read_snapshot(r: &mut Reader, version: u32) -> Parse<Snapshot> {
     let tol = Tolerances { rtol: r.vec()?, atol: r.vec()? };
     let t = r.f64()?;
     let y = r.vec()?;
-    let h_next = r.opt()?;
-    let h_max = r.f64()?;
-    let last_h = r.opt()?;
-    let last_err = r.f64()?;
-    let stats = Stats {
-        accepted_steps: r.u64()?,
-        rejected_steps: r.u64()?,
-        rhs_evaluations: r.u64()?,
-        jacobian_evaluations: r.u64()?,
-        lu_decompositions: r.u64()?,
-    };
+    let (h_next, h_max, last_h, last_err, stats) = r.history()?;
     let t_comm = r.f64()?;
     let y_comm = r.vec()?;
     let interpolate = r.bool()?;

@@ -277,20 +277,25 @@ impl Variable {
 /// The FMI 3.0 independent variable `time` (FMI 3.0.2 section 2.4.7.4: exactly one variable
 /// has causality independent). Not an FMI 2.0 variable, so not in [`variables`] (the FMI 2.0
 /// XML and GUID do not see it); [`crate::description::render_fmi3`] writes it last.
-pub static FMI3_TIME: Variable = Variable {
-    name: "time",
-    vr: FMI3_TIME_VR,
-    ty: VarType::Real,
-    causality: Causality::Independent,
-    variability: Variability::Continuous,
-    initial: None,
-    binding: Binding::Time,
-    unit: "s",
-    description: "Simulation time",
-    start: None,
-    min: None,
-    max: None,
-};
+pub static FMI3_TIME: Variable = time_variable(FMI3_TIME_VR);
+
+/// FMI 3.0's independent variable `time` with value reference `vr` (the table's or a companion's).
+pub const fn time_variable(vr: u32) -> Variable {
+    Variable {
+        name: "time",
+        vr,
+        ty: VarType::Real,
+        causality: Causality::Independent,
+        variability: Variability::Continuous,
+        initial: None,
+        binding: Binding::Time,
+        unit: "s",
+        description: "Simulation time",
+        start: None,
+        min: None,
+        max: None,
+    }
+}
 
 /// The variable behind a value reference of the FMI 3.0 interface: an FMI 2.0 variable or `time`.
 pub fn find_fmi3(vr: u32) -> Option<&'static Variable> {
