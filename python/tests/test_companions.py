@@ -43,9 +43,10 @@ def test_fmpy_validates_each_companion(fmu_path, name, fmi3):
     assert md.fmiVersion == ("3.0" if fmi3 else "2.0")
 
 
+@pytest.mark.parametrize("fmi3", [False, True])
 @pytest.mark.parametrize("name", NAMES)
-def test_co_simulation_agrees_with_model_exchange_under_cvode(fmu_path, name):
-    path = archive(fmu_path, name)
+def test_co_simulation_agrees_with_model_exchange_under_cvode(fmu_path, name, fmi3):
+    path = archive(fmu_path, name, fmi3)
     common = dict(stop_time=1.0, output_interval=0.01, start_values=INPUTS[name], output=OUTPUTS[name])
     cs = fmpy.simulate_fmu(path, fmi_type="CoSimulation", **common)
     me = fmpy.simulate_fmu(path, fmi_type="ModelExchange", relative_tolerance=1e-9, **common)
