@@ -35,7 +35,7 @@ def figures_at(result, t_end, window=0.2):
 
 def main(outdir=OUT, step=1e-3, master="fmpy"):
     runner = {"fmpy": vt.run_fmpy, "libcosim": vt.run_cosim}[master]
-    r = runner(scenarios.frequency_control(SETPOINT, load_time=LOAD_TIME, load=LOAD), step, STOP)
+    r = runner(scenarios.frequency_control(setpoint=SETPOINT, load_time=LOAD_TIME, load=LOAD), step, STOP)
     before, speed_before, omega_before, u_before = figures_at(r, LOAD_TIME)
     after, speed_after, omega_after, u_after = figures_at(r, STOP)
     print(f"{master}: setpoint {SETPOINT:.2f} rad/s for {TARGET} m/s2; before the load (t = {LOAD_TIME} s): "

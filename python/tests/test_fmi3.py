@@ -73,7 +73,7 @@ def test_model_exchange_with_cvode_agrees_with_the_fmi2_archive(fmu_path, fmu3_p
     assert err3 < 3e-5
 
 
-@pytest.mark.parametrize("scenario", ["external_drive", "frequency_control", "start_stop", "on_foundation"])
+@pytest.mark.parametrize("scenario", ["external_drive", "frequency_control", "plant_drive", "start_stop", "on_foundation"])
 def test_coupling_with_the_table_on_fmi3_matches_fmi2(fmu3_path, fmu_path, scenario):
     # Every scenario of vibtable.scenarios, each for long enough to pass its events (the supply
     # switched off at 0.5 s, the controller's first corrections, the foundation's response).

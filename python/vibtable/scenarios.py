@@ -44,14 +44,16 @@ def external_drive(table=TABLE_FMU):
                  record=[("table", v) for v in TABLE_RECORD] + [("drive", "M")])
 
 
-def frequency_control(setpoint, table=TABLE_FMU, load_time=4.0, load=150.0):
+def frequency_control(table=TABLE_FMU, setpoint=None, load_time=4.0, load=150.0):
     """The drive package's plant under speed control: the converter's PI holds the shaft speed at
-    `setpoint` with the V/f voltage, no load torque on the shaft; a load of `load` kg is put on
-    the table at `load_time` (m_load is tunable)."""
+    `setpoint` (None: the package's, 290 rad/s) with the V/f voltage, no load torque on the
+    shaft; a load of `load` kg is put on the table at `load_time` (m_load is tunable)."""
     record = [("table", v) for v in ("phi2_dot", "y1", "y1_ddot")] + [
         ("converter", "omega0"), ("converter", "u_supply"), ("drive", "M")]
-    return _with(plant_drive(table), start={"drive": {"M_load": 0.0}, "converter": {"speed_setpoint": setpoint}},
-                 events=[(load_time, "table", "m_load", load)], record=record)
+    start = {"drive": {"M_load": 0.0}}
+    if setpoint is not None:
+        start["converter"] = {"speed_setpoint": setpoint}
+    return _with(plant_drive(table), start=start, events=[(load_time, "table", "m_load", load)], record=record)
 
 
 def start_stop(table=TABLE_FMU, off_time=3.0):
