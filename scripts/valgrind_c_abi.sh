@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Runs the C-ABI test suites (bad_input, robustness, c_api, fmi3) under valgrind memcheck: any invalid
+# Runs the C-ABI test suites (bad_input, robustness, c_api, fmi3, companions) under valgrind memcheck: any invalid
 # read/write, use of uninitialised memory or definite leak fails the run. The long numerical
 # runs and the 10,000-cycle memory test shorten themselves under UNDER_VALGRIND (they add time,
 # not boundary coverage). About a minute.
@@ -9,7 +9,7 @@ if ! command -v valgrind >/dev/null 2>&1; then
   echo "valgrind not installed: skipping the memcheck run" >&2
   exit 0
 fi
-bins=$(cargo test --no-run --message-format=json --test bad_input --test robustness --test c_api --test fmi3 2>/dev/null \
+bins=$(cargo test --no-run --message-format=json --test bad_input --test robustness --test c_api --test fmi3 --test companions 2>/dev/null \
   | python3 -c 'import json,sys
 for line in sys.stdin:
     m = json.loads(line)

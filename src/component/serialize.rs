@@ -51,6 +51,11 @@ fn count(r: &mut Reader, what: &str, expected: usize) -> Parse<()> {
     }
 }
 
+/// A payload framed as [`deserialize`] reads it (for the fuzzer, past the checksum).
+pub fn frame(payload: &[u8]) -> Vec<u8> {
+    frame_with(MAGIC, payload, FORMAT_VERSION)
+}
+
 /// Parse and check bytes from [`serialize`] for an instance of model `kind`.
 pub fn deserialize(bytes: &[u8], kind: Kind) -> Result<CompanionSnapshot, String> {
     let (_, payload) = unframe(bytes, MAGIC, FORMAT_VERSION..=FORMAT_VERSION)?;
@@ -131,4 +136,50 @@ pub fn deserialize(bytes: &[u8], kind: Kind) -> Result<CompanionSnapshot, String
     integrator.stats = stats;
     s.integrator = integrator;
     Ok(s)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::component::{Companion, KINDS};
+    use crate::instance::Api;
+
+    /// A companion of `kind` initialized and stepped: a state with a history.
+    fn running(kind: Kind) -> CompanionSnapshot {
+        let mut c = Companion::new(kind, "s".into(), Api::Fmi2, None, false, false);
+        assert!(c.enter_initialization_mode().is_ok() && c.exit_initialization_mode().is_ok());
+        for k in 0..3 {
+            assert!(c.do_step(k as f64 * 0.01, 0.01).is_ok());
+        }
+        c.now
+    }
+
+    #[test]
+    fn states_round_trip_and_every_flipped_byte_is_refused() {
+        for kind in KINDS {
+            let s = running(kind);
+            let bytes = serialize(&s);
+            assert_eq!(deserialize(&bytes, kind).unwrap(), s);
+            for i in 0..bytes.len() {
+                let mut b = bytes.clone();
+                b[i] ^= 0x10;
+                assert!(deserialize(&b, kind).is_err(), "{kind:?}: byte {i}");
+            }
+            for other in KINDS.into_iter().filter(|&k| k != kind) {
+                assert!(deserialize(&bytes, other).unwrap_err().contains(kind.model().identifier()));
+            }
+        }
+    }
+
+    /// fuzz/seeds/deserialize_companion: a mode byte (bit 0: framed payload; bits 1-2: the model
+    /// kind, taken modulo 3), then a state of each model serialized by a running instance.
+    #[test]
+    fn the_fuzzing_seeds_are_states_of_this_format() {
+        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("fuzz/seeds/deserialize_companion");
+        for kind in KINDS {
+            let raw = std::fs::read(dir.join(format!("{}-raw", kind.model().identifier()))).unwrap();
+            assert_eq!(raw[0] >> 1, kind as u8);
+            assert!(deserialize(&raw[1..], kind).is_ok());
+        }
+    }
 }
