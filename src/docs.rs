@@ -228,8 +228,9 @@ directly closes an algebraic loop, which the master breaks by its communication 
 <p>The same release builds the table's partners as FMUs of their own from this same library (it
 picks the model by the archive's GUID): <code>InductionMotorDrive</code> (this motor with the shaft
 speed and the supply as inputs, torque out, and a load torque step), <code>FrequencyConverter</code>
-(V/f with a PI speed controller, ramp limit and anti-windup) and <code>Foundation</code> (the block on
-soil above). Two SSP 1.0 packages put them together:
+(V/f with a PI speed controller, ramp limit and anti-windup), <code>Foundation</code> (the block on
+soil above) and <code>AmplitudeController</code> (the outer loop that sets the converter's speed for a
+target acceleration amplitude). Two SSP 1.0 packages put them together:
 <code>VibrationTablePlant-drive.ssp</code> (this FMU with <code>external_torque = true</code>, the drive and
 the converter: start-up to 290 rad/s, a 1.5 N m load from 4 s) and
 <code>VibrationTablePlant-foundation.ssp</code> (this FMU on the foundation, both ways). Open one in any
@@ -310,6 +311,7 @@ pub fn component_html(kind: crate::component::Kind) -> String {
         crate::component::Kind::Drive => crate::component::drive::EQUATIONS,
         crate::component::Kind::Converter => crate::component::converter::EQUATIONS,
         crate::component::Kind::Foundation => crate::component::foundation::EQUATIONS,
+        crate::component::Kind::Amplitude => crate::component::amplitude::EQUATIONS,
     };
     format!(
         r#"<!DOCTYPE html>

@@ -131,10 +131,11 @@ fn the_converter_ramps_responds_with_its_time_constant_and_does_not_wind_up() {
         assert!((get(&s, k, "omega0") - (10.0 + 300.0 * t)).abs() < 1e-6, "t = {t}: {}", get(&s, k, "omega0"));
         assert_eq!(get(&s, k, "z"), 0.0, "t = {t}: the integral winds up during the ramp");
     }
-    // Past the ramp the integral runs (z' = e = 10) until the command 320 + 10 z reaches
-    // omega_max = 360, then stops: z = (360 - 300 - 2*10)/10 = 4, omega0 -> 360, u_supply = 1.
+    // Past the ramp the integral runs (z' = e = 10) until the command 320 + 10 z passes
+    // omega_max = 360 by the anti-windup band, 1 rad/s, then stops: z = (361 - 320)/10 = 4.1,
+    // omega0 -> 360, u_supply = 1.
     steps(&s, t, 0.1, 30);
-    assert!((get(&s, k, "z") - 4.0).abs() < 1e-5, "z = {}", get(&s, k, "z"));
+    assert!((get(&s, k, "z") - 4.1).abs() < 1e-5, "z = {}", get(&s, k, "z"));
     assert!((get(&s, k, "omega0") - 360.0).abs() < 1e-5, "omega0 = {}", get(&s, k, "omega0"));
     assert_eq!(get(&s, k, "u_supply"), 1.0);
     assert_eq!(get(&s, k, "omega_command"), 360.0);

@@ -2,7 +2,7 @@
 //! panic, and what it accepts serializes back to the same bytes. The first byte chooses raw
 //! input (bit 0 clear: the framing checks) or a framed payload (set: past the checksum into the
 //! field parser and the range checks), and the model whose instance reads them (bits 1-2,
-//! modulo 3).
+//! modulo the number of models).
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;

@@ -1,11 +1,17 @@
-"""Speed control through a frequency converter: the FrequencyConverter FMU (a V/f converter with
-a PI speed controller, ramp limit and anti-windup) feeds the InductionMotorDrive FMU, which drives
-the table in `external_torque` mode: the drive package's plant (out/VibrationTablePlant-drive.ssp).
-The setpoint is the shaft speed that gives the table a vertical acceleration amplitude of 2.5 g
-(above resonance the amplitude of y1 hardly changes with speed, so the acceleration grows as
-Omega^2: 2.96 g at 300.19 rad/s, model-notes section 5). At 4 s a load of 150 kg is put on the
-table (m_load is tunable): the controller holds the speed, and the heavier table vibrates less.
-Writes out/examples/frequency_control_<master>.csv and .png.
+"""Frequency control of the vibration: the FrequencyConverter FMU (a V/f converter with a PI speed
+controller, ramp limit and anti-windup) feeds the InductionMotorDrive FMU, which drives the table
+in `external_torque` mode (the drive package's plant, out/VibrationTablePlant-drive.ssp).
+
+- `main`: speed control. The setpoint is the shaft speed that gives the table a vertical
+  acceleration amplitude of 2.5 g (above resonance the amplitude of y1 hardly changes with
+  speed, so the acceleration grows as Omega^2: 2.96 g at 300.19 rad/s, model-notes section 5).
+  At 4 s a load of 150 kg is put on the table (m_load is tunable): the converter holds the
+  speed, and the heavier table vibrates less.
+- `amplitude`: the AmplitudeController FMU closes the outer loop on the table's acceleration
+  and sets the converter's setpoint: it reaches the 2.5 g and restores them after the load by
+  running the shaft faster.
+
+Writes out/examples/frequency_control_<master>.csv and .png, amplitude_control_<master>.csv.
 
     .venv/bin/python python/examples/frequency_control.py
 """
@@ -63,6 +69,23 @@ def main(outdir=OUT, step=1e-3, master="fmpy"):
             "omega_before": omega_before, "omega_after": omega_after, "u_before": u_before, "u_after": u_after}
 
 
+def amplitude(outdir=OUT, step=1e-3, master="fmpy"):
+    """The amplitude loop: the acceleration amplitude before the load and at the end, with the
+    mean shaft speed, supply frequency and voltage there."""
+    runner = {"fmpy": vt.run_fmpy, "libcosim": vt.run_cosim}[master]
+    r = runner(scenarios.amplitude_control(target=TARGET, load_time=LOAD_TIME, load=LOAD), step, STOP)
+    before, speed_before, omega_before, u_before = figures_at(r, LOAD_TIME)
+    after, speed_after, omega_after, u_after = figures_at(r, STOP)
+    print(f"{master}, amplitude loop: target {TARGET} m/s2; before the load: {before:.3f} m/s2 at {speed_before:.2f} "
+          f"rad/s (omega0 {omega_before:.2f}, u_supply {u_before:.3f}); with {LOAD} kg: {after:.3f} m/s2 at "
+          f"{speed_after:.2f} rad/s (omega0 {omega_after:.2f}, u_supply {u_after:.3f})")
+    outdir.mkdir(parents=True, exist_ok=True)
+    vt.write_csv(outdir / f"amplitude_control_{master}.csv", r)
+    return {"before": before, "after": after, "speed_before": speed_before, "speed_after": speed_after,
+            "omega_before": omega_before, "omega_after": omega_after, "u_before": u_before, "u_after": u_after}
+
+
 if __name__ == "__main__":
     for m in ("fmpy", "libcosim"):
         main(master=m)
+        amplitude(master=m)

@@ -12,17 +12,19 @@ import fmpy.validation
 import numpy as np
 import pytest
 
-NAMES = ["InductionMotorDrive", "FrequencyConverter", "Foundation"]
+NAMES = ["InductionMotorDrive", "FrequencyConverter", "Foundation", "AmplitudeController"]
 # Held inputs that excite each model (start values otherwise).
 INPUTS = {
     "InductionMotorDrive": {"shaft_speed": 280.0, "omega0": 300.0, "u_supply": 0.95},
     "FrequencyConverter": {"speed_setpoint": 250.0, "speed": 240.0},
     "Foundation": {"F_x": 300.0, "F_y": -800.0, "M": 40.0},
+    "AmplitudeController": {"acceleration": 15.0},
 }
 OUTPUTS = {
     "InductionMotorDrive": ["M", "P_shaft"],
     "FrequencyConverter": ["omega0", "u_supply", "omega_command"],
     "Foundation": ["x", "y", "phi", "y_dot", "E", "P_soil"],
+    "AmplitudeController": ["amplitude", "speed_setpoint"],
 }
 
 
@@ -87,4 +89,4 @@ def test_each_archive_carries_the_tables_binaries_under_its_own_name(fmu_path, f
 def test_every_model_has_its_own_guid(fmu_path):
     guids = {fmpy.read_model_description(archive(fmu_path, n)).guid for n in NAMES}
     guids.add(fmpy.read_model_description(fmu_path).guid)
-    assert len(guids) == 4
+    assert len(guids) == len(NAMES) + 1

@@ -54,6 +54,19 @@ def test_the_converter_holds_the_speed_for_the_acceleration_target_through_a_loa
 
 
 @pytest.mark.parametrize("master", MASTERS)
+def test_the_amplitude_loop_reaches_and_holds_the_acceleration_target(tmp_path, fmu_path, master):
+    f = frequency_control.amplitude(outdir=tmp_path, master=master)
+    target = frequency_control.TARGET
+    assert abs(f["before"] / target - 1) < 0.02, f
+    assert abs(f["after"] / target - 1) < 0.02, f
+    # A heavier table needs a faster shaft for the same acceleration (above resonance: ~ Omega^2).
+    assert f["speed_after"] > f["speed_before"] + 10, f
+    # The converter is V/f: rated flux below the rated frequency, rated voltage above it.
+    for omega, u in [(f["omega_before"], f["u_before"]), (f["omega_after"], f["u_after"])]:
+        assert abs(u - min(1.0, omega / 314.0)) < 1e-3, f
+
+
+@pytest.mark.parametrize("master", MASTERS)
 def test_start_run_stop_has_no_prolonged_transient(tmp_path, fmu_path, master):
     f = start_stop.main(outdir=tmp_path, master=master)
     assert abs(f["steady_amplitude"] / 0.3225e-3 - 1) < 0.01, f

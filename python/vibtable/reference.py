@@ -222,17 +222,28 @@ CONVERTER = dict(kp=2.0, ki=10.0, T_f=0.02, ramp_rate=300.0, omega_min=10.0, ome
 LOAD = dict(M_load=0.0, t_load=0.0, t_rise=0.01)
 
 
+def _windup_share(excess, band):
+    """0 below the limit, 1 past it by `band`, linear between (the converters' anti-windup band)."""
+    return min(max(excess / band, 0.0), 1.0)
+
+
 def converter_law(c, speed, omega0, z):
     """The V/f converter with a PI speed controller as its documentation page states it (the
-    FrequencyConverter FMU, issue 22): (omega0', z', u_supply)."""
+    FrequencyConverter FMU, issue 22): (omega0', z', u_supply). The integral stops as the command
+    passes the frequency range by 0 to 1 rad/s, or the rate passes the ramp by 0 to 5 %, in the
+    direction the error drives it."""
     e = c["speed_setpoint"] - speed
     command = c["speed_setpoint"] + c["kp"] * e + c["ki"] * z
     r = min(max(command, c["omega_min"]), c["omega_max"])
     rate = (r - omega0) / c["T_f"]
     d_omega0 = min(max(rate, -c["ramp_rate"]), c["ramp_rate"])
-    limited_up = command > c["omega_max"] or rate > c["ramp_rate"]
-    limited_down = command < c["omega_min"] or rate < -c["ramp_rate"]
-    d_z = 0.0 if (e > 0 and limited_up) or (e < 0 and limited_down) else e
+    if e >= 0:
+        s_range = _windup_share(command - c["omega_max"], 1.0)
+        s_ramp = _windup_share(rate - c["ramp_rate"], 0.05 * c["ramp_rate"])
+    else:
+        s_range = _windup_share(c["omega_min"] - command, 1.0)
+        s_ramp = _windup_share(-rate - c["ramp_rate"], 0.05 * c["ramp_rate"])
+    d_z = e * (1.0 - s_range) * (1.0 - s_ramp)
     return d_omega0, d_z, min(max(omega0 / c["omega_nom"], 0.0), 1.0)
 
 

@@ -56,6 +56,20 @@ def frequency_control(table=TABLE_FMU, setpoint=None, load_time=4.0, load=150.0)
     return _with(plant_drive(table), start=start, events=[(load_time, "table", "m_load", load)], record=record)
 
 
+def amplitude_control(table=TABLE_FMU, target=24.5, load_time=4.0, load=150.0):
+    """The drive package's plant under amplitude control: the AmplitudeController FMU (an outer
+    loop on the table's vertical acceleration) sets the speed the converter's PI holds, so that
+    the acceleration amplitude reaches `target`; no load torque on the shaft; a load of `load` kg
+    is put on the table at `load_time`."""
+    system = frequency_control(table=table, load_time=load_time, load=load)
+    fmus = dict(system.fmus, controller=ssp.DRIVE_SSP.parent / "AmplitudeController.fmu")
+    start = dict(system.start, controller={"target": target})
+    connections = system.connections + [("table", "y1_ddot", "controller", "acceleration"),
+                                        ("controller", "speed_setpoint", "converter", "speed_setpoint")]
+    record = system.record + [("controller", "amplitude"), ("controller", "speed_setpoint")]
+    return System(fmus=fmus, start=start, connections=connections, events=system.events, record=record)
+
+
 def start_stop(table=TABLE_FMU, off_time=3.0):
     """Supply on at 0, off at `off_time`: run-up, operation, run-down through resonance."""
     return System(

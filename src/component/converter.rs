@@ -10,8 +10,11 @@
 //! omega0' = clamp((r - omega0) / T_f, -ramp_rate, ramp_rate)
 //!                                                       first-order response, ramp-limited
 //! u_supply = clamp(omega0 / omega_nom, 0, 1)            V/f, rated voltage at most
-//! z' = e, except 0 while the command is limited (range or ramp) and e would drive it further
+//! z' = e (1 - s_range) (1 - s_ramp)
 //! ```
+//! where s_range rises from 0 to 1 as the command passes the range (in the direction e drives
+//! it) by 0 to 1 rad/s, and s_ramp as the rate (omega_command - omega0)/T_f passes the ramp by 0
+//! to 5 % of it (`component::windup_share`).
 //!
 //! The last line is the anti-windup (conditional integration, Astrom and Hagglund, "Advanced
 //! PID Control", 2006, section 3.5): while the range or the ramp limits the output, the
@@ -30,7 +33,8 @@ pub const EQUATIONS: &str = "e = speed_setpoint - speed
 c = speed_setpoint + kp e + ki z                     PI command (setpoint fed forward)
 omega_command = clamp(c, omega_min, omega_max)
 omega0' = clamp((omega_command - omega0) / T_f, -ramp_rate, ramp_rate)
-z' = e, or 0 while the range or the ramp limits the command and e drives it further (anti-windup)
+z' = e (1 - s_range)(1 - s_ramp): 0 while the range (by 1 rad/s) or the ramp (by 5 %) holds the
+     command in the direction e drives it, spread over those bands (anti-windup)
 u_supply = clamp(omega0 / omega_nom, 0, 1)            V/f, at most rated voltage
 
 Connections: speed <- table phi2_dot; omega0, u_supply -> InductionMotorDrive.";
@@ -84,15 +88,20 @@ const OUTPUTS: [Quantity; 2] = [
     q("omega_command", "rad/s", "The PI command within the frequency range, before the ramp", 0.0, None),
 ];
 
-/// The converter's law at one point: (omega0', z', u_supply, range-limited command, whether
-/// the ramp limits, whether the command is within the range).
+/// The anti-windup bands: 1 rad/s past the frequency range, 5 % of the ramp rate past the ramp.
+pub const RANGE_BAND: f64 = 1.0;
+pub const RAMP_BAND_SHARE: f64 = 0.05;
+
+/// The converter's law at one point, with the partial derivatives the Jacobian needs.
 struct Law {
     d_omega0: f64,
     d_z: f64,
     u_supply: f64,
     command: f64,
-    ramp_free: bool,
-    range_free: bool,
+    /// d omega0' / d omega0 and / d z.
+    d_omega0_d: [f64; 2],
+    /// d z' / d omega0 and / d z.
+    d_z_d: [f64; 2],
 }
 
 fn law(v: &Values, y: &CState) -> Law {
@@ -102,18 +111,28 @@ fn law(v: &Values, y: &CState) -> Law {
     let e = setpoint - speed;
     let c = setpoint + kp * e + ki * z;
     let r = c.clamp(omega_min, omega_max);
+    let dr_dz = if (omega_min..=omega_max).contains(&c) { ki } else { 0.0 };
     let rate = (r - omega0) / t_f;
     let d_omega0 = rate.clamp(-ramp, ramp);
-    let limited_up = c > omega_max || rate > ramp;
-    let limited_down = c < omega_min || rate < -ramp;
-    let d_z = if (e > 0.0 && limited_up) || (e < 0.0 && limited_down) { 0.0 } else { e };
+    let ramp_free = rate.abs() < ramp;
+    // How far the command passes the range and the ramp in the direction e drives it.
+    let sign = e.signum();
+    let (range_excess, range_d) = if e >= 0.0 { (c - omega_max, 1.0) } else { (omega_min - c, -1.0) };
+    let (ramp_excess, ramp_d) = (sign * rate - ramp, sign);
+    let (s_c, ds_c) = super::windup_share(range_excess, RANGE_BAND);
+    let (s_r, ds_r) = super::windup_share(ramp_excess, RAMP_BAND_SHARE * ramp);
+    let d_z = e * (1.0 - s_c) * (1.0 - s_r);
+    // d s_c/d z = ds_c * range_d * ki; d s_r/d omega0 = ds_r * ramp_d * (-1/T_f),
+    // d s_r/d z = ds_r * ramp_d * dr_dz / T_f.
+    let ds_c_dz = ds_c * range_d * ki;
+    let ds_r = [ds_r * ramp_d * (-1.0 / t_f), ds_r * ramp_d * dr_dz / t_f];
     Law {
         d_omega0,
         d_z,
         u_supply: (omega0 / omega_nom).clamp(0.0, 1.0),
         command: r,
-        ramp_free: rate.abs() < ramp,
-        range_free: (omega_min..=omega_max).contains(&c),
+        d_omega0_d: if ramp_free { [-1.0 / t_f, dr_dz / t_f] } else { [0.0, 0.0] },
+        d_z_d: [-e * (1.0 - s_c) * ds_r[0], -e * (ds_c_dz * (1.0 - s_r) + (1.0 - s_c) * ds_r[1])],
     }
 }
 
@@ -147,17 +166,12 @@ impl Model for Converter {
     }
 
     fn jacobian(&self, v: &Values, y: &CState) -> SMatrix<f64, MAX_STATES, MAX_STATES> {
-        // Piecewise linear: omega0' = (r - omega0)/T_f where the ramp is free, with
-        // dr/dz = ki where the range is free; z' does not depend on the states.
         let l = law(v, y);
-        let (ki, t_f) = (v.p[1], v.p[2]);
         let mut jac = SMatrix::zeros();
-        if l.ramp_free {
-            jac[(0, 0)] = -1.0 / t_f;
-            if l.range_free {
-                jac[(0, 1)] = ki / t_f;
-            }
-        }
+        jac[(0, 0)] = l.d_omega0_d[0];
+        jac[(0, 1)] = l.d_omega0_d[1];
+        jac[(1, 0)] = l.d_z_d[0];
+        jac[(1, 1)] = l.d_z_d[1];
         jac
     }
 
@@ -194,6 +208,10 @@ impl Model for Converter {
             point(12.0, 20.0, 10.5, 0.1),
             // Within the range, ramp-limited: rate (275 - 100)/0.02 = 8750 > 300.
             point(250.0, 240.0, 100.0, 0.5),
+            // Inside the anti-windup bands: command 350 + 100 - 89.5 = 360.5, half a band past
+            // omega_max; rate (275 - 268.85)/0.02 = 307.5, half the ramp's band past 300.
+            point(350.0, 300.0, 359.0, -8.95),
+            point(250.0, 240.0, 268.85, 0.5),
         ]
     }
 

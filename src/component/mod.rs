@@ -9,6 +9,7 @@
 //! fmiXInstantiate picks the model by the GUID (instantiation token) of the archive; every
 //! archive carries this library under its own model identifier.
 
+pub mod amplitude;
 pub mod converter;
 pub mod drive;
 pub mod foundation;
@@ -59,6 +60,24 @@ pub const fn quantity(
     min: Option<f64>,
 ) -> Quantity {
     Quantity { name, unit, description, start, min, max: None }
+}
+
+/// The companions' anti-windup (conditional integration, Astrom and Hagglund, "Advanced PID
+/// Control", 2006, section 3.5) with its switch spread over a band: the integral runs at the
+/// rate `e` times the share `1 - s` that is free, where `s` rises from 0 to 1 as the command
+/// `excess` (how far a limit is passed, in the direction `e` drives) goes from 0 to `band`. A
+/// sharp switch (0 or 1) lets a command that a moving limit holds slide along it, the integral
+/// switching on and off at every step, and an adaptive stepper then takes ever shorter steps
+/// (a sliding mode); the band makes the integral's rate continuous, the sliding a smooth
+/// equilibrium just past the limit. Returns (s, ds/d excess).
+pub fn windup_share(excess: f64, band: f64) -> (f64, f64) {
+    if excess <= 0.0 {
+        (0.0, 0.0)
+    } else if excess >= band {
+        (1.0, 0.0)
+    } else {
+        (excess / band, 1.0 / band)
+    }
 }
 
 /// A continuous state: its quantity, its nominal magnitude (the stepper's absolute weight and
@@ -117,9 +136,10 @@ pub enum Kind {
     Drive = 0,
     Converter = 1,
     Foundation = 2,
+    Amplitude = 3,
 }
 
-pub const KINDS: [Kind; 3] = [Kind::Drive, Kind::Converter, Kind::Foundation];
+pub const KINDS: [Kind; 4] = [Kind::Drive, Kind::Converter, Kind::Foundation, Kind::Amplitude];
 
 impl Kind {
     pub fn model(self) -> &'static dyn Model {
@@ -127,6 +147,7 @@ impl Kind {
             Kind::Drive => &drive::DRIVE,
             Kind::Converter => &converter::CONVERTER,
             Kind::Foundation => &foundation::FOUNDATION,
+            Kind::Amplitude => &amplitude::AMPLITUDE,
         }
     }
 
@@ -166,7 +187,7 @@ struct Table {
     guid: String,
 }
 
-static TABLES: [OnceLock<Table>; 3] = [OnceLock::new(), OnceLock::new(), OnceLock::new()];
+static TABLES: [OnceLock<Table>; KINDS.len()] = [const { OnceLock::new() }; KINDS.len()];
 
 fn table(kind: Kind) -> &'static Table {
     TABLES[kind as usize].get_or_init(|| {
@@ -796,8 +817,8 @@ impl crate::boundary::Guarded for Companion {
 mod tests {
     use super::*;
 
-    /// Points spread around each generic point: states and inputs moved by up to +-30 % (a fixed
-    /// pseudo-random sequence), so the checks below see more than the points the XML used.
+    /// Each generic point and points spread around it: states and inputs moved by up to +-30 %
+    /// (a fixed pseudo-random sequence), so the checks below see more than the points the XML used.
     fn around(model: &dyn Model) -> Vec<(Values, CState)> {
         let mut seed = 0x2545_f491_4f6c_dd1du64;
         let mut next = move || {
@@ -808,6 +829,7 @@ mod tests {
         };
         let mut points = vec![];
         for (v, y) in model.generic_points() {
+            points.push((v, y));
             for _ in 0..20 {
                 let (mut v, mut y) = (v, y);
                 v.u.iter_mut().for_each(|u| *u *= next());

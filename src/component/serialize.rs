@@ -172,7 +172,7 @@ mod tests {
     }
 
     /// fuzz/seeds/deserialize_companion: a mode byte (bit 0: framed payload; bits 1-2: the model
-    /// kind, taken modulo 3), then a state of each model serialized by a running instance.
+    /// kind, taken modulo the number of models), then a state of each model serialized by a running instance.
     #[test]
     fn the_fuzzing_seeds_are_states_of_this_format() {
         let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("fuzz/seeds/deserialize_companion");

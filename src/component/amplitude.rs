@@ -1,0 +1,163 @@
+//! `AmplitudeController`: the outer loop of a vibration test, which sets the speed the
+//! converter's PI holds so that the table's vertical acceleration amplitude reaches a target.
+//!
+//! ```text
+//! mean_square' = (acceleration^2 - mean_square) / tau     first-order low-pass of a^2
+//! amplitude    = sqrt(2 max(mean_square, 0))              of a sinusoid: its amplitude
+//! e = target - amplitude
+//! c = speed_nominal + kp e + ki z,   speed_setpoint = clamp(c, speed_min, speed_max)
+//! z' = e (1 - s),  s from 0 to 1 as c passes the clamp (in e's direction) by 0 to 1 rad/s
+//! ```
+//! Above resonance the acceleration grows as the shaft speed squared, so raising the speed
+//! raises the amplitude; a heavier load needs a faster shaft. During the run-up the estimate is
+//! small, the command sits at speed_max and the integral holds (anti-windup), so the loop takes
+//! over without a windup transient once the table vibrates.
+
+use super::{quantity as q, CState, Model, Quantity, StateInfo, Values, MAX_OUTPUTS, MAX_STATES};
+use nalgebra::SMatrix;
+
+pub struct Amplitude;
+
+pub static AMPLITUDE: Amplitude = Amplitude;
+
+/// The equations and connections, as the documentation page shows them.
+pub const EQUATIONS: &str = "mean_square' = (acceleration^2 - mean_square) / tau
+amplitude = sqrt(2 max(mean_square, 0))
+e = target - amplitude
+c = speed_nominal + kp e + ki z,   speed_setpoint = clamp(c, speed_min, speed_max)
+z' = e (1 - s): s rises from 0 to 1 as c passes the clamp in e's direction by 0 to 1 rad/s (anti-windup)
+
+Connections: acceleration <- table y1_ddot; speed_setpoint -> FrequencyConverter speed_setpoint.";
+
+const PARAMETERS: [Quantity; 7] = [
+    q("target", "m/s2", "Acceleration amplitude to reach", 24.5, Some(0.0)),
+    q("kp", "rad.s/m", "Proportional gain: speed per unit of amplitude error", 1.0, Some(0.0)),
+    q("ki", "rad/m", "Integral gain of the amplitude loop", 8.0, Some(0.0)),
+    q("tau", "s", "Time constant of the mean-square estimate (a few shaft revolutions)", 0.1, Some(1e-6)),
+    q("speed_nominal", "rad/s", "Speed setpoint without amplitude error and integral", 275.0, Some(0.0)),
+    q("speed_min", "rad/s", "Lowest speed setpoint", 50.0, Some(0.0)),
+    q("speed_max", "rad/s", "Highest speed setpoint", 340.0, Some(0.0)),
+];
+
+const INPUTS: [Quantity; 1] =
+    [q("acceleration", "m/s2", "Measured vertical acceleration (the table's y1_ddot)", 0.0, None)];
+
+const STATES: [StateInfo; 2] = [
+    StateInfo {
+        quantity: q("mean_square", "m2/s4", "Low-pass of the squared acceleration", 0.0, None),
+        nominal: 300.0,
+        output: false,
+        rate_unit: "m2/s5",
+    },
+    StateInfo {
+        quantity: q("z", "m/s", "Integral of the amplitude error (the PI controller's state)", 0.0, None),
+        nominal: 1.0,
+        output: false,
+        rate_unit: "m/s2",
+    },
+];
+
+const OUTPUTS: [Quantity; 2] = [
+    q("speed_setpoint", "rad/s", "Speed the converter is to hold (to its speed_setpoint)", 0.0, None),
+    q("amplitude", "m/s2", "Estimated acceleration amplitude", 0.0, None),
+];
+
+/// The anti-windup band: 1 rad/s past the setpoint's range.
+pub const BAND: f64 = 1.0;
+
+/// (amplitude, clamped setpoint, z', d z'/d mean_square, d z'/d z) at a point.
+fn law(v: &Values, y: &CState) -> (f64, f64, f64, f64, f64) {
+    let [target, kp, ki, _, nominal, lo, hi, ..] = v.p;
+    let amplitude = (2.0 * y[0].max(0.0)).sqrt();
+    let e = target - amplitude;
+    // d e / d mean_square (none where the estimate is 0).
+    let de = if y[0] > 0.0 { -1.0 / amplitude } else { 0.0 };
+    let c = nominal + kp * e + ki * y[1];
+    let (excess, d) = if e >= 0.0 { (c - hi, 1.0) } else { (lo - c, -1.0) };
+    let (share, ds) = super::windup_share(excess, BAND);
+    let d_z = e * (1.0 - share);
+    // d share / d mean_square = ds * d * kp * de; / d z = ds * d * ki.
+    let d_ms = de * (1.0 - share) - e * ds * d * kp * de;
+    let d_zz = -e * ds * d * ki;
+    (amplitude, c.clamp(lo, hi), d_z, d_ms, d_zz)
+}
+
+impl Model for Amplitude {
+    fn identifier(&self) -> &'static str {
+        "AmplitudeController"
+    }
+    fn description(&self) -> &'static str {
+        "Outer loop of a vibration test: sets the speed the FrequencyConverter holds so that the table's vertical \
+         acceleration amplitude reaches a target (mean-square estimate, PI with anti-windup)"
+    }
+    fn states(&self) -> &'static [StateInfo] {
+        &STATES
+    }
+    fn outputs(&self) -> &'static [Quantity] {
+        &OUTPUTS
+    }
+    fn inputs(&self) -> &'static [Quantity] {
+        &INPUTS
+    }
+    fn parameters(&self) -> &'static [Quantity] {
+        &PARAMETERS
+    }
+
+    fn derivatives(&self, v: &Values, y: &CState) -> CState {
+        let tau = v.p[3];
+        let mut d = CState::zeros();
+        d[0] = (v.u[0] * v.u[0] - y[0]) / tau;
+        d[1] = law(v, y).2;
+        d
+    }
+
+    fn jacobian(&self, v: &Values, y: &CState) -> SMatrix<f64, MAX_STATES, MAX_STATES> {
+        let (_, _, _, d_ms, d_zz) = law(v, y);
+        let mut jac = SMatrix::zeros();
+        jac[(0, 0)] = -1.0 / v.p[3];
+        jac[(1, 0)] = d_ms;
+        jac[(1, 1)] = d_zz;
+        jac
+    }
+
+    fn output_values(&self, _t: f64, v: &Values, y: &CState) -> [f64; MAX_OUTPUTS] {
+        let (amplitude, setpoint, ..) = law(v, y);
+        [setpoint, amplitude, 0.0, 0.0]
+    }
+
+    fn check(&self, v: &Values) -> Result<(), String> {
+        let (lo, hi) = (v.p[5], v.p[6]);
+        if lo >= hi {
+            return Err(format!("speed_min = {lo} must lie below speed_max = {hi}"));
+        }
+        Ok(())
+    }
+
+    fn generic_points(&self) -> Vec<(Values, CState)> {
+        let point = |a: f64, ms: f64, z: f64| {
+            let mut v = super::start_values(self);
+            v.u[0] = a;
+            let mut y = CState::zeros();
+            y[0] = ms;
+            y[1] = z;
+            (v, y)
+        };
+        vec![
+            // amplitude sqrt(2*250) = 22.4: e = 2.1, command 275 + 2.1 + 8*0.5 = 281 within range.
+            point(20.0, 250.0, 0.5),
+            // amplitude 0: command 275 + 24.5 + 8*20 = 459.5 above speed_max.
+            point(5.0, 0.0, 20.0),
+            // Inside the anti-windup band: amplitude 20, command 275 + 4.5 + 61 = 340.5.
+            point(18.0, 200.0, 7.625),
+        ]
+    }
+
+    /// z' switches between e and 0 on the clamp, which involves the states and parameters.
+    fn switching_dependencies(&self) -> &'static [(&'static str, &'static [&'static str])] {
+        &[("der_z", &["mean_square", "z", "target", "kp", "ki", "speed_nominal", "speed_min", "speed_max"])]
+    }
+
+    fn default_experiment(&self) -> (f64, f64) {
+        (4.0, 1e-3)
+    }
+}
