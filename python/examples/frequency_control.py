@@ -39,15 +39,28 @@ def figures_at(result, t_end, window=0.2):
     return f["y1_ddot_amplitude"], mean("table.phi2_dot"), mean("converter.omega0"), mean("converter.u_supply")
 
 
-def main(outdir=OUT, step=1e-3, master="fmpy"):
+def before_and_after(system, step, master):
+    """Run `system` on `master`: the run and its figures before the load and at the end."""
     runner = {"fmpy": vt.run_fmpy, "libcosim": vt.run_cosim}[master]
-    r = runner(scenarios.frequency_control(setpoint=SETPOINT, load_time=LOAD_TIME, load=LOAD), step, STOP)
-    before, speed_before, omega_before, u_before = figures_at(r, LOAD_TIME)
-    after, speed_after, omega_after, u_after = figures_at(r, STOP)
-    print(f"{master}: setpoint {SETPOINT:.2f} rad/s for {TARGET} m/s2; before the load (t = {LOAD_TIME} s): "
-          f"{before:.3f} m/s2 at {speed_before:.2f} rad/s (omega0 {omega_before:.2f}, u_supply {u_before:.3f}); "
-          f"with {LOAD} kg (t = {STOP} s): {after:.3f} m/s2 at {speed_after:.2f} rad/s (omega0 {omega_after:.2f}, "
-          f"u_supply {u_after:.3f})")
+    r = runner(system, step, STOP)
+    names = ("before", "speed_before", "omega_before", "u_before"), ("after", "speed_after", "omega_after", "u_after")
+    figures = {}
+    for keys, t_end in zip(names, (LOAD_TIME, STOP)):
+        figures.update(zip(keys, figures_at(r, t_end)))
+    return r, figures
+
+
+def report(master, what, f):
+    print(f"{master}: {what}; before the load (t = {LOAD_TIME} s): {f['before']:.3f} m/s2 at {f['speed_before']:.2f} "
+          f"rad/s (omega0 {f['omega_before']:.2f}, u_supply {f['u_before']:.3f}); with {LOAD} kg (t = {STOP} s): "
+          f"{f['after']:.3f} m/s2 at {f['speed_after']:.2f} rad/s (omega0 {f['omega_after']:.2f}, "
+          f"u_supply {f['u_after']:.3f})")
+
+
+def main(outdir=OUT, step=1e-3, master="fmpy"):
+    r, f = before_and_after(scenarios.frequency_control(setpoint=SETPOINT, load_time=LOAD_TIME, load=LOAD), step,
+                            master)
+    report(master, f"setpoint {SETPOINT:.2f} rad/s for {TARGET} m/s2", f)
     outdir.mkdir(parents=True, exist_ok=True)
     vt.write_csv(outdir / f"frequency_control_{master}.csv", r)
     fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
@@ -65,24 +78,17 @@ def main(outdir=OUT, step=1e-3, master="fmpy"):
     ax3.set_ylabel("u_supply"); ax3.legend(loc="lower right")
     fig.tight_layout()
     fig.savefig(outdir / f"frequency_control_{master}.png", dpi=110)
-    return {"before": before, "after": after, "speed_before": speed_before, "speed_after": speed_after,
-            "omega_before": omega_before, "omega_after": omega_after, "u_before": u_before, "u_after": u_after}
+    return f
 
 
 def amplitude(outdir=OUT, step=1e-3, master="fmpy"):
     """The amplitude loop: the acceleration amplitude before the load and at the end, with the
     mean shaft speed, supply frequency and voltage there."""
-    runner = {"fmpy": vt.run_fmpy, "libcosim": vt.run_cosim}[master]
-    r = runner(scenarios.amplitude_control(target=TARGET, load_time=LOAD_TIME, load=LOAD), step, STOP)
-    before, speed_before, omega_before, u_before = figures_at(r, LOAD_TIME)
-    after, speed_after, omega_after, u_after = figures_at(r, STOP)
-    print(f"{master}, amplitude loop: target {TARGET} m/s2; before the load: {before:.3f} m/s2 at {speed_before:.2f} "
-          f"rad/s (omega0 {omega_before:.2f}, u_supply {u_before:.3f}); with {LOAD} kg: {after:.3f} m/s2 at "
-          f"{speed_after:.2f} rad/s (omega0 {omega_after:.2f}, u_supply {u_after:.3f})")
+    r, f = before_and_after(scenarios.amplitude_control(target=TARGET, load_time=LOAD_TIME, load=LOAD), step, master)
+    report(master, f"amplitude loop, target {TARGET} m/s2", f)
     outdir.mkdir(parents=True, exist_ok=True)
     vt.write_csv(outdir / f"amplitude_control_{master}.csv", r)
-    return {"before": before, "after": after, "speed_before": speed_before, "speed_after": speed_after,
-            "omega_before": omega_before, "omega_after": omega_after, "u_before": u_before, "u_after": u_after}
+    return f
 
 
 if __name__ == "__main__":
