@@ -83,6 +83,14 @@ pub enum Live {
 }
 
 impl Live {
+    /// Name, interface and logger, whichever model.
+    pub fn core(&self) -> &crate::instance::Core {
+        match self {
+            Live::Table(i) => &i.core,
+            Live::Companion(i) => &i.core,
+        }
+    }
+
     /// The instance of the model whose GUID (FMI 3.0: instantiation token) is `guid`: the table
     /// or one of its companions; the refusal, with the core to log it through, for any other.
     pub fn for_guid(
@@ -160,10 +168,7 @@ pub fn free(c: Handle, function: &str) {
     if removed {
         // SAFETY: it was in the registry, so it is our Box<Live>, now removed: dropped once.
         let instance = unsafe { Box::from_raw(c as *mut Live) };
-        match &*instance {
-            Live::Table(i) => i.log_call(|| function.to_string()),
-            Live::Companion(i) => i.log_call(|| function.to_string()),
-        }
+        instance.core().log_call(|| function.to_string());
         free_states_of(c);
         let _ = catch_unwind(AssertUnwindSafe(move || drop(instance)));
     }

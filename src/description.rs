@@ -440,19 +440,23 @@ fn component_doc(kind: Kind) -> Doc<'static> {
         Binding::ComponentOutput(k) => Some(n + k),
         _ => None,
     };
-    let knowns_of = |v: &Variable, with_parameters: bool| -> Vec<&'static Variable> {
+    // Every known's probes once, by position in the table.
+    let moved: Vec<Vec<bool>> = vars.iter().map(moved_by).collect();
+    let knowns_of = |v: &'static Variable, with_parameters: bool| -> Vec<&'static Variable> {
         match (v.binding, row(&v.binding)) {
-            (Binding::State(_), _) => vec![vars.iter().find(|w| std::ptr::eq(*w, v)).unwrap()],
+            (Binding::State(_), _) => vec![v],
             (_, Some(r)) => vars
                 .iter()
-                .filter(|w| {
+                .zip(&moved)
+                .filter(|(w, moved)| {
                     let eligible = match w.binding {
                         Binding::State(_) | Binding::ComponentInput(_) => true,
                         Binding::ComponentParam(_) => with_parameters,
                         _ => false,
                     };
-                    eligible && (moved_by(w)[r] || declared(v, w))
+                    eligible && (moved[r] || declared(v, w))
                 })
+                .map(|(w, _)| w)
                 .collect(),
             _ => vec![],
         }

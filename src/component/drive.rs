@@ -51,18 +51,15 @@ const LOAD: [Quantity; 3] = [
 ];
 
 static PARAMETERS: LazyLock<Vec<Quantity>> = LazyLock::new(|| {
-    PARAMETER_NAMES
+    MOTOR_PARAMS
         .iter()
-        .map(|name| {
-            let info = motor_param(name);
-            Quantity {
-                name: info.name,
-                unit: info.unit,
-                description: info.description,
-                start: info.default,
-                min: Some(info.range.lower),
-                max: None,
-            }
+        .map(|info| Quantity {
+            name: info.name,
+            unit: info.unit,
+            description: info.description,
+            start: info.default,
+            min: Some(info.range.lower),
+            max: None,
         })
         .chain(LOAD)
         .collect()
@@ -101,17 +98,17 @@ const INPUTS: [Quantity; 3] = [
     q("u_supply", "1", "Supply voltage ratio: 1 rated, 0 switched off (V/f: omega0/omega_nom)", 1.0, Some(0.0)),
 ];
 
-/// The table's declaration of motor parameter `name`.
-fn motor_param(name: &str) -> &'static crate::model::ParamInfo {
-    Params::find(name).expect("a motor parameter of the table")
-}
+/// The table's declarations of the motor's parameters, in the order of [`PARAMETER_NAMES`],
+/// looked up once (f, its Jacobian and the outputs read them on every evaluation).
+static MOTOR_PARAMS: LazyLock<[&'static crate::model::ParamInfo; 4]> =
+    LazyLock::new(|| PARAMETER_NAMES.map(|name| Params::find(name).expect("a motor parameter of the table")));
 
 impl Drive {
     /// The table's parameter set with the motor's four from `v` (the rest unused here).
     fn params(v: &Values) -> Params {
         let mut p = Params::default();
-        for (k, name) in PARAMETER_NAMES.iter().enumerate() {
-            (motor_param(name).set)(&mut p, v.p[k]);
+        for (k, info) in MOTOR_PARAMS.iter().enumerate() {
+            (info.set)(&mut p, v.p[k]);
         }
         p
     }
@@ -169,9 +166,9 @@ impl Model for Drive {
     }
 
     fn check(&self, v: &Values) -> Result<(), String> {
-        for (k, name) in PARAMETER_NAMES.iter().enumerate() {
-            let info = motor_param(name);
+        for (k, info) in MOTOR_PARAMS.iter().enumerate() {
             if !info.range.contains(v.p[k]) {
+                let name = info.name;
                 return Err(format!("{name} = {} is outside its admissible range {}", v.p[k], info.range.describe()));
             }
         }

@@ -15,6 +15,7 @@ pub mod drive;
 pub mod foundation;
 pub mod serialize;
 
+use crate::boundary::Guarded;
 use crate::instance::variables::{guid_of, Binding, Causality, Initial, VarType, Variability, Variable};
 use crate::instance::{
     refuse, states, Answer, Api, BooleanValue, Core, Experiment, IntegerValue, LogSink, Refusal, Saved, Status,
@@ -431,14 +432,6 @@ impl Companion {
 
     // ---- logging and the call sequence ---------------------------------------------------
 
-    pub fn log(&self, status: Status, category: &str, message: &str) {
-        self.core.log(status, category, message);
-    }
-
-    pub fn log_call(&self, message: impl FnOnce() -> String) {
-        self.core.log_call(message);
-    }
-
     pub fn set_debug_logging(&mut self, on: bool, categories: &[String]) -> Answer {
         self.core.set_debug_logging(on, categories)
     }
@@ -538,32 +531,29 @@ impl Companion {
         Ok(())
     }
 
-    pub fn get_integer<T: IntegerValue>(&self, vrs: &[u32], _values: &mut [T]) -> Answer {
+    /// A companion has only Real variables: any value reference given to another type's getter
+    /// or setter is refused with what it is (checking the first suffices, every one refuses).
+    fn none_of_type(&self, ty: VarType, vrs: &[u32]) -> Answer {
         match vrs.first() {
-            Some(&vr) => self.lookup(VarType::Integer, vr).map(|_| ()),
+            Some(&vr) => self.lookup(ty, vr).map(|_| ()),
             None => Ok(()),
         }
+    }
+
+    pub fn get_integer<T: IntegerValue>(&self, vrs: &[u32], _values: &mut [T]) -> Answer {
+        self.none_of_type(VarType::Integer, vrs)
     }
 
     pub fn get_boolean<T: BooleanValue>(&self, vrs: &[u32], _values: &mut [T]) -> Answer {
-        match vrs.first() {
-            Some(&vr) => self.lookup(VarType::Boolean, vr).map(|_| ()),
-            None => Ok(()),
-        }
+        self.none_of_type(VarType::Boolean, vrs)
     }
 
     pub fn set_integer<T: IntegerValue>(&mut self, vrs: &[u32], _values: &[T]) -> Answer {
-        match vrs.first() {
-            Some(&vr) => self.lookup(VarType::Integer, vr).map(|_| ()),
-            None => Ok(()),
-        }
+        self.none_of_type(VarType::Integer, vrs)
     }
 
     pub fn set_boolean<T: BooleanValue>(&mut self, vrs: &[u32], _values: &[T]) -> Answer {
-        match vrs.first() {
-            Some(&vr) => self.lookup(VarType::Boolean, vr).map(|_| ()),
-            None => Ok(()),
-        }
+        self.none_of_type(VarType::Boolean, vrs)
     }
 
     fn initializing(&self) -> bool {

@@ -116,10 +116,8 @@ pub unsafe extern "C" fn fmi2Instantiate(
             Ok(live) => live,
             Err((core, message)) => return fail(&core, format!("fmuGUID {message}")),
         };
-        match &instance {
-            boundary::Live::Table(i) => i.log_call(|| format!("fmi2Instantiate: {}", i.core.name)),
-            boundary::Live::Companion(i) => i.log_call(|| format!("fmi2Instantiate: {}", i.core.name)),
-        }
+        let core = instance.core();
+        core.log_call(|| format!("fmi2Instantiate: {}", core.name));
         boundary::register(instance)
     }));
     result.unwrap_or(std::ptr::null_mut())

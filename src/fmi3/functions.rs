@@ -149,10 +149,8 @@ unsafe fn instantiate(
             Ok(live) => live,
             Err((core, message)) => return fail(&core, format!("instantiationToken {message}")),
         };
-        match &instance {
-            boundary::Live::Table(i) => i.log_call(|| format!("{function}: {}", i.core.name)),
-            boundary::Live::Companion(i) => i.log_call(|| format!("{function}: {}", i.core.name)),
-        }
+        let core = instance.core();
+        core.log_call(|| format!("{function}: {}", core.name));
         boundary::register(instance)
     })
 }

@@ -13,6 +13,8 @@ pub mod variables;
 
 pub use self::core::Core;
 
+use crate::boundary::Guarded;
+
 use crate::model::{Inputs, Outputs, State, VibrationTable};
 use crate::simulation::{Simulation, SolverSettings};
 use variables::{Binding, Causality, Derived, InputId, VarType, Variability, Variable};
@@ -229,19 +231,8 @@ impl Instance {
         Instance { core, now: fresh_snapshot(model_exchange), derivative_cache: None }
     }
 
-    // ---- logging and the call sequence (the shared core) ------------------------------
-
-    pub fn log(&self, status: Status, category: &str, message: &str) {
-        self.core.log(status, category, message);
-    }
-
-    pub fn log_call(&self, message: impl FnOnce() -> String) {
-        self.core.log_call(message);
-    }
-
-    pub fn log_refusal(&self, function: &str, refusal: &Refusal) {
-        self.core.log_refusal(function, refusal);
-    }
+    // ---- logging and the call sequence (the shared core; log, log_call and log_refusal come
+    // with boundary::Guarded) ----------------------------------------------------------------
 
     pub fn set_debug_logging(&mut self, on: bool, categories: &[String]) -> Answer {
         self.core.set_debug_logging(on, categories)
