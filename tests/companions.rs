@@ -153,6 +153,28 @@ fn the_converter_ramps_responds_with_its_time_constant_and_does_not_wind_up() {
     }
 }
 
+/// The amplitude controller on a held acceleration a = target / sqrt 2 (a sinusoid's RMS at the
+/// target amplitude), from rest: mean_square = a^2 (1 - exp(-t/tau)), so the estimate is
+/// target u with u = sqrt(1 - exp(-t/tau)), the error target (1 - u), and its integral
+/// z = 2 tau target (u - ln(1 + u)) (substitute u; d/dt of the bracket is (1 - u)/(2 tau)). The
+/// command 275 + e + 8 z stays below speed_max = 340, so no anti-windup acts.
+#[test]
+fn the_amplitude_controller_estimates_and_integrates_as_the_closed_form() {
+    let k = Kind::Amplitude;
+    let (target, tau) = (24.5f64, 0.1f64);
+    let s = started(k, &[("acceleration", target / 2f64.sqrt())], 1e-10);
+    let mut t = 0.0;
+    for _ in 0..10 {
+        t = steps(&s, t, 0.05, 1);
+        let u = (1.0 - (-t / tau).exp()).sqrt();
+        let z = 2.0 * tau * target * (u - (1.0 + u).ln());
+        assert!((get(&s, k, "amplitude") - target * u).abs() < 1e-6 * target, "t = {t}");
+        assert!((get(&s, k, "z") - z).abs() < 1e-6, "t = {t}: z = {} against {z}", get(&s, k, "z"));
+        let setpoint = 275.0 + (target - get(&s, k, "amplitude")) + 8.0 * get(&s, k, "z");
+        assert!((get(&s, k, "speed_setpoint") - setpoint).abs() < 1e-9);
+    }
+}
+
 /// Model Exchange: the derivatives an importer's solver reads are those of the equations.
 #[test]
 fn model_exchange_gives_the_equations_derivatives() {
