@@ -5,6 +5,8 @@
 
 // Host-side code (an importer and the main job on it): part of the packager, not of the
 // shipped library, so that the library builds for every target.
+#[path = "build_fmu/book.rs"]
+mod book;
 #[allow(dead_code)]
 #[path = "build_fmu/importer.rs"]
 mod importer;
@@ -52,6 +54,9 @@ FMU (<stem>-fmi3.fmu) holds the same with the FMI 3.0 description and binaries/<
 generationDateAndTime (reproducible builds).
 ";
 
+/// The main job's communication step unless `--step` says otherwise.
+const DEFAULT_STEP: f64 = 1e-4;
+
 struct Options {
     out: PathBuf,
     skip_main_job: bool,
@@ -65,7 +70,7 @@ fn parse_args(root: &Path) -> Result<Options, String> {
     let mut opts = Options {
         out: PathBuf::new(),
         skip_main_job: false,
-        step: 1e-4,
+        step: DEFAULT_STEP,
         model_identifier: MODEL_IDENTIFIER.to_string(),
         platforms: None,
     };
@@ -307,12 +312,11 @@ fn run() -> Result<(), String> {
             println!("updated {}", committed.display());
         }
     }
-    let readme_path = root.join("README.md");
-    let readme = std::fs::read_to_string(&readme_path).map_err(|e| format!("reading README.md: {e}"))?;
-    let refreshed = description::refresh_readme(&readme).ok_or("README.md lacks the variables markers")?;
-    if refreshed != readme {
-        std::fs::write(&readme_path, refreshed).map_err(|e| e.to_string())?;
-        println!("updated {}", readme_path.display());
+    let page_path = root.join(description::BOOK_VARIABLES_PATH);
+    let page = description::book_variables_page();
+    if std::fs::read_to_string(&page_path).ok().as_deref() != Some(page.as_str()) {
+        std::fs::write(&page_path, page).map_err(|e| format!("writing {}: {e}", page_path.display()))?;
+        println!("updated {}", page_path.display());
     }
     let generated_at = generation_time();
     let packaged_xml = description::render_with(&description::RenderOptions {
@@ -418,14 +422,28 @@ fn run() -> Result<(), String> {
     }
     std::fs::copy(&opts.out, cross.join(format!("{id}.fmu"))).map_err(|e| e.to_string())?;
     println!("cross-check folder: {}", cross.display());
-    if opts.skip_main_job {
-        return Ok(());
+    if !opts.skip_main_job {
+        main_job(&opts, &chosen, &library, id, &root)?;
     }
+    // The manual, rendered beside the archives (the FMU's own page stays the in-archive one).
+    match book::render(&root, &opts.out.with_file_name("book"))? {
+        book::Rendered::Book(index) => println!("book (the manual): {}", index.display()),
+        book::Rendered::Skipped(why) => println!("book: not rendered: {why}"),
+    }
+    Ok(())
+}
 
+/// The main job: the paper's 2 s start-up through the packaged library's C API, its CSV and the
+/// figures of model-notes section 5; with the default step and model, the figures also go into
+/// the book's source (docs/book/src/generated/main_job.txt), which includes them.
+fn main_job(opts: &Options, chosen: &[Platform], library: &Path, id: &str, root: &Path) -> Result<(), String> {
     let scratch = opts.out.with_extension("unpacked");
     // The main job runs what was packaged; without linux64 in the archive, the library built here.
-    let binary =
-        if chosen.contains(&Platform::Linux64) { extract_binary(&opts.out, &scratch, id)? } else { library.clone() };
+    let binary = if chosen.contains(&Platform::Linux64) {
+        extract_binary(&opts.out, &scratch, id)?
+    } else {
+        library.to_path_buf()
+    };
     let lib = Library::load(&binary)?;
     let start = std::time::Instant::now();
     let run = startup::simulate(&lib, opts.step, 2.0, &[], 0.0)?;
@@ -454,7 +472,11 @@ fn run() -> Result<(), String> {
     let text: String = rows.iter().map(|(name, v)| format!("{name},{v:e}\n")).collect();
     std::fs::write(&figures_csv, format!("name,value\n{text}")).map_err(|e| e.to_string())?;
     println!("\nFigures of model-notes section 5 (last {} s of the run):\n", vibtable::analysis::STEADY_WINDOW);
-    print!("{}", figures.render_table());
+    let table = figures.render_table();
+    print!("{table}");
+    if opts.step == DEFAULT_STEP && id == MODEL_IDENTIFIER {
+        book::write_if_changed(&root.join(book::MAIN_JOB_FIGURES), &table)?;
+    }
     Ok(())
 }
 

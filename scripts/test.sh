@@ -7,14 +7,26 @@ set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 cd "$root"
 
-# Each section prints the seconds it took (CI must stay under 30 minutes).
+# Each section prints the second it starts at; the section times go to benchmarks/test_times.txt
+# at the end (the one place they are written down; the book includes it). CI's limit is 90
+# minutes; a clean clone should take under 25.
+times=()
+current=""
+started=0
 section() {
+  if [ -n "$current" ]; then
+    times+=("$(printf '%-52s %5d s' "$current" $((SECONDS - started)))")
+  fi
+  current="$1"
+  started=$SECONDS
   echo "== $1 (at ${SECONDS} s)"
 }
 
+section "set-up: Python, system packages, cross toolchains, mdBook"
 bash scripts/setup_python.sh
 bash scripts/setup_system.sh
 bash scripts/setup_cross.sh
+bash scripts/setup_book.sh
 
 section "cargo fmt --check"
 cargo fmt --all -- --check
@@ -42,4 +54,10 @@ bash scripts/fuzz.sh 15
 
 section "Python tests (fmpy)"
 .venv/bin/python -m pytest -q python/tests
-echo "== all tests passed in ${SECONDS} s"
+section "done"
+{
+  echo "./scripts/test.sh, section times of the last complete run ($(date -u +%Y-%m-%d), $(nproc) cores${CI:+, CI=true})"
+  printf '%s\n' "${times[@]}"
+  printf '%-52s %5d s\n' "all tests" "$SECONDS"
+} >benchmarks/test_times.txt
+echo "== all tests passed in ${SECONDS} s (section times: benchmarks/test_times.txt)"

@@ -1,7 +1,7 @@
 """Work-precision diagram of the in-process CVODE benchmark (examples/cvode_peer.rs): wall time
 against error for our Rodas5P step and SUNDIALS CVODE (BDF, dense solver, difference-quotient
 and exact Jacobian), for the 2 s start-up and 100 s of operation. Reads benchmarks/cvode_peer.csv,
-writes benchmarks/cvode_peer.png.
+writes docs/book/src/img/cvode_peer.png (the book's picture).
 
     cargo run --release --example cvode_peer && .venv/bin/python python/benchmarks/plot_cvode_peer.py
 """
@@ -36,7 +36,7 @@ def main():
         ax.grid(alpha=0.3, which="both")
         ax.legend(fontsize=8)
     fig.tight_layout()
-    out = ROOT / "benchmarks" / "cvode_peer.png"
+    out = ROOT / "docs" / "book" / "src" / "img" / "cvode_peer.png"
     fig.savefig(out, dpi=100)
     print(f"wrote {out}")
 

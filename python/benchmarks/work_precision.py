@@ -13,7 +13,7 @@ each method's cost linearly in log-log at error 1e-6.
 
     .venv/bin/python python/benchmarks/work_precision.py     (about two minutes)
 
-Writes benchmarks/work_precision.txt, .csv and .png (committed).
+Writes benchmarks/work_precision.txt and .csv, and the diagram docs/book/src/img/work_precision.png (committed).
 """
 
 import ctypes
@@ -269,7 +269,7 @@ def main():
     print(text)
     (OUT / "work_precision.txt").write_text(text + "\n")
     (OUT / "work_precision.csv").write_text("\n".join(csv) + "\n")
-    plot(results, OUT / "work_precision.png")
+    plot(results, OUT.parent / "docs" / "book" / "src" / "img" / "work_precision.png")
     shutil.rmtree(fmu.dir, ignore_errors=True)
 
 

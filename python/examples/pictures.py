@@ -1,6 +1,6 @@
 """Pictures of the start-up: the transient like the paper's Figure 4 (the five coordinates and the
 shaft speed over 2 s) and the steady orbit of the table (x1 against y1 over the last 0.1 s).
-Writes docs/img/startup.png and docs/img/orbit.png (referenced from the README).
+Writes docs/book/src/img/startup.png and orbit.png (the book's pictures, also on the README).
 
     .venv/bin/python python/examples/pictures.py
 """
@@ -13,7 +13,7 @@ from fmpy import simulate_fmu
 import vibtable as vt
 from vibtable.plotting import plt
 
-IMG = vt.ROOT / "docs" / "img"
+IMG = vt.ROOT / "docs" / "book" / "src" / "img"
 
 
 def main(outdir=IMG):

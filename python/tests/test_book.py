@@ -1,0 +1,224 @@
+"""The manual (docs/book, mdBook) tested like code: it builds without a warning, every internal
+link and anchor of the rendered pages resolves, the code blocks marked to run do run, the
+generated pages are current, and two pages render in headless Chromium with their equations laid
+out as mathematics (MathML), not as a line of letters."""
+
+import html.parser
+import json
+import os
+import pathlib
+import re
+import shutil
+import subprocess
+import sys
+import urllib.parse
+
+import pytest
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+BOOK = ROOT / "docs" / "book"
+MDBOOK_VERSION = "0.5.4"  # scripts/setup_book.sh and build_fmu/book.rs pin the same
+CHROMIUM_FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
+                  "--disable-background-networking", "--disable-component-update", "--disable-sync"]
+
+
+def mdbook():
+    exe = os.environ.get("MDBOOK") or shutil.which("mdbook") or str(pathlib.Path.home() / ".cargo" / "bin" / "mdbook")
+    if not pathlib.Path(exe).is_file():
+        pytest.fail("mdbook is not installed: run scripts/setup_book.sh")
+    version = subprocess.run([exe, "--version"], capture_output=True, text=True, check=True).stdout.strip()
+    assert version == f"mdbook v{MDBOOK_VERSION}", f"{exe} is {version}: run scripts/setup_book.sh"
+    return exe
+
+
+@pytest.fixture(scope="module")
+def built(tmp_path_factory):
+    out = tmp_path_factory.mktemp("book")
+    run = subprocess.run([mdbook(), "build", str(BOOK), "--dest-dir", str(out)], capture_output=True, text=True,
+                         timeout=300)
+    log = run.stdout + run.stderr
+    assert run.returncode == 0, log
+    complaints = [line for line in log.splitlines() if "WARN" in line or "ERROR" in line]
+    assert not complaints, "mdbook warned:\n" + "\n".join(complaints)
+    return out
+
+
+class Page(html.parser.HTMLParser):
+    """The ids of a page and the links (href, src) it makes."""
+
+    def __init__(self):
+        super().__init__()
+        self.ids, self.links = set(), []
+
+    def handle_starttag(self, tag, attrs):
+        for name, value in attrs:
+            if name in ("id", "name") and value:
+                self.ids.add(value)
+            if name in ("href", "src") and value is not None:
+                self.links.append(value)
+
+
+def parse(path):
+    page = Page()
+    page.feed(path.read_text(encoding="utf-8"))
+    return page
+
+
+def test_every_internal_link_and_anchor_of_the_rendered_book_resolves(built):
+    pages = {p: parse(p) for p in built.rglob("*.html") if p.name != "404.html"}  # 404 uses site-absolute paths
+    assert len(pages) >= 10, sorted(p.name for p in pages)
+    broken, checked = [], 0
+    for page, parsed in pages.items():
+        for link in parsed.links:
+            url = urllib.parse.urlsplit(link)
+            if url.scheme or link.startswith("//"):
+                continue  # external: no network here; listed below
+            target = page if not url.path else (page.parent / urllib.parse.unquote(url.path)).resolve()
+            checked += 1
+            if not target.is_relative_to(built.resolve()) or not target.exists():
+                broken.append(f"{page.relative_to(built)}: {link} (no file)")
+                continue
+            if url.fragment and target.suffix == ".html":
+                ids = pages[target].ids if target in pages else parse(target).ids
+                if urllib.parse.unquote(url.fragment) not in ids:
+                    broken.append(f"{page.relative_to(built)}: {link} (no anchor)")
+    assert not broken, "\n".join(broken)
+    assert checked > 300, checked
+
+
+def test_no_page_loads_anything_from_the_network(built):
+    """Equations, fonts and scripts are all local: the book reads offline."""
+    for page in built.glob("*.html"):
+        for tag in re.findall(r"<(?:script|link|img)\b[^>]*>", page.read_text(encoding="utf-8")):
+            assert "http://" not in tag and "https://" not in tag, f"{page.name}: {tag}"
+
+
+def test_links_of_the_markdown_sources_resolve():
+    """README.md and the chapters link to files that exist (the rendered check covers anchors)."""
+    broken = []
+    for md in [ROOT / "README.md", *sorted((BOOK / "src").glob("*.md"))]:
+        text = re.sub(r"```.*?```", "", md.read_text(encoding="utf-8"), flags=re.S)
+        for target in re.findall(r"\]\(([^)\s]+)\)", text):
+            path = urllib.parse.urlsplit(target).path
+            if urllib.parse.urlsplit(target).scheme or not path:
+                continue
+            if not (md.parent / path).exists():
+                broken.append(f"{md.relative_to(ROOT)}: {target}")
+    assert not broken, "\n".join(broken)
+
+
+MARKER = re.compile(r"<!-- book-test: (\w+)(?:, lines? (\d+)(?:-(\d+))?)?[^>]*-->\s*\n```(\w+)\n(.*?)\n```", re.S)
+
+
+def marked_blocks():
+    blocks = []
+    for md in [ROOT / "README.md", *sorted((BOOK / "src").glob("*.md"))]:
+        for m in MARKER.finditer(md.read_text(encoding="utf-8")):
+            kind, first, last, lang, code = m.groups()
+            lines = code.split("\n")
+            if first:
+                lines = lines[int(first) - 1:int(last or first)]
+            blocks.append((f"{md.relative_to(ROOT)}:{kind}:{first or 'all'}", kind, lang, "\n".join(lines)))
+    return blocks
+
+
+def test_the_quick_starts_are_marked_to_run():
+    kinds = [(where.split(":")[0], kind) for where, kind, _, _ in marked_blocks()]
+    assert ("README.md", "python") in kinds and ("README.md", "sh") in kinds, kinds
+    assert ("docs/book/src/using.md", "python") in kinds and ("docs/book/src/using.md", "sh") in kinds, kinds
+
+
+@pytest.mark.parametrize("where,kind,lang,code", marked_blocks(), ids=[b[0] for b in marked_blocks()])
+def test_marked_code_block_runs(where, kind, lang, code, fmu_path):
+    assert kind == lang or (kind, lang) == ("sh", "sh"), f"{where}: marked {kind}, fenced {lang}"
+    env = dict(os.environ, MPLBACKEND="Agg")
+    # The blocks say `.venv/bin/python`; the test runs them with the interpreter that runs it.
+    if kind == "python":
+        run = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True, timeout=600,
+                             env=env)
+    else:
+        env["PATH"] = f"{pathlib.Path(sys.executable).parent}{os.pathsep}{env['PATH']}"
+        run = subprocess.run(["bash", "-euo", "pipefail", "-c", code], cwd=ROOT, capture_output=True, text=True,
+                             timeout=900, env=env)
+    assert run.returncode == 0, f"{where}:\n{code}\n--- stdout\n{run.stdout[-3000:]}\n--- stderr\n{run.stderr[-3000:]}"
+    assert run.stdout.strip(), f"{where} printed nothing"
+
+
+def test_generated_sources_are_the_commands_output():
+    """The book's generated parts are written by build_fmu (variables: a Rust test compares them
+    with the variable table); the main job's figures must be what the main job printed in this
+    run (test.sh runs build_fmu before these tests)."""
+    figures = (BOOK / "src" / "generated" / "main_job.txt").read_text()
+    csv = dict(line.split(",") for line in (ROOT / "out" / "startup_figures.csv").read_text().split()[1:])
+    speed = float(csv["shaft_speed"])
+    row = next(line for line in figures.splitlines() if line.startswith("steady shaft speed"))
+    assert abs(float(row.split()[-4]) - speed) < 5e-5, (row, speed)
+
+
+MEASURE = """
+<script>
+// Layout of the equations as the browser drew them (run by --dump-dom after load).
+window.addEventListener('load', () => {
+  const r = e => e.getBoundingClientRect();
+  const out = {math: 0, empty: 0, fractions: 0, stacked: 0, subscripts: 0, lowered: 0, display: 0};
+  for (const m of document.querySelectorAll('math')) {
+    out.math++;
+    if (r(m).width < 1 || r(m).height < 1) out.empty++;
+    if (m.getAttribute('display') === 'block') out.display++;
+  }
+  for (const f of document.querySelectorAll('mfrac')) {
+    out.fractions++;
+    const [num, den] = f.children;
+    if (r(num).bottom <= r(den).top + 0.5) out.stacked++;
+  }
+  for (const s of document.querySelectorAll('msub')) {
+    out.subscripts++;
+    const [base, sub] = s.children;
+    if (r(sub).bottom > r(base).bottom + 0.5) out.lowered++;
+  }
+  const pre = document.createElement('pre');
+  pre.id = 'layout';
+  pre.textContent = JSON.stringify(out);
+  document.body.appendChild(pre);
+});
+</script>
+"""
+
+
+def chromium():
+    exe = shutil.which("chromium") or shutil.which("chromium-browser")
+    if exe is None:
+        pytest.fail("chromium is not installed: run scripts/setup_system.sh")
+    return exe
+
+
+@pytest.mark.parametrize("page", ["model.html", "performance.html"])
+def test_page_renders_in_headless_chromium(built, page, tmp_path):
+    import matplotlib.image
+    exe = chromium()
+    common = CHROMIUM_FLAGS + [f"--user-data-dir={tmp_path / 'profile'}"]
+    shot = ROOT / "out" / f"book-{page.replace('.html', '.png')}"
+    shot.parent.mkdir(exist_ok=True)
+    subprocess.run([exe, *common, "--window-size=1200,2400", f"--screenshot={shot}", (built / page).as_uri()],
+                   check=True, capture_output=True, timeout=120)
+    pixels = matplotlib.image.imread(shot)[..., :3]
+    assert pixels.shape[:2] == (2400, 1200), pixels.shape
+    ink = (pixels.mean(axis=2) < 0.6).mean()  # share of dark pixels: text, figures, lines
+    assert 0.01 < ink < 0.5, f"{shot}: {ink:.3%} dark pixels"
+    # The equations: measured in a copy of the page with a script that records their layout.
+    probe = built / f"probe-{page}"
+    probe.write_text((built / page).read_text(encoding="utf-8").replace("</body>", MEASURE + "</body>"),
+                     encoding="utf-8")
+    dom = subprocess.run([exe, *common, "--dump-dom", "--virtual-time-budget=5000", probe.as_uri()], check=True,
+                         capture_output=True, text=True, timeout=120).stdout
+    probe.unlink()
+    layout = json.loads(html.unescape(re.search(r'<pre id="layout">(.*?)</pre>', dom, re.S).group(1)))
+    if page == "model.html":
+        assert layout["math"] >= 40 and layout["display"] >= 7, layout
+        assert layout["empty"] == 0, layout
+        # MathML laid out: every fraction's numerator above its denominator, every subscript
+        # below its base's baseline (as plain inline text they would sit on one line).
+        assert layout["fractions"] >= 3 and layout["stacked"] == layout["fractions"], layout
+        assert layout["subscripts"] >= 50 and layout["lowered"] == layout["subscripts"], layout
+    else:
+        assert 'src="img/work_precision.png"' in (built / page).read_text(encoding="utf-8")
