@@ -304,7 +304,10 @@ class Parser:
                 side = align[j % len(align)] if env != "aligned" else align[j % 2]
                 body += f'<mtd style="text-align: {side}">{self.mrow(c) if c else ""}</mtd>'
             body += "</mtr>"
-        table = f"<mtable>{body}</mtable>"
+        # Fractions in aligned equations and cases at full size, as LaTeX sets them (MathML Core
+        # 3.1.3.1: displaystyle on any element sets math-style for its descendants).
+        style = ' displaystyle="true"' if env in ("aligned", "cases") else ""
+        table = f"<mtable{style}>{body}</mtable>"
         left, right = FENCES[env]
         if left or right:
             lo = f'<mo stretchy="true">{text(left)}</mo>' if left else ""

@@ -2,7 +2,8 @@
 same motor equations, the native InductionMotorDrive FMU) gives the same start-up as the built-in
 motor. Runs both masters (fmpy loop, libcosim) over communication steps from 1e-4 to 1e-2 s and
 reports how the coupling error grows. Writes out/examples/coupled_drive.csv, ..._errors.csv and
-coupled_drive.png.
+coupled_drive.png, and (run as a script) the error table of the manual's Coupling chapter,
+docs/book/src/generated/coupled_drive.md.
 
     .venv/bin/python python/examples/coupled_drive.py
 """
@@ -55,5 +56,22 @@ def main(outdir=OUT, steps=STEPS, masters=("fmpy", "libcosim")):
     return {"reference": (ref_speed, ref_amp), "rows": rows}
 
 
+def book_table(rows):
+    """The errors against the built-in motor as the manual shows them: one column per step, a
+    row per quantity and master."""
+    steps = sorted({r[1] for r in rows})
+    masters = list(dict.fromkeys(r[0] for r in rows))
+    lines = ["| master | quantity | " + " | ".join(f"{s:g} s" for s in steps) + " |",
+             "|---|---|" + "---|" * len(steps)]
+    for master in masters:
+        by_step = {r[1]: r for r in rows if r[0] == master}
+        for name, col in (("speed error", 4), ("y1 amplitude error", 5)):
+            lines.append(f"| {master} | {name} | " + " | ".join(f"{by_step[s][col]:+.4f} %" for s in steps) + " |")
+    return "\n".join(lines) + "\n"
+
+
 if __name__ == "__main__":
-    main()
+    result = main()
+    page = vt.ROOT / "docs" / "book" / "src" / "generated" / "coupled_drive.md"
+    page.write_text(book_table(result["rows"]))
+    print(f"wrote {page}")
