@@ -86,4 +86,9 @@ if __name__ == "__main__":
     p.add_argument("--quick", action="store_true", help="a 28-point grid instead of 336")
     p.add_argument("--outdir", default=str(OUT), help="where to write the CSV and PNG (default out/examples)")
     args = p.parse_args()
-    main(args.scheduler, args.quick, pathlib.Path(args.outdir))
+    if args.quick or args.scheduler:
+        main(args.scheduler, args.quick, pathlib.Path(args.outdir))
+    else:  # the default run is the manual's
+        from vibtable.book import book_output
+        with book_output("design_chart"):
+            main(args.scheduler, args.quick, pathlib.Path(args.outdir))

@@ -177,6 +177,9 @@ if __name__ == "__main__":
     p.add_argument("--study", action="store_true", help="convergence, stability limits and power balance")
     p.add_argument("--outdir", default=str(OUT))
     args = p.parse_args()
-    main(pathlib.Path(args.outdir))
+    from vibtable.book import book_output
+    with book_output("foundation"):
+        main(pathlib.Path(args.outdir))
     if args.study:
-        study()
+        with book_output("foundation_study"):
+            study()

@@ -92,6 +92,8 @@ def amplitude(outdir=OUT, step=1e-3, master="fmpy"):
 
 
 if __name__ == "__main__":
-    for m in ("fmpy", "libcosim"):
-        main(master=m)
-        amplitude(master=m)
+    from vibtable.book import book_output
+    with book_output("frequency_control"):
+        for m in ("fmpy", "libcosim"):
+            main(master=m)
+            amplitude(master=m)

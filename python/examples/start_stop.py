@@ -65,5 +65,7 @@ def main(outdir=OUT, step=1e-3, master="fmpy"):
 
 
 if __name__ == "__main__":
-    for m in ("fmpy", "libcosim"):
-        main(master=m)
+    from vibtable.book import book_output
+    with book_output("start_stop"):
+        for m in ("fmpy", "libcosim"):
+            main(master=m)

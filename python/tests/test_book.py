@@ -222,3 +222,15 @@ def test_page_renders_in_headless_chromium(built, page, tmp_path):
         assert layout["subscripts"] >= 50 and layout["lowered"] == layout["subscripts"], layout
     else:
         assert 'src="img/work_precision.png"' in (built / page).read_text(encoding="utf-8")
+
+
+def test_the_readme_is_a_front_page():
+    """Issue 23: under 10,000 characters, the two commands and the fmpy quick start on it, and a
+    link into each chapter of the book."""
+    readme = (ROOT / "README.md").read_text(encoding="utf-8")
+    assert len(readme) < 10_000, len(readme)
+    assert "cargo run --release --bin build_fmu" in readme and "./scripts/test.sh" in readme
+    chapters = re.findall(r"\]\(([\w.]+\.md)\)", (BOOK / "src" / "SUMMARY.md").read_text())
+    for chapter in chapters:
+        if chapter not in ("introduction.md", "changelog.md"):  # the README is the introduction
+            assert f"docs/book/src/{chapter}" in readme, chapter

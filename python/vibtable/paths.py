@@ -10,3 +10,6 @@ TABLE_FMU = OUT / "VibrationTable.fmu"
 TABLE_FMU3 = OUT / "VibrationTable-fmi3.fmu"
 COMPANIONS = ROOT / "python" / "fmus"
 EXAMPLES_OUT = OUT / "examples"
+
+# The manual's generated sources: examples write what they print here, and its chapters include it.
+BOOK_GENERATED = ROOT / "docs" / "book" / "src" / "generated"
