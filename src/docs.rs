@@ -366,6 +366,9 @@ mod tests {
             assert!(page.contains(&format!("<code>{}</code>", v.name)), "{}", v.name);
         }
         assert_eq!(page.matches("<svg").count(), 2);
+        // The in-archive page stays self-contained (issue 23): no link out of the archive (the
+        // manual lives beside the FMU, in out/book/), no resource loaded from anywhere.
+        assert!(!page.contains("href=") && !page.contains("src="), "links or loads something");
     }
 
     #[test]
