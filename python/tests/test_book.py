@@ -234,3 +234,17 @@ def test_the_readme_is_a_front_page():
     for chapter in chapters:
         if chapter not in ("introduction.md", "changelog.md"):  # the README is the introduction
             assert f"docs/book/src/{chapter}" in readme, chapter
+
+
+def test_included_outputs_render_whole_inside_one_code_block(built):
+    """Every command output the chapters include in a text block arrives in the page as one
+    block, unbroken (an include inside a list item, for instance, would spill out of it)."""
+    found = 0
+    for md in sorted((BOOK / "src").glob("*.md")):
+        for path in re.findall(r"```text\n\{\{#include ([^}:]+)\}\}\n```", md.read_text(encoding="utf-8")):
+            expected = (md.parent / path).read_text(encoding="utf-8").strip()
+            page = (built / md.with_suffix(".html").name).read_text(encoding="utf-8")
+            blocks = [html.unescape(b).strip() for b in re.findall(r"<pre><code[^>]*>(.*?)</code></pre>", page, re.S)]
+            assert expected in blocks, f"{md.name}: {path} is not one code block of the page"
+            found += 1
+    assert found >= 10, found
