@@ -50,7 +50,9 @@ OPTIONS:
 The FMI 2.0 FMU holds modelDescription.xml, binaries/<platform>/<NAME>.{so,dll,dylib}, documentation/index.html and the
 reference result of the default experiment in extra/org.fmi-standard.fmi-ls-ref/. The FMI 3.0
 FMU (<stem>-fmi3.fmu) holds the same with the FMI 3.0 description and binaries/<arch>-<sys>/
-(x86_64-linux, x86_64-windows, x86_64-darwin, aarch64-darwin). A cross-check style folder (out/crosscheck/...) is written beside it. SOURCE_DATE_EPOCH, when set, fixes
+(x86_64-linux, x86_64-windows, x86_64-darwin, aarch64-darwin). A cross-check style folder (out/crosscheck/...) is written beside it, and, when mdBook 0.5.4 is
+installed (`bash scripts/setup_book.sh`; $MDBOOK names another binary), the manual (docs/book)
+rendered into book/ beside the FMU (out/book/index.html). SOURCE_DATE_EPOCH, when set, fixes
 generationDateAndTime (reproducible builds).
 ";
 
