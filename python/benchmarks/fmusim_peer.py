@@ -8,7 +8,10 @@ CPU time = user + system time of the fmusim process (best of REPEATS). Peers:
   1e-5 ... 1e-8;
 - fmusim's CVODE on our Model Exchange interface at tolerances 1e-5 ... 1e-10.
 At equal error, CVODE's CPU time is interpolated (log-log, between the two CVODE runs whose
-errors bracket ours) and the ratio CVODE time / our time printed.
+errors bracket ours) and the ratio CVODE time / our time printed. Beside it, the fixed cost of a
+run (fmusim's start, unpacking the archive, instantiation, initialization and a 0.01 s run), which
+every run pays alike: no ratio can exceed CVODE's time over it. The default run (100 s) writes
+its output to benchmarks/fmusim_peer.txt, which the manual includes.
 
     FMUSIM=~/.cache/fmitools/bin/fmusim .venv/bin/python python/benchmarks/fmusim_peer.py [STOP]
 """
@@ -26,7 +29,7 @@ import numpy as np
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 FMU = ROOT / "out" / "VibrationTable.fmu"
 FMUSIM = os.environ.get("FMUSIM", str(pathlib.Path.home() / ".cache" / "fmitools" / "bin" / "fmusim"))
-REPEATS = 3
+REPEATS = 5
 
 
 def run(interface, tolerance, stop, method=None, solver="cvode"):
@@ -53,6 +56,12 @@ def main():
     stop = float(sys.argv[1]) if len(sys.argv) > 1 else 100.0
     if not pathlib.Path(FMUSIM).exists():
         sys.exit(f"fmusim not found at {FMUSIM}: build it with ../shared/tools/build_fmusim.sh (see its header)")
+    lines = []
+
+    def say(text):
+        print(text)
+        lines.append(text)
+
     t_ref, y_ref, _ = run("cs", 1e-11, stop, method=0)
     amplitude = np.abs(y_ref).max()
 
@@ -64,10 +73,11 @@ def main():
     for tol in (1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10):
         t, y, cpu = run("me", tol, stop)
         cvode.append((error(t, y), cpu, tol))
-    print(f"fmusim {stop:g} s, output 0.01 s; error = max |y1 - y1_ref| / max |y1_ref| (ref: Rodas5P at 1e-11)")
-    print(f"{'run':34} {'tolerance':>9} {'error':>9} {'CPU s':>8} {'CVODE s at equal error':>24} {'ratio':>7}")
+    fixed = min(run("cs", 1e-6, 0.01, method=m)[2] for m in (0, 3))
+    say(f"fmusim {stop:g} s, output 0.01 s; error = max |y1 - y1_ref| / max |y1_ref| (ref: Rodas5P at 1e-11)")
+    say(f"{'run':34} {'tolerance':>9} {'error':>9} {'CPU s':>8} {'CVODE s at equal error':>24} {'ratio':>7} {'ceiling':>8}")
     for e, cpu, tol in cvode:
-        print(f"{'CVODE (fmusim) on our ME':34} {tol:9.0e} {e:9.2e} {cpu:8.3f}")
+        say(f"{'CVODE (fmusim) on our ME':34} {tol:9.0e} {e:9.2e} {cpu:8.3f}")
 
     def cvode_cpu_at(e):
         pts = sorted(cvode)
@@ -83,8 +93,17 @@ def main():
             e = error(t, y)
             peer = cvode_cpu_at(e)
             ratio = f"{peer / cpu:7.2f}" if peer else "      -"
+            ceiling = f"{peer / fixed:8.1f}" if peer else "       -"
             peer_text = f"{peer:24.3f}" if peer else f"{'outside CVODE runs':>24}"
-            print(f"{name:34} {tol:9.0e} {e:9.2e} {cpu:8.3f} {peer_text} {ratio}")
+            say(f"{name:34} {tol:9.0e} {e:9.2e} {cpu:8.3f} {peer_text} {ratio} {ceiling}")
+    say(f"fixed cost of a run (fmusim's start, the {FMU.stat().st_size / 1e6:.1f} MB archive unpacked, instantiation, "
+        f"0.01 s simulated): {fixed:.3f} s CPU;")
+    say("  every run above pays it, so no ratio can reach its ceiling: CVODE's time at equal error / the fixed cost")
+    say(f"(fmusim with CVODE built by ../shared/tools/build_fmusim.sh; {os.cpu_count()} cores; best of {REPEATS} per run)")
+    if len(sys.argv) == 1:
+        out = ROOT / "benchmarks" / "fmusim_peer.txt"
+        out.write_text("\n".join(lines) + "\n")
+        print(f"wrote {out}")
 
 
 if __name__ == "__main__":
