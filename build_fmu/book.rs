@@ -31,45 +31,44 @@ pub fn write_if_changed(path: &Path, text: &str) -> Result<(), String> {
     Ok(())
 }
 
-/// The mdBook executable: $MDBOOK, else `mdbook` on PATH, else cargo's bin directory.
-fn mdbook() -> PathBuf {
-    if let Some(p) = std::env::var_os("MDBOOK") {
-        return PathBuf::from(p);
+/// Where mdBook may be: $MDBOOK, `mdbook` on PATH, cargo's bin directory (where
+/// scripts/setup_book.sh installs it), in this order.
+fn candidates() -> Vec<PathBuf> {
+    let mut found: Vec<PathBuf> = std::env::var_os("MDBOOK").map(PathBuf::from).into_iter().collect();
+    if let Some(paths) = std::env::var_os("PATH") {
+        found.extend(std::env::split_paths(&paths).map(|d| d.join("mdbook")).filter(|p| p.is_file()));
     }
-    let on_path = std::env::var_os("PATH")
-        .map(|paths| std::env::split_paths(&paths).map(|d| d.join("mdbook")).find(|p| p.is_file()))
-        .unwrap_or_default();
-    on_path.unwrap_or_else(|| {
-        let home = std::env::var_os("CARGO_HOME")
-            .map(PathBuf::from)
-            .or_else(|| std::env::var_os("HOME").map(|h| PathBuf::from(h).join(".cargo")))
-            .unwrap_or_default();
-        home.join("bin").join("mdbook")
-    })
+    let cargo_home = std::env::var_os("CARGO_HOME")
+        .map(PathBuf::from)
+        .or_else(|| std::env::var_os("HOME").map(|h| PathBuf::from(h).join(".cargo")));
+    found.extend(cargo_home.map(|h| h.join("bin").join("mdbook")));
+    found
+}
+
+fn version_of(exe: &Path) -> Option<String> {
+    let out = Command::new(exe).arg("--version").output().ok()?;
+    out.status.success().then(|| String::from_utf8_lossy(&out.stdout).trim().to_string())
 }
 
 /// Renders docs/book into `dest` (replaced) with the pinned mdBook; a book that mdBook reports
 /// warnings or errors for is an error.
 pub fn render(root: &Path, dest: &Path) -> Result<Rendered, String> {
-    let exe = mdbook();
-    let version = match Command::new(&exe).arg("--version").output() {
-        Ok(out) if out.status.success() => String::from_utf8_lossy(&out.stdout).trim().to_string(),
-        _ => {
-            return Ok(Rendered::Skipped(format!(
-                "mdBook {MDBOOK_VERSION} not found (`bash scripts/setup_book.sh` installs it)"
-            )))
-        }
+    let wanted = format!("mdbook v{MDBOOK_VERSION}");
+    let found: Vec<(PathBuf, String)> =
+        candidates().into_iter().filter_map(|exe| version_of(&exe).map(|v| (exe, v))).collect();
+    let Some((exe, _)) = found.iter().find(|(_, v)| *v == wanted) else {
+        return Ok(Rendered::Skipped(match found.first() {
+            Some((exe, v)) => format!(
+                "{} is {v}, the book is written for mdBook {MDBOOK_VERSION} (`bash scripts/setup_book.sh`)",
+                exe.display()
+            ),
+            None => format!("mdBook {MDBOOK_VERSION} not found (`bash scripts/setup_book.sh` installs it)"),
+        }));
     };
-    if version != format!("mdbook v{MDBOOK_VERSION}") {
-        return Ok(Rendered::Skipped(format!(
-            "{} is {version}, the book is written for mdBook {MDBOOK_VERSION} (`bash scripts/setup_book.sh`)",
-            exe.display()
-        )));
-    }
     if dest.exists() {
         std::fs::remove_dir_all(dest).map_err(|e| format!("removing {}: {e}", dest.display()))?;
     }
-    let out = Command::new(&exe)
+    let out = Command::new(exe)
         .arg("build")
         .arg(root.join("docs/book"))
         .arg("--dest-dir")

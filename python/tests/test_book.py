@@ -23,12 +23,18 @@ CHROMIUM_FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic
 
 
 def mdbook():
-    exe = os.environ.get("MDBOOK") or shutil.which("mdbook") or str(pathlib.Path.home() / ".cargo" / "bin" / "mdbook")
-    if not pathlib.Path(exe).is_file():
-        pytest.fail("mdbook is not installed: run scripts/setup_book.sh")
-    version = subprocess.run([exe, "--version"], capture_output=True, text=True, check=True).stdout.strip()
-    assert version == f"mdbook v{MDBOOK_VERSION}", f"{exe} is {version}: run scripts/setup_book.sh"
-    return exe
+    """The pinned mdBook: $MDBOOK, on PATH or in cargo's bin directory (as build_fmu looks)."""
+    candidates = [os.environ.get("MDBOOK"), shutil.which("mdbook"),
+                  str(pathlib.Path(os.environ.get("CARGO_HOME", pathlib.Path.home() / ".cargo")) / "bin" / "mdbook")]
+    seen = []
+    for exe in filter(None, candidates):
+        if pathlib.Path(exe).is_file():
+            version = subprocess.run([exe, "--version"], capture_output=True, text=True).stdout.strip()
+            if version == f"mdbook v{MDBOOK_VERSION}":
+                return exe
+            seen.append(f"{exe} is {version}")
+    pytest.fail(f"mdBook {MDBOOK_VERSION} is not installed ({'; '.join(seen) or 'none found'}): "
+                "run scripts/setup_book.sh")
 
 
 @pytest.fixture(scope="module")
