@@ -20,11 +20,17 @@
 //! (`--quick`: the 2 s run only, one timing each; `--profile`: only the profile of our step.)
 //! The full run writes benchmarks/cvode_peer.csv; python/benchmarks/plot_cvode_peer.py draws it.
 //!
-//! CVODE is loaded at run time (libloading) from Debian's libsundials-cvode6 (SUNDIALS 6.4.1;
-//! the library also carries the serial N_Vector, the dense SUNMatrix and the dense linear solver
-//! it needs). The dozen C functions are declared here from the SUNDIALS 6 headers (cvode/cvode.h,
-//! cvode/cvode_ls.h, sundials/sundials_context.h, nvector/nvector_serial.h,
-//! sunmatrix/sunmatrix_dense.h, sunlinsol/sunlinsol_dense.h; sunindextype = int64_t there).
+//! CVODE is loaded at run time (libloading): $CVODE_LIB if set, else the CVODE fmusim uses
+//! (SUNDIALS 7.3.0, static, Release -O3, error checks off) linked into
+//! target/sundials-7.3/libsundials_cvode.so by `bash scripts/cvode_from_fmusim.sh` if that is
+//! there, else Debian's libsundials-cvode6 (SUNDIALS 6.4.1), which takes the very same steps about
+//! 3 times slower (its build, not its method: the step, f and Jacobian counts and the errors are
+//! equal). Each library also carries the serial N_Vector, the dense SUNMatrix and the dense
+//! linear solver. The dozen C functions are declared here from the SUNDIALS 6 headers
+//! (cvode/cvode.h, cvode/cvode_ls.h, sundials/sundials_context.h, nvector/nvector_serial.h,
+//! sunmatrix/sunmatrix_dense.h, sunlinsol/sunlinsol_dense.h; sunindextype = int64_t there); the
+//! one that changed in SUNDIALS 7, SUNContext_Create, takes a communicator first (`void *` in 6,
+//! `SUNComm`, an int without MPI, in 7), and both take the zero passed here as "none".
 #![allow(clippy::disallowed_methods)] // host side: references and figures with the platform's functions; the FMU uses vibtable::math
 
 #[allow(dead_code)]
@@ -54,6 +60,8 @@ type JacFn = extern "C" fn(f64, Ptr, Ptr, Ptr, Ptr, Ptr, Ptr, Ptr) -> c_int;
 /// The CVODE functions this benchmark calls (SUNDIALS 6.4 signatures).
 struct Cvode {
     _lib: Dl,
+    /// The library loaded and its SUNDIALS version, for the output.
+    pub origin: String,
     context_create: unsafe extern "C" fn(Ptr, *mut Ptr) -> c_int,
     context_free: unsafe extern "C" fn(*mut Ptr) -> c_int,
     new_serial: unsafe extern "C" fn(i64, Ptr) -> Ptr,
@@ -84,9 +92,16 @@ const CV_NORMAL: c_int = 1;
 
 impl Cvode {
     fn load() -> Result<Cvode, String> {
-        let name = "libsundials_cvode.so.6";
+        let fmusims = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("target/sundials-7.3/libsundials_cvode.so");
+        let name = std::env::var("CVODE_LIB").unwrap_or_else(|_| {
+            if fmusims.is_file() {
+                fmusims.display().to_string()
+            } else {
+                "libsundials_cvode.so.6".into()
+            }
+        });
         // SAFETY: loading a system library whose initialisers are plain C.
-        let lib = unsafe { Dl::new(name) }
+        let lib = unsafe { Dl::new(&name) }
             .map_err(|e| format!("{name}: {e}; install it with `bash scripts/setup_system.sh`"))?;
         macro_rules! sym {
             ($name:literal) => {
@@ -118,6 +133,17 @@ impl Cvode {
             num_lin_rhs: sym!("CVodeGetNumLinRhsEvals"),
             num_jac: sym!("CVodeGetNumJacEvals"),
             free: sym!("CVodeFree"),
+            origin: {
+                let get_version: unsafe extern "C" fn(*mut std::ffi::c_char, c_int) -> c_int =
+                    sym!("SUNDIALSGetVersion");
+                let mut buf = [0 as std::ffi::c_char; 32];
+                // SAFETY: SUNDIALSGetVersion writes a NUL-terminated string of at most len bytes.
+                let version = unsafe {
+                    get_version(buf.as_mut_ptr(), buf.len() as c_int);
+                    std::ffi::CStr::from_ptr(buf.as_ptr()).to_string_lossy().into_owned()
+                };
+                format!("{name} (SUNDIALS {version})")
+            },
             _lib: lib,
         })
     }
@@ -435,6 +461,7 @@ fn main() -> Result<(), String> {
         return Ok(());
     }
     let cv = Cvode::load()?;
+    println!("CVODE: {}", cv.origin);
     let exe = std::env::current_exe().map_err(|e| e.to_string())?;
     let lib = Library::load(&built_library_near(&exe).ok_or("build the library first: cargo build --release --lib")?)?;
     let model = VibrationTable::default();
