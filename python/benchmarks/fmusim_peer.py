@@ -4,8 +4,9 @@
 100 s of operation, output every 0.01 s. Error of a run = largest deviation of y1 over the output
 grid from a reference run (the FMU's Rodas5P at tolerance 1e-11), relative to y1's amplitude.
 CPU time = user + system time of the fmusim process (best of REPEATS). Peers:
-- our Co-Simulation (the FMU's own stepper: solver_method 0 = Rodas5P, 3 = auto) at tolerances
-  1e-5 ... 1e-8;
+- our Co-Simulation (the FMU's own stepper: solver_method 0 = Rodas5P, 3 = auto; auto also with
+  interpolate_communication_points = true, natural steps and answers from the dense output) at
+  tolerances 1e-5 ... 1e-8;
 - fmusim's CVODE on our Model Exchange interface at tolerances 1e-5 ... 1e-10.
 At equal error, CVODE's CPU time is interpolated (log-log, between the two CVODE runs whose
 errors bracket ours) and the ratio CVODE time / our time printed. Beside it, the fixed cost of a
@@ -32,7 +33,7 @@ FMUSIM = os.environ.get("FMUSIM", str(pathlib.Path.home() / ".cache" / "fmitools
 REPEATS = 5
 
 
-def run(interface, tolerance, stop, method=None, solver="cvode"):
+def run(interface, tolerance, stop, method=None, solver="cvode", interpolate=False):
     """(time, y1) on the output grid, best CPU seconds."""
     best = math.inf
     with tempfile.TemporaryDirectory() as tmp:
@@ -43,6 +44,8 @@ def run(interface, tolerance, stop, method=None, solver="cvode"):
             args += ["--solver", solver]
         if method is not None:
             args += ["--start-value", "solver_method", str(method)]
+        if interpolate:
+            args += ["--start-value", "interpolate_communication_points", "true"]
         for _ in range(REPEATS):
             before = resource.getrusage(resource.RUSAGE_CHILDREN)
             subprocess.run(args + [str(FMU)], check=True, capture_output=True)
@@ -87,9 +90,10 @@ def main():
                 return math.exp(math.log(c0) + w * (math.log(c1) - math.log(c0)))
         return None
 
-    for method, name in ((0, "our CS, Rodas5P (default)"), (3, "our CS, auto (DOP853/Rodas5P)")):
+    for method, interpolate, name in ((0, False, "our CS, Rodas5P (default)"), (3, False, "our CS, auto (DOP853/Rodas5P)"),
+                                      (3, True, "our CS, auto, interpolating")):
         for tol in (1e-5, 1e-6, 1e-7, 1e-8):
-            t, y, cpu = run("cs", tol, stop, method=method)
+            t, y, cpu = run("cs", tol, stop, method=method, interpolate=interpolate)
             e = error(t, y)
             peer = cvode_cpu_at(e)
             ratio = f"{peer / cpu:7.2f}" if peer else "      -"
