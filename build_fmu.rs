@@ -307,19 +307,9 @@ fn run() -> Result<(), String> {
             .push((description::committed_component_path(kind, true), description::render_component_fmi3(kind, &opts)));
     }
     for (path, xml) in committed_xmls {
-        let committed = root.join(path);
-        if std::fs::read_to_string(&committed).ok().as_deref() != Some(xml.as_str()) {
-            std::fs::create_dir_all(committed.parent().unwrap()).map_err(|e| e.to_string())?;
-            std::fs::write(&committed, &xml).map_err(|e| e.to_string())?;
-            println!("updated {}", committed.display());
-        }
+        write_if_changed(&root.join(path), &xml)?;
     }
-    let page_path = root.join(description::BOOK_VARIABLES_PATH);
-    let page = description::book_variables_page();
-    if std::fs::read_to_string(&page_path).ok().as_deref() != Some(page.as_str()) {
-        std::fs::write(&page_path, page).map_err(|e| format!("writing {}: {e}", page_path.display()))?;
-        println!("updated {}", page_path.display());
-    }
+    write_if_changed(&root.join(description::BOOK_VARIABLES_PATH), &description::book_variables_page())?;
     let generated_at = generation_time();
     let packaged_xml = description::render_with(&description::RenderOptions {
         model_identifier: id,
@@ -477,8 +467,22 @@ fn main_job(opts: &Options, chosen: &[Platform], library: &Path, id: &str, root:
     let table = figures.render_table();
     print!("{table}");
     if opts.step == DEFAULT_STEP && id == MODEL_IDENTIFIER {
-        book::write_if_changed(&root.join(book::MAIN_JOB_FIGURES), &table)?;
+        write_if_changed(&root.join(book::MAIN_JOB_FIGURES), &table)?;
     }
+    Ok(())
+}
+
+/// Writes `text` to the committed generated file `path` unless it already holds exactly that (a
+/// generated file changes only when its content does), and says so.
+fn write_if_changed(path: &Path, text: &str) -> Result<(), String> {
+    if std::fs::read_to_string(path).ok().as_deref() == Some(text) {
+        return Ok(());
+    }
+    if let Some(dir) = path.parent() {
+        std::fs::create_dir_all(dir).map_err(|e| format!("creating {}: {e}", dir.display()))?;
+    }
+    std::fs::write(path, text).map_err(|e| format!("writing {}: {e}", path.display()))?;
+    println!("updated {}", path.display());
     Ok(())
 }
 

@@ -1,4 +1,4 @@
-//! The manual (docs/book, mdBook): the files build_fmu generates into its source, and its
+//! The manual (docs/book, mdBook): where build_fmu writes into its source, and its
 //! rendering into out/book/ when the pinned mdBook is installed (`bash scripts/setup_book.sh`).
 
 use std::path::{Path, PathBuf};
@@ -15,20 +15,6 @@ pub enum Rendered {
     Book(PathBuf),
     /// Why the book was not rendered (no mdBook, or another version).
     Skipped(String),
-}
-
-/// Writes `text` to `path` unless it already holds exactly that (a committed generated file
-/// changes only when its content does).
-pub fn write_if_changed(path: &Path, text: &str) -> Result<(), String> {
-    if std::fs::read_to_string(path).ok().as_deref() == Some(text) {
-        return Ok(());
-    }
-    if let Some(dir) = path.parent() {
-        std::fs::create_dir_all(dir).map_err(|e| format!("creating {}: {e}", dir.display()))?;
-    }
-    std::fs::write(path, text).map_err(|e| format!("writing {}: {e}", path.display()))?;
-    println!("updated {}", path.display());
-    Ok(())
 }
 
 /// Where mdBook may be: $MDBOOK, `mdbook` on PATH, cargo's bin directory (where

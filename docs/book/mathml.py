@@ -28,7 +28,7 @@ GREEK = {
 SYMBOLS = {
     "cdot": "⋅", "times": "×", "le": "≤", "leq": "≤", "ge": "≥", "geq": "≥", "ne": "≠", "approx": "≈",
     "to": "→", "rightarrow": "→", "Rightarrow": "⇒", "pm": "±", "sum": "∑", "int": "∫", "ll": "≪",
-    "gg": "≫", "dots": "…", "ldots": "…", "cdots": "⋯", "propto": "∝", "sim": "∼", "equiv": "≡", "quad_": "", "lvert": "|", "rvert": "|",
+    "gg": "≫", "dots": "…", "ldots": "…", "cdots": "⋯", "propto": "∝", "sim": "∼", "equiv": "≡", "lvert": "|", "rvert": "|",
 }
 # Ordinary symbols: <mi>.
 ORDINARY = {"infty": "∞", "partial": "∂", "nabla": "∇", "ell": "ℓ"}
@@ -137,11 +137,9 @@ class Parser:
         items = []
         while True:
             tok = self.peek()
-            if tok[0] is None or tok in stop or (tok[0] == "row" and ("row", "\\\\") in stop):
+            if tok[0] is None or tok in stop:
                 break
-            if tok == ("cmd", "end") or tok == ("cmd", "right"):
-                if tok in stop:
-                    break
+            if tok in (("cmd", "end"), ("cmd", "right")):
                 self.fail(f"an unexpected \\{tok[1]}")
             items.append(self.scripted())
         return items
@@ -301,7 +299,7 @@ class Parser:
         for r in rows:
             body += "<mtr>"
             for j, c in enumerate(r):
-                side = align[j % len(align)] if env != "aligned" else align[j % 2]
+                side = align[j % len(align)]
                 body += f'<mtd style="text-align: {side}">{self.mrow(c) if c else ""}</mtd>'
             body += "</mtr>"
         # Fractions in aligned equations and cases at full size, as LaTeX sets them (MathML Core
@@ -373,7 +371,7 @@ def main(argv):
     context, book = json.load(sys.stdin)
     del context
     try:
-        walk(book.get("items", book.get("sections", [])), lambda md, where: convert(md, where))
+        walk(book.get("items", book.get("sections", [])), convert)
     except MathError as e:
         print(f"mathml.py: {e}", file=sys.stderr)
         return 1

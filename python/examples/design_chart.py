@@ -11,6 +11,7 @@ out/examples/design_chart.csv and .png.
 """
 
 import argparse
+import contextlib
 import os
 import pathlib
 
@@ -86,9 +87,8 @@ if __name__ == "__main__":
     p.add_argument("--quick", action="store_true", help="a 28-point grid instead of 336")
     p.add_argument("--outdir", default=str(OUT), help="where to write the CSV and PNG (default out/examples)")
     args = p.parse_args()
-    if args.quick or args.scheduler:
+    from vibtable.book import book_output
+    # The default run is the manual's.
+    default = not (args.quick or args.scheduler)
+    with book_output("design_chart") if default else contextlib.nullcontext():
         main(args.scheduler, args.quick, pathlib.Path(args.outdir))
-    else:  # the default run is the manual's
-        from vibtable.book import book_output
-        with book_output("design_chart"):
-            main(args.scheduler, args.quick, pathlib.Path(args.outdir))

@@ -1,5 +1,6 @@
 import os
 import pathlib
+import shutil
 
 import pytest
 
@@ -22,3 +23,15 @@ def fmu3_path(fmu_path):
     if not path.exists():
         pytest.fail(f"{path} is missing: build_fmu writes it beside {fmu_path}")
     return str(path)
+
+
+@pytest.fixture
+def chromium(tmp_path):
+    """Headless Chromium's command line before the page: the browser, flags that keep it off the
+    network and a fresh profile (test_documentation.py, test_book.py)."""
+    exe = shutil.which("chromium") or shutil.which("chromium-browser")
+    if exe is None:
+        pytest.fail("chromium is not installed: run scripts/setup_system.sh")
+    return [exe, "--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
+            "--disable-background-networking", "--disable-component-update", "--disable-sync",
+            f"--user-data-dir={tmp_path / 'chromium-profile'}"]

@@ -18,8 +18,6 @@ import pytest
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 BOOK = ROOT / "docs" / "book"
 MDBOOK_VERSION = "0.5.4"  # scripts/setup_book.sh and build_fmu/book.rs pin the same
-CHROMIUM_FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
-                  "--disable-background-networking", "--disable-component-update", "--disable-sync"]
 
 
 def mdbook():
@@ -191,21 +189,13 @@ window.addEventListener('load', () => {
 """
 
 
-def chromium():
-    exe = shutil.which("chromium") or shutil.which("chromium-browser")
-    if exe is None:
-        pytest.fail("chromium is not installed: run scripts/setup_system.sh")
-    return exe
-
 
 @pytest.mark.parametrize("page", ["model.html", "performance.html"])
-def test_page_renders_in_headless_chromium(built, page, tmp_path):
+def test_page_renders_in_headless_chromium(built, page, chromium):
     import matplotlib.image
-    exe = chromium()
-    common = CHROMIUM_FLAGS + [f"--user-data-dir={tmp_path / 'profile'}"]
     shot = ROOT / "out" / f"book-{page.replace('.html', '.png')}"
     shot.parent.mkdir(exist_ok=True)
-    subprocess.run([exe, *common, "--window-size=1200,2400", f"--screenshot={shot}", (built / page).as_uri()],
+    subprocess.run([*chromium, "--window-size=1200,2400", f"--screenshot={shot}", (built / page).as_uri()],
                    check=True, capture_output=True, timeout=120)
     pixels = matplotlib.image.imread(shot)[..., :3]
     assert pixels.shape[:2] == (2400, 1200), pixels.shape
@@ -215,7 +205,7 @@ def test_page_renders_in_headless_chromium(built, page, tmp_path):
     probe = built / f"probe-{page}"
     probe.write_text((built / page).read_text(encoding="utf-8").replace("</body>", MEASURE + "</body>"),
                      encoding="utf-8")
-    dom = subprocess.run([exe, *common, "--dump-dom", "--virtual-time-budget=5000", probe.as_uri()], check=True,
+    dom = subprocess.run([*chromium, "--dump-dom", "--virtual-time-budget=5000", probe.as_uri()], check=True,
                          capture_output=True, text=True, timeout=120).stdout
     probe.unlink()
     layout = json.loads(html.unescape(re.search(r'<pre id="layout">(.*?)</pre>', dom, re.S).group(1)))

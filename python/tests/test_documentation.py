@@ -4,7 +4,6 @@ results in extra/ follow the cross-check layout and agree with a fresh run."""
 
 import io
 import pathlib
-import shutil
 import subprocess
 import zipfile
 
@@ -15,8 +14,6 @@ from fmpy import simulate_fmu
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 HEADINGS = ["The machine", "Equations", "Corrections to the paper", "Motor, supply and external drives", "Solver",
             "Start-up from rest", "FMI 2.0 and FMI 3.0", "Variables", "Reference results"]
-CHROMIUM_FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
-                  "--disable-background-networking", "--disable-component-update", "--disable-sync"]
 
 
 @pytest.fixture(scope="module")
@@ -26,25 +23,16 @@ def page(tmp_path_factory, fmu_path):
     return d / "documentation" / "index.html"
 
 
-def chromium():
-    exe = shutil.which("chromium") or shutil.which("chromium-browser")
-    if exe is None:
-        pytest.fail("chromium is not installed: run scripts/setup_system.sh")
-    return exe
 
-
-def test_documentation_renders_in_headless_chromium(page, tmp_path):
-    exe = chromium()
-    profile = tmp_path / "profile"
+def test_documentation_renders_in_headless_chromium(page, chromium):
     shot = ROOT / "out" / "documentation.png"
     shot.parent.mkdir(exist_ok=True)
-    common = CHROMIUM_FLAGS + [f"--user-data-dir={profile}"]
-    subprocess.run([exe, *common, "--window-size=1100,3200", f"--screenshot={shot}", page.as_uri()],
+    subprocess.run([*chromium, "--window-size=1100,3200", f"--screenshot={shot}", page.as_uri()],
                    check=True, capture_output=True, timeout=120)
     assert shot.stat().st_size > 50_000, "the screenshot is (nearly) empty"
     png = shot.read_bytes()
     assert png[:8] == b"\x89PNG\r\n\x1a\n"
-    dom = subprocess.run([exe, *common, "--dump-dom", page.as_uri()], check=True, capture_output=True,
+    dom = subprocess.run([*chromium, "--dump-dom", page.as_uri()], check=True, capture_output=True,
                          text=True, timeout=120).stdout
     assert "<h1>VibrationTable: eccentric-pendulum vibration table</h1>" in dom
     for heading in HEADINGS:

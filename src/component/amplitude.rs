@@ -13,7 +13,7 @@
 //! small, the command sits at speed_max and the integral holds (anti-windup), so the loop takes
 //! over without a windup transient once the table vibrates.
 
-use super::{quantity as q, CState, Model, Quantity, StateInfo, Values, MAX_OUTPUTS, MAX_STATES};
+use super::{quantity as q, CState, Interface, Model, Quantity, StateInfo, Values, MAX_OUTPUTS, MAX_STATES};
 use nalgebra::SMatrix;
 
 pub struct Amplitude;
@@ -82,25 +82,20 @@ fn law(v: &Values, y: &CState) -> (f64, f64, f64, f64, f64) {
     (amplitude, c.clamp(lo, hi), d_z, d_ms, d_zz)
 }
 
-impl Model for Amplitude {
-    fn identifier(&self) -> &'static str {
-        "AmplitudeController"
-    }
-    fn description(&self) -> &'static str {
+const INTERFACE: Interface = Interface {
+    identifier: "AmplitudeController",
+    description:
         "Outer loop of a vibration test: sets the speed the FrequencyConverter holds so that the table's vertical \
-         acceleration amplitude reaches a target (mean-square estimate, PI with anti-windup)"
-    }
-    fn states(&self) -> &'static [StateInfo] {
-        &STATES
-    }
-    fn outputs(&self) -> &'static [Quantity] {
-        &OUTPUTS
-    }
-    fn inputs(&self) -> &'static [Quantity] {
-        &INPUTS
-    }
-    fn parameters(&self) -> &'static [Quantity] {
-        &PARAMETERS
+        acceleration amplitude reaches a target (mean-square estimate, PI with anti-windup)",
+    states: &STATES,
+    outputs: &OUTPUTS,
+    inputs: &INPUTS,
+    parameters: &PARAMETERS,
+};
+
+impl Model for Amplitude {
+    fn interface(&self) -> &'static Interface {
+        &INTERFACE
     }
 
     fn derivatives(&self, v: &Values, y: &CState) -> CState {

@@ -23,7 +23,7 @@
 //! rated value below rated frequency (model-notes 4b: the same breakdown torque at every
 //! frequency) and holds the voltage at rated above it (field weakening).
 
-use super::{quantity as q, CState, Model, Quantity, StateInfo, Values, MAX_OUTPUTS, MAX_STATES};
+use super::{quantity as q, CState, Interface, Model, Quantity, StateInfo, Values, MAX_OUTPUTS, MAX_STATES};
 use nalgebra::SMatrix;
 
 pub struct Converter;
@@ -136,25 +136,20 @@ fn law(v: &Values, y: &CState) -> Law {
     }
 }
 
-impl Model for Converter {
-    fn identifier(&self) -> &'static str {
-        "FrequencyConverter"
-    }
-    fn description(&self) -> &'static str {
+const INTERFACE: Interface = Interface {
+    identifier: "FrequencyConverter",
+    description:
         "V/f frequency converter with a PI shaft-speed controller, frequency range, ramp limit and anti-windup: \
-         the supply (omega0, u_supply) of the InductionMotorDrive"
-    }
-    fn states(&self) -> &'static [StateInfo] {
-        &STATES
-    }
-    fn outputs(&self) -> &'static [Quantity] {
-        &OUTPUTS
-    }
-    fn inputs(&self) -> &'static [Quantity] {
-        &INPUTS
-    }
-    fn parameters(&self) -> &'static [Quantity] {
-        &PARAMETERS
+        the supply (omega0, u_supply) of the InductionMotorDrive",
+    states: &STATES,
+    outputs: &OUTPUTS,
+    inputs: &INPUTS,
+    parameters: &PARAMETERS,
+};
+
+impl Model for Converter {
+    fn interface(&self) -> &'static Interface {
+        &INTERFACE
     }
 
     fn derivatives(&self, v: &Values, y: &CState) -> CState {

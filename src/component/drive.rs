@@ -14,7 +14,7 @@
 //! Its rise over t_rise keeps the output continuous in time, so that a Model Exchange importer
 //! needs no time event.
 
-use super::{quantity as q, CState, Model, Quantity, StateInfo, Values, MAX_OUTPUTS, MAX_STATES};
+use super::{quantity as q, CState, Interface, Model, Quantity, StateInfo, Values, MAX_OUTPUTS, MAX_STATES};
 use crate::model::{motor, Params};
 use nalgebra::SMatrix;
 use std::sync::LazyLock;
@@ -118,25 +118,20 @@ impl Drive {
     }
 }
 
+/// Lazy like the parameter list it names (taken from the table's parameters).
+static INTERFACE: LazyLock<Interface> = LazyLock::new(|| Interface {
+    identifier: "InductionMotorDrive",
+    description: "Induction motor (Kloss characteristic, rotor-flux form, model-notes 4 and 4b) as a drive for the \
+        vibration table: shaft speed and supply in, torque out",
+    states: &STATES,
+    outputs: &OUTPUTS,
+    inputs: &INPUTS,
+    parameters: &PARAMETERS,
+});
+
 impl Model for Drive {
-    fn identifier(&self) -> &'static str {
-        "InductionMotorDrive"
-    }
-    fn description(&self) -> &'static str {
-        "Induction motor (Kloss characteristic, rotor-flux form, model-notes 4 and 4b) as a drive for the \
-         vibration table: shaft speed and supply in, torque out"
-    }
-    fn states(&self) -> &'static [StateInfo] {
-        &STATES
-    }
-    fn outputs(&self) -> &'static [Quantity] {
-        &OUTPUTS
-    }
-    fn inputs(&self) -> &'static [Quantity] {
-        &INPUTS
-    }
-    fn parameters(&self) -> &'static [Quantity] {
-        &PARAMETERS
+    fn interface(&self) -> &'static Interface {
+        &INTERFACE
     }
 
     fn derivatives(&self, v: &Values, y: &CState) -> CState {

@@ -10,7 +10,7 @@
 //! ```
 //! with k = k_soil, and rocking_arm2 = L^2/12 for springs spread evenly under a base of length L.
 
-use super::{quantity as q, CState, Model, Quantity, StateInfo, Values, MAX_OUTPUTS, MAX_STATES};
+use super::{quantity as q, CState, Interface, Model, Quantity, StateInfo, Values, MAX_OUTPUTS, MAX_STATES};
 use nalgebra::SMatrix;
 
 pub struct Foundation;
@@ -86,25 +86,20 @@ fn axes(v: &Values) -> [(f64, f64, f64); 3] {
     [(m_f, k, damping(m_f, k)), (m_f, k, damping(m_f, k)), (j_f, k_phi, damping(j_f, k_phi))]
 }
 
-impl Model for Foundation {
-    fn identifier(&self) -> &'static str {
-        "Foundation"
-    }
-    fn description(&self) -> &'static str {
+const INTERFACE: Interface = Interface {
+    identifier: "Foundation",
+    description:
         "Rigid foundation block on soil springs and dampers (x, y, rocking), the moving base of the vibration \
-         table (model-notes 3b): isolator forces in, motion out"
-    }
-    fn states(&self) -> &'static [StateInfo] {
-        &STATES
-    }
-    fn outputs(&self) -> &'static [Quantity] {
-        &OUTPUTS
-    }
-    fn inputs(&self) -> &'static [Quantity] {
-        &INPUTS
-    }
-    fn parameters(&self) -> &'static [Quantity] {
-        &PARAMETERS
+        table (model-notes 3b): isolator forces in, motion out",
+    states: &STATES,
+    outputs: &OUTPUTS,
+    inputs: &INPUTS,
+    parameters: &PARAMETERS,
+};
+
+impl Model for Foundation {
+    fn interface(&self) -> &'static Interface {
+        &INTERFACE
     }
 
     fn derivatives(&self, v: &Values, y: &CState) -> CState {

@@ -99,15 +99,39 @@ pub struct Values {
     pub u: [f64; MAX_INPUTS],
 }
 
+/// What a model declares of itself: its names and its lists, each quantity by position.
+pub struct Interface {
+    pub identifier: &'static str,
+    pub description: &'static str,
+    pub states: &'static [StateInfo],
+    /// Outputs computed from states, inputs and parameters (beside the states that are outputs).
+    pub outputs: &'static [Quantity],
+    pub inputs: &'static [Quantity],
+    pub parameters: &'static [Quantity],
+}
+
 /// A companion model. Everything is given by position in the model's lists.
 pub trait Model: Sync {
-    fn identifier(&self) -> &'static str;
-    fn description(&self) -> &'static str;
-    fn states(&self) -> &'static [StateInfo];
+    fn interface(&self) -> &'static Interface;
+    fn identifier(&self) -> &'static str {
+        self.interface().identifier
+    }
+    fn description(&self) -> &'static str {
+        self.interface().description
+    }
+    fn states(&self) -> &'static [StateInfo] {
+        self.interface().states
+    }
     /// Outputs computed from states, inputs and parameters (beside the states that are outputs).
-    fn outputs(&self) -> &'static [Quantity];
-    fn inputs(&self) -> &'static [Quantity];
-    fn parameters(&self) -> &'static [Quantity];
+    fn outputs(&self) -> &'static [Quantity] {
+        self.interface().outputs
+    }
+    fn inputs(&self) -> &'static [Quantity] {
+        self.interface().inputs
+    }
+    fn parameters(&self) -> &'static [Quantity] {
+        self.interface().parameters
+    }
     /// dy/dt; entries past the model's states stay zero.
     fn derivatives(&self, v: &Values, y: &CState) -> CState;
     /// d(dy/dt)/dy.
