@@ -167,6 +167,15 @@ pub const STIFF_TESTS: u32 = 5;
 /// steps) and, while Rodas5P steps, hands back to DOP853.
 pub const NONSTIFF_RUN: u32 = 6;
 
+/// Most DOP853 steps to a landing point over which [`Rosenbrock::spread`] divides the interval
+/// evenly (further away the steps keep the controller's size).
+pub const SPREAD_STEPS: f64 = 16.0;
+
+/// How much longer than the controller's size an evenly divided step may be when that saves a
+/// step: 3 %, within the controller's safety factor 0.9 (longer stretches fail more error tests:
+/// 1.06 and 1.10 took 6 and 9 rejected steps where 1.03 took 4, examples/step_cost.rs, 20 s).
+pub const SPREAD_STRETCH: f64 = 1.03;
+
 /// Controller constants (RODAS defaults).
 const SAFETY: f64 = 0.9;
 const FAC_MIN: f64 = 0.2;
@@ -405,6 +414,26 @@ impl<const N: usize> Rosenbrock<N> {
         }
     }
 
+    /// DOP853's step size from the controller's `h` when the steps must land on `land_at`
+    /// within [`SPREAD_STEPS`] steps: the remaining interval in equal parts, each at most
+    /// [`SPREAD_STRETCH`] h, instead of full steps and a short last one. The step after a short
+    /// one starts from the controller's size again, and at these tolerances about one in six of
+    /// those failed its error test (examples/step_cost.rs, 20 s at 1e-6 landing every 0.01 s:
+    /// 1178 rejected steps of 7127, 86347 f; evenly divided: 4 of 5951, 73409 f). The Rosenbrock
+    /// steps keep their sizes: the default method's results stay bit for bit as released.
+    fn spread(&self, h: f64, land_at: f64) -> f64 {
+        let remaining = land_at - self.t;
+        if !(remaining.is_finite() && h < remaining * 0.99) {
+            return h;
+        }
+        let parts = (remaining / (h * SPREAD_STRETCH)).ceil();
+        if parts <= SPREAD_STEPS {
+            remaining / parts
+        } else {
+            h
+        }
+    }
+
     fn h_min(&self) -> f64 {
         16.0 * f64::EPSILON * self.t.abs().max(1.0)
     }
@@ -575,7 +604,8 @@ impl<const N: usize> Rosenbrock<N> {
         let mut h = self.first_size(sys, &f0, t_end - self.t, tab.order);
         let mut rejected_before = false;
         loop {
-            let (size, last, planned, h_min) = self.attempt_size(h, land_at)?;
+            let (size, last, _, h_min) = self.attempt_size(self.spread(h, land_at), land_at)?;
+            let planned = h;
             h = size;
             let step = explicit::step(tab, sys, self.t, &self.y, &f0, h, &self.tol, dense_output);
             self.stats.rhs_evaluations += step.evaluations;

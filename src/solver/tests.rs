@@ -365,3 +365,65 @@ fn the_spectral_radius_estimate_finds_real_and_complex_dominant_modes() {
     let rho = spectral_radius(&complex, &Vector2::new(0.3, 1.0));
     assert!((rho - 300.0).abs() < 3.0, "{rho}");
 }
+
+/// y'' = -w^2 y as a first-order system: y = (cos w t, -w sin w t) from (1, 0).
+struct Oscillator {
+    w: f64,
+}
+
+impl OdeSystem<2> for Oscillator {
+    type Factorisation = super::FullLu<2>;
+    fn rhs(&self, _t: f64, y: &Vector2<f64>) -> Vector2<f64> {
+        Vector2::new(y[1], -self.w * self.w * y[0])
+    }
+    fn jacobian(&self, _t: f64, _y: &Vector2<f64>, _f: &Vector2<f64>) -> (Matrix2<f64>, Vector2<f64>) {
+        (Matrix2::new(0.0, 1.0, -self.w * self.w, 0.0), Vector2::zeros())
+    }
+}
+
+/// Landing on communication points, DOP853 divides each interval into about equal steps (not
+/// full steps and a short last one): one step per call (advance to just past the current time,
+/// landing on the next point) shows each step's size. The run lands on every point, stays within the
+/// tolerance of the closed form, and hardly ever fails an error test.
+#[test]
+fn auto_divides_a_communication_interval_into_about_equal_steps() {
+    let sys = Oscillator { w: 2.0 * std::f64::consts::PI * 50.0 };
+    let tol = 1e-8;
+    let mut integ = Rosenbrock::new(&tableau::RODAS5P, Tolerances::uniform(tol, tol), 0.0, Vector2::new(1.0, 0.0))
+        .with_auto_switching();
+    let interval = 0.01;
+    let mut max_error: f64 = 0.0;
+    let mut split_intervals = 0;
+    for k in 1..=200 {
+        let point = k as f64 * interval;
+        let mut sizes = vec![];
+        while integ.t < point {
+            let t = integ.t;
+            integ.advance(&sys, t + 1e-12, point, false).unwrap();
+            sizes.push(integ.t - t);
+        }
+        assert_eq!(integ.t, point, "lands exactly on {point}");
+        if sizes.len() > 1 {
+            split_intervals += 1;
+        }
+        // Past the first intervals (the step grows from the starting estimate), no step of an
+        // interval is less than half its longest: no full steps and a short last one. (The
+        // controller's size moves from step to step and the rest is divided anew each time, so
+        // the parts are about, not exactly, equal.)
+        if k > 2 {
+            let longest = sizes.iter().copied().fold(0.0, f64::max);
+            assert!(sizes.iter().all(|h| *h >= 0.5 * longest), "interval {k}: steps {sizes:?}");
+        }
+        let wt = sys.w * point;
+        let exact = Vector2::new(wt.cos(), -sys.w * wt.sin());
+        max_error = max_error.max((integ.y[0] - exact[0]).abs());
+    }
+    assert!(integ.explicit && integ.switches == 0);
+    assert!(
+        split_intervals > 100,
+        "the tolerance needs several steps per interval ({split_intervals} intervals split)"
+    );
+    assert!(max_error < 100.0 * tol, "largest deviation from cos(w t): {max_error:e}");
+    let stats = integ.stats;
+    assert!(stats.rejected_steps * 50 <= stats.accepted_steps, "{stats:?}");
+}
