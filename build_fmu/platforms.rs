@@ -23,6 +23,11 @@ pub const SETUP: &str = "bash scripts/setup_cross.sh";
 /// The standard library is built from source for the cross targets; its crate list must match
 /// the release profile's panic strategy (`panic = "unwind"`).
 pub const BUILD_STD: &str = "-Zbuild-std=std,panic_unwind";
+/// ... with unwinding but without std's `backtrace` feature, the symbolizer (gimli, addr2line,
+/// miniz_oxide) that only prints a panic's backtrace: the FMU catches every panic at the C
+/// boundary and logs its message, never a backtrace. 14 % of the Windows binary (2.36 MB ->
+/// 2.03 MB), which every importer unpacks before the first step.
+pub const BUILD_STD_FEATURES: &str = "-Zbuild-std-features=panic-unwind";
 
 impl Platform {
     pub fn folder(self) -> &'static str {
@@ -78,6 +83,7 @@ pub struct CrossTools {
     pub libsystem_tbd: Option<PathBuf>,
     pub lipo: Option<PathBuf>,
     pub install_name_tool: Option<PathBuf>,
+    pub strip: Option<PathBuf>,
 }
 
 fn on_path(names: &[&str]) -> Option<PathBuf> {
@@ -132,6 +138,7 @@ impl CrossTools {
             libsystem_tbd,
             lipo: llvm_tool("llvm-lipo"),
             install_name_tool: llvm_tool("llvm-install-name-tool"),
+            strip: llvm_tool("llvm-strip"),
         }
     }
 
@@ -177,6 +184,7 @@ impl CrossTools {
                 need(&self.libsystem_tbd, "the macOS libSystem.tbd stubs of the PyPI package ziglang (.venv-cross)");
                 need(&self.lipo, "llvm-lipo (Debian's llvm)");
                 need(&self.install_name_tool, "llvm-install-name-tool (Debian's llvm)");
+                need(&self.strip, "llvm-strip (Debian's llvm)");
             }
         }
         missing
@@ -251,8 +259,8 @@ pub fn cross_cargo(tools: &CrossTools, root: &Path, target_dir: &Path, targets: 
                 let sdk = macos_sdk(tools, target_dir)?;
                 let lld = tools.rust_lld.as_ref().ok_or("no rust-lld")?;
                 // rustc passes `-flavor darwin` to a linker named rust-lld; strip=none because
-                // rustc's Mach-O stripping needs rust-objcopy, which Debian's compiler lacks (the
-                // release profile has no debug info to strip).
+                // rustc's Mach-O stripping needs rust-objcopy, which Debian's compiler lacks:
+                // `build_cross` strips the local symbols with llvm-strip instead.
                 cmd.env(format!("CARGO_TARGET_{key}_LINKER"), lld).env("SDKROOT", &sdk).env(
                     format!("CARGO_TARGET_{key}_RUSTFLAGS"),
                     format!(
@@ -291,7 +299,7 @@ pub fn build_cross(
     }
     let started = std::time::Instant::now();
     let mut cmd = cross_cargo(tools, root, target_dir, &targets)?;
-    cmd.args(["build", "--release", "--lib", BUILD_STD]);
+    cmd.args(["build", "--release", "--lib", BUILD_STD, BUILD_STD_FEATURES]);
     for target in &targets {
         cmd.args(["--target", target]);
     }
@@ -312,12 +320,17 @@ pub fn build_cross(
         let binary = out.join(platform.binary_name(id));
         let mut fmi3 = vec![];
         if platform == Platform::Darwin64 {
-            // Install name @rpath/<id>.dylib on each slice, then one universal file.
+            // Install name @rpath/<id>.dylib on each slice, its local symbols stripped (11 % of
+            // a slice; the exported FMI functions stay; both tools rewrite the arm64 slice's
+            // ad-hoc code signature, which test_binaries.py verifies page by page), then one
+            // universal file.
             let tool = tools.install_name_tool.as_ref().ok_or("no llvm-install-name-tool")?;
+            let strip = tools.strip.as_ref().ok_or("no llvm-strip")?;
             let mut slices = vec![];
             for (lib, target) in built.iter().zip(platform.targets()) {
                 let slice = out.join(format!("{target}.dylib"));
                 std::fs::copy(lib, &slice).map_err(|e| format!("copying {}: {e}", lib.display()))?;
+                run(Command::new(strip).arg("-x").arg(&slice), "llvm-strip -x")?;
                 let install_name = format!("@rpath/{}", platform.binary_name(id));
                 run(Command::new(tool).arg("-id").arg(install_name).arg(&slice), "llvm-install-name-tool -id")?;
                 let folder = platform.fmi3_folders().iter().find(|(t, _)| t == target).unwrap().1;

@@ -5,7 +5,7 @@
 #     let `-Zbuild-std` build std for x86_64-pc-windows-gnu, x86_64-apple-darwin, aarch64-apple-darwin;
 #   - gcc-mingw-w64-x86-64: the Windows linker (and the test-only bcryptprimitives stand-in);
 #   - wine64 / wine 8.0: runs the Windows library and test programs here;
-#   - llvm (llvm-lipo, llvm-objdump, llvm-nm): universal dylib, export and dependency checks;
+#   - llvm (llvm-lipo, llvm-strip, llvm-objdump, llvm-nm): universal dylib, its symbols stripped, export and dependency checks;
 #   - the PyPI package ziglang in .venv-cross: its macOS libSystem.tbd text stubs.
 # macOS linking uses rust-lld from the rustup toolchain (ld64.lld flavour).
 # Idempotent and quiet when everything is present.

@@ -3,8 +3,10 @@ functions (one library serves both standards) and nothing else (no Rust symbols)
 only on the platform's system libraries. Read with LLVM's object tools (Debian's llvm, installed by scripts/setup_cross.sh), an
 implementation independent of the compiler and linker that made the binaries."""
 
+import hashlib
 import re
 import shutil
+import struct
 import subprocess
 import zipfile
 
@@ -171,6 +173,72 @@ def test_darwin_binary_names_itself_by_rpath_and_states_its_minimum_macos(binari
         # The minimum stated in README.md (rustc's defaults for the two targets): LC_BUILD_VERSION's
         # minos, or LC_VERSION_MIN_MACOSX's version, which the linker writes for macOS < 10.14.
         assert re.search(r"(minos|version) " + re.escape(minimum) + r"\b", headers), f"{arch}: minimum != {minimum}"
+
+
+# Apple's formats, from xnu's <mach-o/loader.h>, <mach-o/fat.h> and <kern/cs_blobs.h>: a universal
+# file's big-endian fat header (FAT_MAGIC, then cputype, cpusubtype, offset, size, align per
+# slice); a 64-bit Mach-O header (MH_MAGIC_64) with its load commands, LC_CODE_SIGNATURE = 0x1d
+# giving the signature's file offset and size; the signature a big-endian SuperBlob (magic
+# 0xfade0cc0, length, count, then (type, offset) per blob) holding a CodeDirectory (magic
+# 0xfade0c02, length, version, flags, hashOffset, identOffset, nSpecialSlots, nCodeSlots,
+# codeLimit, then hashSize, hashType, platform, log2 pageSize as bytes), whose code slots are the
+# hashes of the slice's pages up to codeLimit. macOS on Apple silicon loads no arm64 code whose
+# signature is missing or wrong.
+FAT_MAGIC, MH_MAGIC_64, LC_CODE_SIGNATURE = 0xCAFEBABE, 0xFEEDFACF, 0x1D
+CPU_TYPE_ARM64 = 0x0100000C
+CSMAGIC_EMBEDDED_SIGNATURE, CSMAGIC_CODEDIRECTORY, CS_ADHOC, CS_HASHTYPE_SHA256 = 0xFADE0CC0, 0xFADE0C02, 0x2, 2
+
+
+def arm64_slice(data):
+    """The arm64 Mach-O inside a universal file, or the file itself when it is thin."""
+    if struct.unpack_from(">I", data)[0] != FAT_MAGIC:
+        return data
+    (count,) = struct.unpack_from(">I", data, 4)
+    for k in range(count):
+        cputype, _, offset, size, _ = struct.unpack_from(">iIIII", data, 8 + 20 * k)
+        if cputype == CPU_TYPE_ARM64:
+            return data[offset:offset + size]
+    raise AssertionError("no arm64 slice")
+
+
+def check_adhoc_signature(macho):
+    """The ad-hoc code signature of a thin Mach-O: present, covering every byte before it, and
+    every page's SHA-256 as its CodeDirectory lists it."""
+    magic, _, _, _, ncmds = struct.unpack_from("<IiiII", macho)
+    assert magic == MH_MAGIC_64
+    offset, signature = 32, None
+    for _ in range(ncmds):
+        cmd, size = struct.unpack_from("<II", macho, offset)
+        if cmd == LC_CODE_SIGNATURE:
+            signature = struct.unpack_from("<II", macho, offset + 8)
+        offset += size
+    assert signature is not None, "no LC_CODE_SIGNATURE"
+    start, size = signature
+    blob = macho[start:start + size]
+    magic, _, count = struct.unpack_from(">III", blob)
+    assert magic == CSMAGIC_EMBEDDED_SIGNATURE
+    directories = [o for _, o in (struct.unpack_from(">II", blob, 12 + 8 * k) for k in range(count))
+                   if struct.unpack_from(">I", blob, o)[0] == CSMAGIC_CODEDIRECTORY]
+    assert directories, "no CodeDirectory"
+    cd = directories[0]
+    (_, _, _, flags, hash_offset, _, _, n_code, code_limit) = struct.unpack_from(">9I", blob, cd)
+    hash_size, hash_type, _, page_log2 = struct.unpack_from(">4B", blob, cd + 36)
+    assert flags & CS_ADHOC and hash_type == CS_HASHTYPE_SHA256 and hash_size == 32
+    assert code_limit == start, "the signature covers the whole file before it"
+    page = 1 << page_log2
+    assert n_code == -(-code_limit // page)
+    for k in range(n_code):
+        listed = blob[cd + hash_offset + 32 * k:cd + hash_offset + 32 * (k + 1)]
+        actual = hashlib.sha256(macho[k * page:min((k + 1) * page, code_limit)]).digest()
+        assert listed == actual, f"page {k} of {n_code}: hash does not match"
+
+
+def test_arm64_slices_carry_a_valid_adhoc_signature(binaries, binaries_fmi3):
+    # The linker signs the arm64 slice; install_name_tool and strip rewrite the file after it,
+    # so each must have signed it again.
+    for path in (binaries["darwin64"], binaries_fmi3["aarch64-darwin"]):
+        with open(path, "rb") as f:
+            check_adhoc_signature(arm64_slice(f.read()))
 
 
 def test_linux_binary_needs_glibc_2_34_at_most(binaries):
