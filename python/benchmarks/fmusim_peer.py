@@ -7,7 +7,7 @@ CPU time = user + system time of the fmusim process (best of REPEATS). Peers:
 - our Co-Simulation (the FMU's own stepper: solver_method 0 = Rodas5P, 3 = auto; auto also with
   interpolate_communication_points = true, natural steps and answers from the dense output) at
   tolerances 1e-5 ... 1e-8;
-- fmusim's CVODE on our Model Exchange interface at tolerances 1e-5 ... 1e-10.
+- fmusim's CVODE on our Model Exchange interface at tolerances 1e-5 ... 1e-12.
 At equal error, CVODE's CPU time is interpolated (log-log, between the two CVODE runs whose
 errors bracket ours) and the ratio CVODE time / our time printed. Beside it, the fixed cost of a
 run (fmusim's start, unpacking the archive, instantiation, initialization and a 0.01 s run), which
@@ -73,7 +73,7 @@ def main():
         return np.abs(y - y_ref).max() / amplitude
 
     cvode = []
-    for tol in (1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10):
+    for tol in (1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10, 1e-11, 1e-12):
         t, y, cpu = run("me", tol, stop)
         cvode.append((error(t, y), cpu, tol))
     fixed = min(run("cs", 1e-6, 0.01, method=m)[2] for m in (0, 3))
@@ -82,8 +82,15 @@ def main():
     for e, cpu, tol in cvode:
         say(f"{'CVODE (fmusim) on our ME':34} {tol:9.0e} {e:9.2e} {cpu:8.3f}")
 
+    # CVODE's work-precision front: the runs that no other run beats in both error and time (below
+    # about 4e-7 a tighter tolerance makes CVODE slower, not more accurate here, so the tightest
+    # runs are off the front). At an error between two runs of the front, CVODE's time is
+    # interpolated; below the front's smallest error no CVODE run reaches it.
+    front = [r for r in cvode if not any(o[0] <= r[0] and o[1] < r[1] for o in cvode)]
+    best = min(front)
+
     def cvode_cpu_at(e):
-        pts = sorted(cvode)
+        pts = sorted(front)
         for (e0, c0, _), (e1, c1, _) in zip(pts, pts[1:]):
             if e0 <= e <= e1 and e0 > 0:
                 w = (math.log(e) - math.log(e0)) / (math.log(e1) - math.log(e0))
@@ -98,8 +105,18 @@ def main():
             peer = cvode_cpu_at(e)
             ratio = f"{peer / cpu:7.2f}" if peer else "      -"
             ceiling = f"{peer / fixed:8.1f}" if peer else "       -"
-            peer_text = f"{peer:24.3f}" if peer else f"{'outside CVODE runs':>24}"
+            if peer:
+                peer_text = f"{peer:24.3f}"
+            elif e < best[0]:
+                peer_text = f"{'none: below every run':>24}"
+            else:
+                peer_text = f"{'outside CVODE runs':>24}"
             say(f"{name:34} {tol:9.0e} {e:9.2e} {cpu:8.3f} {peer_text} {ratio} {ceiling}")
+    tighter = [r for r in cvode if r[2] < best[2]]
+    say(f"CVODE's smallest error at any tolerance: {best[0]:.2e} (at {best[2]:.0e})"
+        + (f"; tighter tolerances, to {min(r[2] for r in tighter):.0e}, err {min(r[0] for r in tighter):.2e}"
+           f"-{max(r[0] for r in tighter):.2e} in {min(r[1] for r in tighter):.3f}-{max(r[1] for r in tighter):.3f} s"
+           if tighter else ""))
     say(f"fixed cost of a run (fmusim's start, the {FMU.stat().st_size / 1e6:.1f} MB archive unpacked, instantiation, "
         f"0.01 s simulated): {fixed:.3f} s CPU;")
     say("  every run above pays it, so no ratio can reach its ceiling: CVODE's time at equal error / the fixed cost")

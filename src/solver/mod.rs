@@ -651,7 +651,13 @@ impl<const N: usize> Rosenbrock<N> {
         if !self.stats.accepted_steps.is_multiple_of(4) {
             return;
         }
-        let h_rho = h_next * spectral_radius(jac, increment);
+        // |trace J| / N bounds rho from below (the trace is the eigenvalues' sum): where it alone
+        // says the step is far beyond DOP853's reach, as while a stiff mode dominates, the power
+        // iteration (8 products with J every fourth step) is not needed: 4 % of a stiff run
+        // under auto (examples/explicit_peer.rs: heavily damped isolators 0.645 -> 0.620 ms at
+        // 1e-6, the same steps).
+        let bound = h_next * trace_bound(jac);
+        let h_rho = if bound >= 3.0 { bound } else { h_next * spectral_radius(jac, increment) };
         if h_rho < 3.0 {
             self.nonstiff_count += 1;
             if self.nonstiff_count >= NONSTIFF_RUN {
@@ -686,6 +692,12 @@ impl<const N: usize> Rosenbrock<N> {
         self.stats.accepted_steps += 1;
         Ok(attempt.err)
     }
+}
+
+/// |trace(jac)| / N, a lower bound of the spectral radius: the trace is the sum of the N
+/// eigenvalues, none of modulus above rho.
+pub fn trace_bound<const N: usize>(jac: &SMatrix<f64, N, N>) -> f64 {
+    jac.trace().abs() / N as f64
 }
 
 /// The spectral radius of `jac` (the largest eigenvalue modulus), estimated by 8 steps of the

@@ -427,3 +427,21 @@ fn auto_divides_a_communication_interval_into_about_equal_steps() {
     let stats = integ.stats;
     assert!(stats.rejected_steps * 50 <= stats.accepted_steps, "{stats:?}");
 }
+
+/// The trace bound never exceeds the spectral radius, computed here from the eigenvalues of
+/// matrices built with known ones (Q diag(l) Q^T and a rotation block with -a +- b i), and it
+/// is close to it where one large real mode dominates (the case it serves).
+#[test]
+fn the_trace_bound_is_below_the_spectral_radius() {
+    use super::trace_bound;
+    for fast in [-1e5, -400.0, -3.0, 2.0] {
+        let m = TwoModes { fast }.matrix();
+        let rho = fast.abs().max(1.0);
+        let bound = trace_bound(&m);
+        assert!(bound <= rho * (1.0 + 1e-12), "{fast}: {bound} > {rho}");
+        assert!((bound - (fast - 1.0).abs() / 2.0).abs() <= 1e-9 * rho, "{fast}: trace/2 = {bound}");
+    }
+    // -1 +- 300 i: modulus 300.0017, trace -2: the bound 1 says nothing, as it should.
+    let rotation = Matrix2::new(-1.0, 300.0, -300.0, -1.0);
+    assert!((trace_bound(&rotation) - 1.0).abs() < 1e-12);
+}
