@@ -448,15 +448,15 @@ impl<const N: usize> Rosenbrock<N> {
         .min(self.h_max)
     }
 
-    /// An attempt's size from the controller's `h`: (the size, the landing step?, the size
-    /// planned before landing, the smallest size the time resolves), or underflow.
-    fn attempt_size(&self, h: f64, land_at: f64) -> Result<(f64, bool, f64, f64), StepError> {
+    /// An attempt's size from `h`: (the size, the landing step?, the smallest size the time
+    /// resolves), or underflow.
+    fn attempt_size(&self, h: f64, land_at: f64) -> Result<(f64, bool, f64), StepError> {
         let (size, last) = self.landing(h, land_at);
         let h_min = self.h_min();
         if size < h_min && !last {
             return Err(StepError::StepSizeUnderflow { t: self.t, h: size });
         }
-        Ok((size, last, h, h_min))
+        Ok((size, last, h_min))
     }
 
     /// After a rejected attempt of size h with error `err`: the size to try next, `controlled(h)`
@@ -532,7 +532,9 @@ impl<const N: usize> Rosenbrock<N> {
         let mut h = self.first_size(sys, &f0, t_end - self.t, self.tableau.order);
         let mut rejected_before = false;
         loop {
-            let (size, last, planned, h_min) = self.attempt_size(h, land_at)?;
+            // The size planned before landing: what the controller proposed.
+            let planned = h;
+            let (size, last, h_min) = self.attempt_size(h, land_at)?;
             h = size;
             let Some(attempt) = self.attempt(sys, h, &jac, &dfdt, &f0, dense_output) else {
                 if rejected_before && h < h_min * 1e3 {
@@ -604,8 +606,8 @@ impl<const N: usize> Rosenbrock<N> {
         let mut h = self.first_size(sys, &f0, t_end - self.t, tab.order);
         let mut rejected_before = false;
         loop {
-            let (size, last, _, h_min) = self.attempt_size(self.spread(h, land_at), land_at)?;
             let planned = h;
+            let (size, last, h_min) = self.attempt_size(self.spread(h, land_at), land_at)?;
             h = size;
             let step = explicit::step(tab, sys, self.t, &self.y, &f0, h, &self.tol, dense_output);
             self.stats.rhs_evaluations += step.evaluations;
