@@ -24,9 +24,9 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use vibtable::analysis::Figures;
-use vibtable::component::KINDS;
+use vibtable::companions::KINDS;
 use vibtable::description;
-use vibtable::instance::variables::{self, Causality, MODEL_IDENTIFIER};
+use vibtable::table::variables::{self, Causality, MODEL_IDENTIFIER};
 
 const USAGE: &str = "\
 build_fmu: build and package the vibration-table FMU, then run its main job

@@ -7,9 +7,9 @@
 //! against those schemas (the copies fmpy ships).
 
 use std::path::Path;
-use vibtable::component::Kind;
+use vibtable::companions::Kind;
 use vibtable::description::Xml;
-use vibtable::instance::variables::{self, Causality, VarType, Variable};
+use vibtable::table::variables::{self, Causality, VarType, Variable};
 
 const SSD: &str = "http://ssp-standard.org/SSP1/SystemStructureDescription";
 const SSC: &str = "http://ssp-standard.org/SSP1/SystemStructureCommon";

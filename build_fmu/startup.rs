@@ -5,7 +5,7 @@ use super::importer::{Library, Slave};
 use std::fmt::Write as _;
 use vibtable::analysis::Series;
 use vibtable::fmi2::types::Fmi2Status;
-use vibtable::instance::variables::{self, guid};
+use vibtable::table::variables::{self, guid};
 
 /// Names of the Real variables recorded, in CSV column order after time.
 pub const RECORDED: [&str; 18] = [

@@ -17,7 +17,7 @@ mod importer;
 use importer::{built_library_near, Library, Slave};
 use std::time::Instant;
 use vibtable::fmi2::types::Fmi2Status;
-use vibtable::instance::variables::{by_name, guid};
+use vibtable::table::variables::{by_name, guid};
 
 fn run(lib: &Library, step: f64, interpolate: bool) -> (i32, i32, f64, f64) {
     let s = Slave::instantiate(lib, "cost", guid(), false).expect("instantiate");

@@ -43,10 +43,10 @@ use std::ffi::{c_int, c_long, c_void};
 use std::hint::black_box;
 use std::time::Instant;
 use vibtable::fmi2::types::Fmi2Status;
-use vibtable::instance::variables::{by_name, guid};
 use vibtable::model::{idx, Inputs, Jacobian, State, VibrationTable, N_STATES};
 use vibtable::simulation::{tolerances, Plant, SolverSettings, NOMINALS};
 use vibtable::solver::{Factorisation, FullLu, OdeSystem, Rosenbrock, SecondOrder};
+use vibtable::table::variables::{by_name, guid};
 
 /// The output grid every method answers on.
 const DT: f64 = 0.01;

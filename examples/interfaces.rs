@@ -24,7 +24,7 @@ use common::importer::{built_library_near, Library, Slave};
 use std::time::Instant;
 use vibtable::fmi2::types::{Fmi2Status, FMI2_MODEL_EXCHANGE};
 use vibtable::fmi3::types::Fmi3Status;
-use vibtable::instance::variables::{by_name, guid};
+use vibtable::table::variables::{by_name, guid};
 
 const OUTPUTS: [&str; 10] = ["x1", "y1", "phi1", "phi2", "phi3", "phi2_dot", "M", "y1_ddot", "F_found_y", "P_motor"];
 const REPEATS: usize = 6;

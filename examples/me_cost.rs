@@ -29,8 +29,8 @@ use common::fmi3::{Handle, Instance3};
 use common::importer::{built_library_near, Library, Slave};
 use vibtable::fmi2::types::{Fmi2Status, FMI2_MODEL_EXCHANGE};
 use vibtable::fmi3::types::Fmi3Status;
-use vibtable::instance::variables::{by_name, guid};
 use vibtable::model::{Inputs, Params, State, VibrationTable, N_STATES, STATE_NAMES};
+use vibtable::table::variables::{by_name, guid};
 
 /// 1000 states of the start-up, one per millisecond.
 fn trajectory(lib: &Library) -> Vec<[f64; N_STATES]> {

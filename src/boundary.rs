@@ -4,9 +4,9 @@
 //! states with their handles. Together with `fmi2/functions.rs` and `fmi3/functions.rs` this is
 //! the only place of the crate with `unsafe` code.
 
-use crate::component::Companion;
-use crate::instance::{refuse, Answer, Api, Refusal};
-use crate::instance::{Instance, Saved, Status};
+use crate::companions::{Companion, Kind, KINDS};
+use crate::instance::{refuse, Answer, Core, Instance, Refusal, Saved, Saves, Snapshot, Status};
+use crate::table::Table;
 use std::collections::{HashMap, HashSet};
 use std::ffi::{c_char, c_void, CStr, CString};
 use std::hash::{BuildHasherDefault, Hasher};
@@ -75,42 +75,46 @@ fn is_registered(c: Handle) -> bool {
 
 /// An instance as the importer holds it: the vibration table or one of its companions (the same
 /// library answers every model identifier of the plant; fmiXInstantiate picks the model by the
-/// GUID / instantiation token of the archive it was loaded from).
+/// GUID / instantiation token of the archive it was loaded from). Both run the one generic
+/// instance; the enum only says which model's copy of it.
 #[allow(clippy::large_enum_variant)] // boxed once per instance; a second box would cost every call
 pub enum Live {
-    Table(Instance),
-    Companion(Companion),
+    Table(Instance<Table>),
+    Companion(Instance<Companion>),
 }
 
 impl Live {
-    /// Name, interface and logger, whichever model.
-    pub fn core(&self) -> &crate::instance::Core {
+    /// Name, standard and logger, whichever model.
+    pub fn core(&self) -> &Core {
         match self {
             Live::Table(i) => &i.core,
             Live::Companion(i) => &i.core,
         }
     }
 
+    /// The call-sequence state, whichever model.
+    #[cfg(test)]
+    pub fn state(&self) -> u32 {
+        match self {
+            Live::Table(i) => i.now.state,
+            Live::Companion(i) => i.now.state,
+        }
+    }
+
     /// The instance of the model whose GUID (FMI 3.0: instantiation token) is `guid`: the table
     /// or one of its companions; the refusal, with the core to log it through, for any other.
-    pub fn for_guid(
-        guid: &str,
-        core: crate::instance::Core,
-        model_exchange: bool,
-    ) -> Result<Live, (crate::instance::Core, String)> {
-        if guid == crate::instance::variables::guid() {
-            return Ok(Live::Table(Instance::with_core(core, model_exchange)));
+    pub fn for_guid(guid: &str, core: Core, model_exchange: bool) -> Result<Live, (Core, String)> {
+        use crate::table::variables;
+        if guid == variables::guid() {
+            return Ok(Live::Table(Instance::new(core, Table::default(), model_exchange)));
         }
-        match crate::component::Kind::by_guid(guid) {
-            Some(kind) => Ok(Live::Companion(Companion::with_core(kind, core, model_exchange))),
+        match Kind::by_guid(guid) {
+            Some(kind) => Ok(Live::Companion(Instance::new(core, Companion::new(kind), model_exchange))),
             None => {
-                let known: Vec<String> = std::iter::once(format!(
-                    "{} {}",
-                    crate::instance::variables::MODEL_IDENTIFIER,
-                    crate::instance::variables::guid()
-                ))
-                .chain(crate::component::KINDS.iter().map(|k| format!("{} {}", k.model().identifier(), k.guid())))
-                .collect();
+                let known: Vec<String> =
+                    std::iter::once(format!("{} {}", variables::MODEL_IDENTIFIER, variables::guid()))
+                        .chain(KINDS.iter().map(|k| format!("{} {}", k.model().identifier(), k.guid())))
+                        .collect();
                 let message =
                     format!("{guid} does not match the GUID of any model of this library ({})", known.join(", "));
                 Err((core, message))
@@ -119,35 +123,19 @@ impl Live {
     }
 }
 
-/// What the guarded entry needs of an instance of any model: its call log, its call-sequence
-/// check, its refusal log, and the all-or-nothing undo.
-pub trait Guarded {
-    /// Name, interface and logger.
-    fn core(&self) -> &crate::instance::Core;
-    fn check_state(&self, function: &str, mask: u32) -> Answer;
-    fn log_call(&self, message: impl FnOnce() -> String) {
-        self.core().log_call(message);
+/// A standard's rules for a call that did not succeed: the status it answers and what becomes
+/// of the instance (undone to `before`, or, for a failed step, the standard's own state). The
+/// message may grow by what the standard tells the importer to do next.
+pub trait Standard {
+    fn settle<M: Saves>(instance: &mut Instance<M>, before: Option<Snapshot<M>>, refusal: &mut Refusal) -> Status;
+}
+
+/// Undo a refused call: put the instance back where it was before (a call that refuses before it
+/// changes anything keeps no copy, and needs none).
+pub fn undo<M: Saves>(instance: &mut Instance<M>, before: Option<Snapshot<M>>) {
+    if let Some(before) = before {
+        instance.rollback(before);
     }
-    fn log(&self, status: Status, category: &str, message: &str) {
-        self.core().log(status, category, message);
-    }
-    fn log_refusal(&self, function: &str, refusal: &Refusal) {
-        self.core().log_refusal(function, refusal);
-    }
-    fn api(&self) -> Api {
-        self.core().api
-    }
-    /// Keep what a refused call must give back (and drop whatever a call may make stale).
-    fn checkpoint(&mut self) -> Saved;
-    fn rollback(&mut self, saved: Saved);
-    /// A panic in a body: nothing but fmiXFreeInstance is allowed any more.
-    fn make_fatal(&mut self);
-    /// The whole state for fmiXGetFMUState.
-    fn save(&self) -> Saved;
-    /// fmiXSetFMUState: refused (nothing changed) when the state cannot be this instance's.
-    fn restore(&mut self, saved: &Saved) -> Answer;
-    /// fmiXDeSerializeFMUState's parse, for this instance's model.
-    fn deserialize(&self, bytes: &[u8]) -> Answer<Saved>;
 }
 
 /// Hand a new instance to the importer.
@@ -174,111 +162,90 @@ pub fn free(c: Handle, function: &str) {
     }
 }
 
-/// Run `body` on the instance behind `c` if the call is allowed in its state:
-/// `with_instance!(c, function, mask, args, |inst| body)`. `args` describes the call's
-/// arguments for category logCalls: `format_args!` only records references, so a call costs
-/// nothing extra while the category is off. The answer converts into the caller's status type
-/// (fmi2Status, fmi3Status). The body is compiled once for each kind of instance ([`Live`]), so
-/// each runs statically dispatched, as fast as if it were the only model.
-macro_rules! with_instance {
-    ($($call:tt)*) => {
-        $crate::boundary::dispatch_with!($crate::boundary::Entry::Any, $($call)*)
-    };
-}
-pub(crate) use with_instance;
-
-/// The expansion both entries share: the body once per kind of instance.
+/// Run `body` on the instance behind `c` if the call is allowed in its state, under the rules
+/// of standard `S` (a [`Standard`]): `dispatch_with!(S, entry, c, function, mask, args, |inst|
+/// body)`. Each C boundary wraps it as its own `with_instance!` and `with_instance_checked_first!`.
+/// `args` describes the call's arguments for category logCalls: `format_args!` only records
+/// references, so a call costs nothing extra while the category is off. The answer converts into
+/// the caller's status type (fmi2Status, fmi3Status). The body is written once against the
+/// generic [`Instance`] and compiled for each model type, so each runs statically dispatched.
 macro_rules! dispatch_with {
-    ($entry:expr, $c:expr, $function:expr, $mask:expr, $args:expr, |$inst:pat_param| $body:expr $(,)?) => {
-        $crate::boundary::dispatch(
+    ($standard:ty, $entry:expr, $c:expr, $function:expr, $mask:expr, $args:expr, |$inst:pat_param| $body:expr $(,)?) => {
+        $crate::boundary::dispatch::<$standard, _>(
             $c,
             $function,
             $mask,
             $args,
             $entry,
-            |$inst: &mut $crate::instance::Instance| $body,
-            |$inst: &mut $crate::component::Companion| $body,
+            |$inst: &mut $crate::instance::Instance<$crate::table::Table>| $body,
+            |$inst: &mut $crate::instance::Instance<$crate::companions::Companion>| $body,
         )
     };
 }
 pub(crate) use dispatch_with;
 
-/// As [`with_instance!`], for a body that refuses before it changes anything (it checks all its
-/// arguments first) and changes neither the parameters nor the inputs: Model Exchange's
-/// per-evaluation calls (set time, set states, get states or derivatives), which a tool's own
-/// solver makes for every f, and the getters, which a master calls after every step. Such a call
-/// needs no copy of the instance to undo a refusal, and keeps the instance's cached derivatives,
-/// which every other call drops (issue 21).
-macro_rules! with_instance_checked_first {
-    ($($call:tt)*) => {
-        $crate::boundary::dispatch_with!($crate::boundary::Entry::RefusesBeforeChanging, $($call)*)
-    };
-}
-pub(crate) use with_instance_checked_first;
-
-/// The entry behind [`with_instance!`]: the pointer check, then the body for the instance's
-/// model.
+/// The entry behind `dispatch_with!`: the pointer check, then the body for the instance's model.
 #[inline(always)]
-pub fn dispatch<S: From<Status>>(
+pub fn dispatch<S: Standard, R: From<Status>>(
     c: Handle,
     function: &str,
     mask: u32,
     args: std::fmt::Arguments,
     entry: Entry,
-    table: impl FnOnce(&mut Instance) -> Answer,
-    companion: impl FnOnce(&mut Companion) -> Answer,
-) -> S {
+    table: impl FnOnce(&mut Instance<Table>) -> Answer,
+    companion: impl FnOnce(&mut Instance<Companion>) -> Answer,
+) -> R {
     if !is_live(c) {
         // No instance, so no logger to tell: the status is all we can give.
-        return S::from(Status::Error);
+        return R::from(Status::Error);
     }
     // SAFETY: `c` is in the registry, so it is a live `Box<Live>` made by an instantiate
     // function; the importer uses each instance from one thread at a time (FMI 2.0.4 section
     // 2.1.5, FMI 3.0.2 section 2.2.4).
     let live = unsafe { &mut *(c as *mut Live) };
-    S::from(match live {
-        Live::Table(instance) => guarded(instance, function, mask, args, entry, table),
-        Live::Companion(instance) => guarded(instance, function, mask, args, entry, companion),
+    R::from(match live {
+        Live::Table(instance) => guarded::<S, _>(instance, function, mask, args, entry, table),
+        Live::Companion(instance) => guarded::<S, _>(instance, function, mask, args, entry, companion),
     })
 }
 
+/// Which calls keep a copy of the instance to undo a refusal.
 #[derive(PartialEq)]
 pub enum Entry {
     Any,
+    /// A body that refuses before it changes anything (it checks all its arguments first) and
+    /// changes neither the parameters nor the inputs: Model Exchange's per-evaluation calls (set
+    /// time, set states, get states or derivatives), which a tool's own solver makes for every
+    /// f, and the getters, which a master calls after every step. Such a call needs no copy of
+    /// the instance to undo a refusal, and keeps the instance's cached derivatives, which every
+    /// other call drops (issue 21).
     RefusesBeforeChanging,
 }
 
 #[inline(always)]
-fn guarded<T: Guarded>(
-    instance: &mut T,
+fn guarded<S: Standard, M: Saves>(
+    instance: &mut Instance<M>,
     function: &str,
     mask: u32,
     args: std::fmt::Arguments,
     entry: Entry,
-    body: impl FnOnce(&mut T) -> Answer,
+    body: impl FnOnce(&mut Instance<M>) -> Answer,
 ) -> Status {
-    instance.log_call(|| format!("{function}({args})"));
+    instance.core.log_call(|| format!("{function}({args})"));
     if let Err(refusal) = instance.check_state(function, mask) {
-        instance.log_refusal(function, &refusal);
-        return refusal.status;
+        instance.core.log_status(function, Status::Error, &refusal.message);
+        return Status::Error;
     }
-    // A refused call changes nothing: whatever the body did to the instance's state before it
-    // found the reason to refuse is undone here, for every function at once. FMI 3.0's Discard
-    // means the same ("the FMU is in the same state as before the call", FMI 3.0.2 section
-    // 2.2.3); FMI 2.0's does not: a failed FMI 2.0 step moves to Step Failed on purpose.
-    // Any other call may change what the derivatives depend on (parameters, inputs, the whole
-    // state through fmiXSetFMUState): the checkpoint drops cached derivatives.
+    // A refused call changes nothing unless its standard says otherwise (FMI 2.0's failed step
+    // moves to Step Failed): whatever the body did before it found the reason to refuse is
+    // undone by the standard's `settle`, for every function at once.
     let before = (entry == Entry::Any).then(|| instance.checkpoint());
     match catch_unwind(AssertUnwindSafe(|| body(&mut *instance))) {
         Ok(Ok(())) => Status::Ok,
-        Ok(Err(refusal)) => {
-            let undone =
-                refusal.status == Status::Error || (refusal.status == Status::Discard && instance.api() == Api::Fmi3);
-            if let (true, Some(before)) = (undone, before) {
-                instance.rollback(before);
-            }
-            instance.log_refusal(function, &refusal);
-            refusal.status
+        Ok(Err(mut refusal)) => {
+            let status = S::settle(instance, before, &mut refusal);
+            instance.core.log_status(function, status, &refusal.message);
+            status
         }
         Err(panic) => {
             let what = panic
@@ -287,7 +254,7 @@ fn guarded<T: Guarded>(
                 .or_else(|| panic.downcast_ref::<String>().cloned())
                 .unwrap_or_else(|| "unknown panic".into());
             instance.make_fatal();
-            instance.log(Status::Fatal, "logStatusError", &format!("{function}: internal error: {what}"));
+            instance.core.log(Status::Fatal, "logStatusError", &format!("{function}: internal error: {what}"));
             Status::Fatal
         }
     }
@@ -461,7 +428,7 @@ unsafe fn slot<'a>(slot: *mut *mut c_void) -> Slot<'a> {
 
 /// The live state `handle` of instance `owner`, for a handle passed where its address belongs;
 /// the warning that tolerates the mistake names `function`'s argument as the standard has it.
-fn own_handle(inst: &impl Guarded, owner: Handle, handle: usize, function: &str, done: &str) -> Answer {
+fn own_handle<M: Saves>(inst: &Instance<M>, owner: Handle, handle: usize, function: &str, done: &str) -> Answer {
     let known = states_registry(|r| r.live.get(&handle).map(|(state_owner, _)| *state_owner == owner as usize));
     match known {
         None => refuse(format!(
@@ -473,7 +440,7 @@ fn own_handle(inst: &impl Guarded, owner: Handle, handle: usize, function: &str,
              and the state belongs to another instance: nothing done"
         )),
         Some(true) => {
-            inst.log(
+            inst.core.log(
                 Status::Warning,
                 "logStatusWarning",
                 &format!(
@@ -491,7 +458,7 @@ fn own_handle(inst: &impl Guarded, owner: Handle, handle: usize, function: &str,
 ///
 /// # Safety
 /// `slot` is null, a state handle, or points to a state slot.
-pub unsafe fn get_state(c: Handle, inst: &impl Guarded, slot: *mut *mut c_void, function: &str) -> Answer {
+pub unsafe fn get_state<M: Saves>(c: Handle, inst: &Instance<M>, slot: *mut *mut c_void, function: &str) -> Answer {
     if slot.is_null() {
         return null_argument("FMUState");
     }
@@ -505,9 +472,9 @@ pub unsafe fn get_state(c: Handle, inst: &impl Guarded, slot: *mut *mut c_void, 
 ///
 /// # Safety
 /// As for [`slot`].
-unsafe fn store_in_slot(
+unsafe fn store_in_slot<M: Saves>(
     c: Handle,
-    inst: &impl Guarded,
+    inst: &Instance<M>,
     slot: *mut *mut c_void,
     snapshot: Saved,
     function: &str,
@@ -523,16 +490,18 @@ unsafe fn store_in_slot(
     Ok(())
 }
 
-/// fmiXSetFMUState.
-pub fn set_state(inst: &mut impl Guarded, handle: *mut c_void) -> Answer {
-    inst.restore(&saved(handle)?)
+/// fmiXSetFMUState; `admit` refuses a state the standard cannot restore.
+pub fn set_state<M: Saves>(inst: &mut Instance<M>, handle: *mut c_void, admit: impl Fn(&Saved) -> Answer) -> Answer {
+    let saved = saved(handle)?;
+    admit(&saved)?;
+    inst.restore(&saved)
 }
 
 /// fmiXFreeFMUState.
 ///
 /// # Safety
 /// `slot` is null, a state handle, or points to a state slot.
-pub unsafe fn free_state(c: Handle, inst: &impl Guarded, slot: *mut *mut c_void, function: &str) -> Answer {
+pub unsafe fn free_state<M: Saves>(c: Handle, inst: &Instance<M>, slot: *mut *mut c_void, function: &str) -> Answer {
     if slot.is_null() {
         return null_argument("FMUState");
     }
@@ -598,9 +567,9 @@ pub unsafe fn serialize_state(handle: *mut c_void, bytes: *mut u8, size: usize, 
 /// # Safety
 /// `bytes` points to `size` bytes when not null; `slot` is null, a state handle, or points to a
 /// state slot.
-pub unsafe fn deserialize_state(
+pub unsafe fn deserialize_state<M: Saves>(
     c: Handle,
-    inst: &impl Guarded,
+    inst: &Instance<M>,
     bytes: *const u8,
     size: usize,
     slot: *mut *mut c_void,

@@ -1,9 +1,9 @@
 //! modelDescription.xml, rendered from the table of variables.
 
-use crate::component::{self, Kind};
-use crate::instance::variables::{self, Binding, Causality, Derived, Initial, InputId, VarType, Variable};
+use crate::companions::{self, Kind};
 use crate::instance::LOG_CATEGORIES;
 use crate::model::{idx, Inputs, Params, State, VibrationTable, N_INPUTS, N_STATES};
+use crate::table::variables::{self, Binding, Causality, Derived, Initial, InputId, VarType, Variable};
 use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, Event};
 use quick_xml::Writer;
 
@@ -407,7 +407,7 @@ fn component_doc(kind: Kind) -> Doc<'static> {
     let points = model.generic_points();
     let n = model.states().len();
     // The unknowns' values at a point: every state derivative, then every computed output.
-    let evaluate = |v: &component::Values, y: &component::CState| -> Vec<f64> {
+    let evaluate = |v: &companions::Values, y: &companions::CState| -> Vec<f64> {
         let d = model.derivatives(v, y);
         let o = model.output_values(0.5, v, y);
         d.iter().take(n).chain(o.iter().take(model.outputs().len())).copied().collect()
@@ -490,7 +490,7 @@ fn component_doc(kind: Kind) -> Doc<'static> {
         outputs,
         derivatives,
         initial_unknowns,
-        experiment: (stop, component::DEFAULT_TOLERANCE, step),
+        experiment: (stop, companions::DEFAULT_TOLERANCE, step),
         time: Variable { vr: kind.time_vr(), ..variables::FMI3_TIME.clone() },
         table: false,
     }
@@ -818,7 +818,7 @@ pub fn book_variables_page() -> String {
          adds `time`). Units are the XML's unit names.\n\n## VibrationTable\n\n",
     );
     out += &variables_table(variables::variables());
-    for kind in crate::component::KINDS {
+    for kind in crate::companions::KINDS {
         let model = kind.model();
         out += &format!("\n## {}\n\n{}\n\n", model.identifier(), model.description());
         out += &variables_table(kind.variables());
@@ -852,7 +852,7 @@ mod tests {
 
     #[test]
     fn committed_companion_descriptions_are_current() {
-        for kind in crate::component::KINDS {
+        for kind in crate::companions::KINDS {
             let opts = RenderOptions { model_identifier: kind.model().identifier(), generated_at: None };
             for (fmi3, xml) in [(false, render_component(kind, &opts)), (true, render_component_fmi3(kind, &opts))] {
                 let path = committed_component_path(kind, fmi3);
@@ -877,7 +877,7 @@ mod tests {
 
     #[test]
     fn every_unit_has_a_definition() {
-        let companions = crate::component::KINDS.iter().flat_map(|k| k.variables());
+        let companions = crate::companions::KINDS.iter().flat_map(|k| k.variables());
         for v in variables::variables().iter().chain(companions).filter(|v| v.ty == VarType::Real) {
             assert!(base_unit(v.unit).is_some(), "{}: unit {}", v.name, v.unit);
         }

@@ -38,7 +38,8 @@
 
 pub mod analysis;
 mod boundary;
-pub mod component;
+pub mod companions;
+pub mod contract;
 pub mod description;
 pub mod docs;
 pub mod fmi2;
@@ -48,3 +49,4 @@ pub mod math;
 pub mod model;
 pub mod simulation;
 pub mod solver;
+pub mod table;

@@ -9,8 +9,8 @@ use common::*;
 use std::ffi::CStr;
 use vibtable::analysis::Figures;
 use vibtable::fmi2::types::{Fmi2Status, FMI2_COSIMULATION, FMI2_MODEL_EXCHANGE};
-use vibtable::instance::variables::guid;
 use vibtable::model::{Inputs, Params, State, VibrationTable};
+use vibtable::table::variables::guid;
 
 /// Under valgrind (scripts/valgrind_c_abi.sh) the long numerical runs are left out: they go
 /// through the same few C calls as the short tests thousands of times, which memcheck makes

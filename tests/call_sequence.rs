@@ -13,7 +13,7 @@ use std::ffi::c_int;
 use std::ptr::{null, null_mut};
 use vibtable::fmi2::types::*;
 use vibtable::instance::states;
-use vibtable::instance::variables::guid;
+use vibtable::table::variables::guid;
 
 type Call = fn(Fmi2Component) -> Fmi2Status;
 
@@ -215,7 +215,7 @@ fn in_state(fmu_type: c_int, state: u32) -> Slave<'static> {
     }
     if state == states::STEP_FAILED {
         // A shaft speed whose square overflows: the first step is discarded.
-        ok(s.set_real(&[vr("phi2_dot")], &[1e160]));
+        ok(s.set_real(&[vr("phi2_dot")], &[1e100]));
     }
     ok(s.setup_experiment(None, 0.0, None));
     ok(s.enter_initialization_mode());

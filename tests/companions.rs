@@ -7,7 +7,7 @@ mod common;
 
 use common::importer::Slave;
 use common::library;
-use vibtable::component::Kind;
+use vibtable::companions::Kind;
 use vibtable::fmi2::types::{Fmi2Status, FMI2_MODEL_EXCHANGE};
 
 fn vr(kind: Kind, name: &str) -> u32 {
@@ -236,9 +236,10 @@ fn bad_values_are_refused_with_a_reason_and_change_nothing() {
     assert_eq!(s.do_step(0.03, 0.01), Fmi2Status::Error);
     assert!(s.last_message().contains("stator flux ratio"), "{}", s.last_message());
     assert_eq!(s.serialized_state().unwrap(), pending);
-    assert_eq!(s.set_real(&[omega0], &[0.0]), Fmi2Status::Ok);
-    assert_eq!(s.do_step(0.03, 0.01), Fmi2Status::Error);
-    assert!(s.last_message().contains("must be positive"), "{}", s.last_message());
+    // omega0 = 0 would make the flux ratio, and so the torque, infinite: refused where it is set.
+    assert_eq!(s.set_real(&[omega0], &[0.0]), Fmi2Status::Error);
+    assert!(s.last_message().contains("not finite"), "{}", s.last_message());
+    assert_eq!(s.serialized_state().unwrap(), pending);
     assert_eq!(s.set_real(&[u, omega0], &[1.0, 314.0]), Fmi2Status::Ok);
     assert_eq!(s.do_step(0.03, 0.01), Fmi2Status::Ok);
     let before = s.serialized_state().unwrap();
@@ -281,7 +282,7 @@ fn fmu_states_restore_into_their_own_model_and_go_on_bit_for_bit() {
 
 #[test]
 fn each_companion_answers_only_its_own_guid_and_tells_the_others() {
-    for kind in vibtable::component::KINDS {
+    for kind in vibtable::companions::KINDS {
         assert!(Slave::instantiate(library(), "ok", kind.guid(), false).is_ok());
     }
     let err = Slave::instantiate(library(), "x", "{00000000-0000-0000-0000-000000000000}", false).err().unwrap();

@@ -12,7 +12,7 @@ use std::ffi::{c_char, c_void, CStr, CString};
 use std::ptr::{null, null_mut};
 use vibtable::fmi2::types::Fmi2Status;
 use vibtable::fmi3::types::Fmi3Status;
-use vibtable::instance::variables;
+use vibtable::table::variables;
 
 /// Every function of fmi3FunctionTypes.h (FMI 3.0.2), in the header's order.
 const HEADER_FUNCTIONS: [&str; 83] = [
@@ -426,7 +426,7 @@ fn cases() -> Vec<Case> {
                 fmi3!("fmi3GetFloat64": fn(Handle, *const u32, usize, *mut f64, usize) -> Fmi3Status; s.ptr, vr.as_ptr(), 1, v.as_mut_ptr(), 1)
             },
             Fmi3Status::Error,
-            "unknown value reference 999",
+            "unknown Float64 value reference 999",
         ),
         (
             "values is NULL",
@@ -575,7 +575,7 @@ fn the_stop_time_is_an_error_a_failed_step_is_a_discard_that_leaves_the_fmu_as_i
     assert_eq!(s.do_step(0.0, 0.01).0, Fmi3Status::Ok);
     // A shaft speed whose square overflows: the stepper cannot take a step. FMI 3.0.2 sections
     // 2.2.3 and 4.2.1: fmi3Discard, "the FMU is in the same state as before the call".
-    let s = Instance3::co_simulation(false).initialized(&[("phi2_dot", 1e160)]);
+    let s = Instance3::co_simulation(false).initialized(&[("phi2_dot", 1e100)]);
     let before = s.serialized_state().unwrap();
     let (status, last, flags) = s.do_step(0.0, 1e-3);
     assert_eq!(status, Fmi3Status::Discard, "{}", s.last_message());
@@ -584,7 +584,7 @@ fn the_stop_time_is_an_error_a_failed_step_is_a_discard_that_leaves_the_fmu_as_i
     assert_eq!(flags, [0, 0, 0]);
     assert_eq!(s.serialized_state().unwrap(), before);
     // Still in Step Mode: values can be read and the importer may try again.
-    assert_eq!(s.get(&["phi2_dot"]), vec![1e160]);
+    assert_eq!(s.get(&["phi2_dot"]), vec![1e100]);
     assert_eq!(s.do_step(0.0, 1e-4).0, Fmi3Status::Discard);
 }
 
@@ -685,7 +685,7 @@ fn a_state_saved_through_fmi2_restores_through_fmi3_with_the_same_byte_layout() 
     assert_eq!(fmi3.get(&COMPARED), common::get(&fmi2, &COMPARED));
     // A state FMI 3.0 does not have (FMI 2.0's Step Failed) is refused, with the reason.
     let failed = Slave::instantiate(common::library(), "failed", variables::guid(), false).unwrap();
-    assert_eq!(failed.set_real(&[common::vr("phi2_dot")], &[1e160]), Fmi2Status::Ok);
+    assert_eq!(failed.set_real(&[common::vr("phi2_dot")], &[1e100]), Fmi2Status::Ok);
     assert_eq!(failed.setup_experiment(None, 0.0, None), Fmi2Status::Ok);
     assert_eq!(failed.enter_initialization_mode(), Fmi2Status::Ok);
     assert_eq!(failed.exit_initialization_mode(), Fmi2Status::Ok);

@@ -32,8 +32,8 @@ use std::ffi::{c_char, c_void};
 use std::ptr::null_mut;
 use vibtable::fmi2::types::{Fmi2FmuState, Fmi2Status, FMI2_MODEL_EXCHANGE};
 use vibtable::fmi3::types::Fmi3Status;
-use vibtable::instance::variables::guid;
 use vibtable::model::{N_STATES, STATE_NAMES};
+use vibtable::table::variables::guid;
 
 /// The communication step and the save time: powers of two, so that the restarted run's
 /// communication points (fmusim computes start + k h) are the very numbers of the uninterrupted

@@ -34,16 +34,17 @@ fn save(s: &Slave) -> Fmi2FmuState {
 
 #[test]
 fn stepper_failure_answers_discard_with_last_successful_time() {
-    // Initial shaft speed 1e160 rad/s: omega^2 overflows, f(y) is not finite at the first step.
-    let s = initialized(&[("phi2_dot", 1e160)], None);
+    // Initial shaft speed 1e100 rad/s: every output is still finite (so the start value is
+    // taken), but no step size meets the tolerance at the first step.
+    let s = initialized(&[("phi2_dot", 1e100)], None);
     assert_eq!(s.do_step(0.0, 0.01), Fmi2Status::Discard);
-    assert!(s.last_message().contains("non-finite"), "{}", s.last_message());
+    assert!(s.last_message().contains("step size underflow"), "{}", s.last_message());
     assert_eq!(real_status(&s, FMI2_LAST_SUCCESSFUL_TIME), (Fmi2Status::Ok, 0.0));
     assert_eq!(terminated_status(&s), (Fmi2Status::Ok, FMI2_TRUE));
     // StepFailed: no further DoStep, but outputs and termination are allowed.
     assert_eq!(s.do_step(0.0, 0.01), Fmi2Status::Error);
     assert!(s.last_message().contains("StepFailed"));
-    assert_eq!(get(&s, &["phi2_dot"])[0], 1e160);
+    assert_eq!(get(&s, &["phi2_dot"])[0], 1e100);
     assert_eq!(s.terminate(), Fmi2Status::Ok);
 }
 
@@ -70,13 +71,12 @@ fn after_a_discard_the_master_restores_an_earlier_state_and_goes_on() {
         let snap = vibtable::instance::Snapshot {
             state: vibtable::instance::states::STEP_COMPLETE,
             tolerance_param: 1e-6,
-            method: 0,
             experiment: vibtable::instance::Experiment { tolerance: None, start_time: 0.0, stop_time: None },
-            sim,
             terminate_requested: false,
             model_exchange: false,
+            model: vibtable::table::Table { sim, method: 0 },
         };
-        vibtable::instance::serialize::serialize(&snap)
+        vibtable::instance::saved::table::serialize(&snap)
     };
     let mut st = null_mut();
     // SAFETY: bytes and slot valid; states freed once each.

@@ -9,7 +9,7 @@ use std::ffi::{c_int, CString};
 use std::ptr::{null, null_mut};
 use vibtable::fmi2::functions::*;
 use vibtable::fmi2::types::*;
-use vibtable::instance::variables::guid;
+use vibtable::table::variables::guid;
 
 #[path = "common/bytes.rs"]
 mod bytes;

@@ -9,7 +9,7 @@ use std::ffi::CString;
 use std::ptr::{null, null_mut};
 use vibtable::fmi3::functions::*;
 use vibtable::fmi3::types::*;
-use vibtable::instance::variables::guid;
+use vibtable::table::variables::guid;
 
 #[path = "common/bytes.rs"]
 mod bytes;

@@ -6,7 +6,7 @@
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
-use vibtable::instance::serialize::{deserialize, frame, serialize, FORMAT_VERSION};
+use vibtable::instance::saved::table::{deserialize, frame, serialize, FORMAT_VERSION};
 
 fuzz_target!(|data: &[u8]| {
     let Some((&mode, rest)) = data.split_first() else { return };

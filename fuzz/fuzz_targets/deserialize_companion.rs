@@ -6,8 +6,8 @@
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
-use vibtable::component::serialize::{deserialize, frame, serialize};
-use vibtable::component::KINDS;
+use vibtable::instance::saved::companion::{deserialize, frame, serialize};
+use vibtable::companions::KINDS;
 
 fuzz_target!(|data: &[u8]| {
     let Some((&mode, rest)) = data.split_first() else { return };

@@ -5,10 +5,9 @@
 //! fmi2Fatal and leaves the instance in the Fatal state.
 
 use super::types::*;
-use crate::boundary::{
-    self, null_argument, slice, slice_mut, string, with_instance, with_instance_checked_first, Shown,
-};
-use crate::instance::{refuse, states, Answer, Api, Core, LogSink, Refusal, Status};
+use super::{with_instance, with_instance_checked_first};
+use crate::boundary::{self, null_argument, slice, slice_mut, string, Shown};
+use crate::instance::{refuse, states, Answer, Core, LogSink, Refusal, Status};
 use std::ffi::{c_char, c_int};
 
 /// Which states each FMI 2.0 function may be called in. Taken from the state machine of the standard
@@ -97,7 +96,7 @@ pub unsafe extern "C" fn fmi2Instantiate(
         let model_exchange = fmu_type == FMI2_MODEL_EXCHANGE;
         let name_shown = name.clone().unwrap_or_else(|| "?".into());
         let sink = log_sink(&callbacks, &name_shown);
-        let core = Core::new(name_shown, Api::Fmi2, sink, logging_on != FMI2_FALSE);
+        let core = Core::new(name_shown, &super::DIALECT, sink, logging_on != FMI2_FALSE);
         let fail = |core: &Core, message: String| {
             core.log(Status::Error, "logStatusError", &format!("fmi2Instantiate: {message}"));
             std::ptr::null_mut()
@@ -354,7 +353,7 @@ pub unsafe extern "C" fn fmi2GetFMUstate(c: Fmi2Component, state: *mut Fmi2FmuSt
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SetFMUstate(c: Fmi2Component, state: Fmi2FmuState) -> Fmi2Status {
     with_instance!(c, "fmi2SetFMUstate", masks::FMU_STATE, format_args!("FMUstate = {state:?}"), |inst| {
-        boundary::set_state(inst, state)
+        boundary::set_state(inst, state, |_| Ok(()))
     })
 }
 
@@ -692,10 +691,10 @@ pub extern "C" fn fmi2CancelStep(c: Fmi2Component) -> Fmi2Status {
 }
 
 fn not_available<T>(kind: c_int) -> Answer<T> {
-    Err(Refusal {
-        status: Status::Discard,
-        message: format!("status kind {kind} is not available from this FMU (it never returns fmi2Pending)"),
-    })
+    Err(Refusal::new(
+        Status::Discard,
+        format!("status kind {kind} is not available from this FMU (it never returns fmi2Pending)"),
+    ))
 }
 
 /// # Safety
@@ -778,23 +777,23 @@ mod tests {
     /// call answers fmi2Fatal, the instance is in the Fatal state (FMI 2.0.4 section 2.1.3: only
     /// fmi2FreeInstance is allowed then) and frees cleanly. Every exported function goes through
     /// `with_instance`, so this is the path for all of them.
+    fn boom() -> Answer {
+        panic!("boom")
+    }
+
     #[test]
     fn a_panic_in_a_body_answers_fatal_and_leaves_only_free_instance() {
         let callbacks = Fmi2CallbackFunctions::none();
-        let guid = std::ffi::CString::new(crate::instance::variables::guid()).unwrap();
+        let guid = std::ffi::CString::new(crate::table::variables::guid()).unwrap();
         // SAFETY: valid C strings and callbacks that outlive the call.
         let c = unsafe {
             fmi2Instantiate(c"panics".as_ptr(), FMI2_COSIMULATION, guid.as_ptr(), std::ptr::null(), &callbacks, 0, 0)
         };
         assert!(!c.is_null());
-        let status: Fmi2Status =
-            with_instance!(c, "test", masks::SET_DEBUG_LOGGING, format_args!(""), |_| panic!("boom"));
+        let status: Fmi2Status = with_instance!(c, "test", masks::SET_DEBUG_LOGGING, format_args!(""), |_| boom());
         assert_eq!(status, Fmi2Status::Fatal);
         // SAFETY: c is live (in the registry) and used from this thread only.
-        let state = match unsafe { &*(c as *const boundary::Live) } {
-            boundary::Live::Table(i) => i.now.state,
-            boundary::Live::Companion(i) => i.now.state,
-        };
+        let state = unsafe { &*(c as *const boundary::Live) }.state();
         assert_eq!(state, states::FATAL);
         assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), Fmi2Status::Error);
         assert_eq!(fmi2Reset(c), Fmi2Status::Error);

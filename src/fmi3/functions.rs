@@ -8,10 +8,9 @@
 //! and the narrow numeric types) is answered with fmi3Error and a logged reason.
 
 use super::types::*;
-use crate::boundary::{
-    self, null_argument, slice, slice_mut, string, with_instance, with_instance_checked_first, Handle, Shown,
-};
-use crate::instance::{refuse, states, Answer, Api, Core, LogSink, Status};
+use super::{with_instance, with_instance_checked_first};
+use crate::boundary::{self, null_argument, slice, slice_mut, string, Handle, Shown};
+use crate::instance::{refuse, states, Answer, Core, LogSink, Status};
 use std::ffi::{c_char, c_int};
 
 /// Which states each FMI 3.0 function may be called in, from the standard's state machine
@@ -127,7 +126,7 @@ unsafe fn instantiate(
         let token = unsafe { string(instantiation_token) };
         let core = Core::new(
             name.clone().unwrap_or_else(|| "?".into()),
-            Api::Fmi3,
+            &super::DIALECT,
             log_sink(environment, log_message),
             flag(logging_on),
         );
@@ -626,7 +625,7 @@ pub unsafe extern "C" fn fmi3GetFMUState(instance: Fmi3Instance, state: *mut Fmi
 #[no_mangle]
 pub unsafe extern "C" fn fmi3SetFMUState(instance: Fmi3Instance, state: Fmi3FmuState) -> Fmi3Status {
     with_instance!(instance, "fmi3SetFMUState", masks::FMU_STATE, format_args!("FMUState = {state:?}"), |inst| {
-        boundary::set_state(inst, state)
+        boundary::set_state(inst, state, super::admit)
     })
 }
 

@@ -6,7 +6,7 @@ use std::ffi::{c_char, c_int, c_void, CStr, CString};
 use std::ptr::{null, null_mut};
 use std::sync::{Mutex, OnceLock};
 use vibtable::fmi3::types::Fmi3Status;
-use vibtable::instance::variables;
+use vibtable::table::variables;
 
 pub fn library3() -> &'static libloading::Library {
     static LIB: OnceLock<libloading::Library> = OnceLock::new();

@@ -4,7 +4,7 @@
 
 use std::sync::{OnceLock, RwLock, RwLockReadGuard, RwLockWriteGuard};
 use vibtable::fmi2::types::Fmi2Status;
-use vibtable::instance::variables::{self, guid};
+use vibtable::table::variables::{self, guid};
 pub mod fmi3;
 #[path = "../../build_fmu/importer.rs"]
 pub mod importer;

@@ -1,5 +1,4 @@
-//! A companion's serialized FMU state: the table's frame (`instance::serialize`) with the
-//! companions' own magic, and a payload that names the model first, so that a state restores
+//! A companion's serialized FMU state: the frame of [`super`] with the companions' own magic, and a payload that names the model first, so that a state restores
 //! only into an instance of the model that made it.
 //!
 //! ```text
@@ -9,18 +8,18 @@
 //!          counters (5 x u64)
 //! ```
 
-use super::{check_range, tolerances, CompanionSnapshot, Kind, KINDS};
-use crate::instance::serialize::{frame_with, restorable_state, unframe, Parse, Reader, Writer};
-use crate::instance::{states, Experiment};
+use super::{frame_with, restorable_state, unframe, Parse, Reader, Writer};
+use crate::companions::{check_range, tolerances, CState, Companion, Kind, DEFAULT_TOLERANCE, KINDS};
+use crate::instance::{states, Experiment, Snapshot};
 use crate::solver::{tableau, Rosenbrock};
 
 const MAGIC: &[u8; 8] = b"VTCOMPST";
 pub const FORMAT_VERSION: u32 = 1;
 
-pub fn serialize(s: &CompanionSnapshot) -> Vec<u8> {
-    let model = s.kind.model();
+pub fn serialize(s: &Snapshot<Companion>) -> Vec<u8> {
+    let model = s.model.kind.model();
     let mut w = Writer(Vec::with_capacity(512));
-    w.u8(s.kind as u8);
+    w.u8(s.model.kind as u8);
     w.u32(s.state);
     w.bool(s.terminate_requested);
     w.bool(s.model_exchange);
@@ -30,10 +29,10 @@ pub fn serialize(s: &CompanionSnapshot) -> Vec<u8> {
     w.f64(s.tolerance_param);
     let (np, nu, nx) = (model.parameters().len(), model.inputs().len(), model.states().len());
     w.u32(np as u32);
-    s.values.p[..np].iter().for_each(|&v| w.f64(v));
+    s.model.values.p[..np].iter().for_each(|&v| w.f64(v));
     w.u32(nu as u32);
-    s.values.u[..nu].iter().for_each(|&v| w.f64(v));
-    let integ = &s.integrator;
+    s.model.values.u[..nu].iter().for_each(|&v| w.f64(v));
+    let integ = &s.model.integrator;
     w.f64(integ.t);
     w.u32(nx as u32);
     integ.y.as_slice()[..nx].iter().for_each(|&v| w.f64(v));
@@ -57,7 +56,7 @@ pub fn frame(payload: &[u8]) -> Vec<u8> {
 }
 
 /// Parse and check bytes from [`serialize`] for an instance of model `kind`.
-pub fn deserialize(bytes: &[u8], kind: Kind) -> Result<CompanionSnapshot, String> {
+pub fn deserialize(bytes: &[u8], kind: Kind) -> Result<Snapshot<Companion>, String> {
     let (_, payload) = unframe(bytes, MAGIC, FORMAT_VERSION..=FORMAT_VERSION)?;
     let mut r = Reader { bytes: payload, pos: 0 };
     let saved_kind = r.u8()? as usize;
@@ -70,7 +69,7 @@ pub fn deserialize(bytes: &[u8], kind: Kind) -> Result<CompanionSnapshot, String
         ));
     }
     let model = kind.model();
-    let mut s = CompanionSnapshot::fresh(kind, false);
+    let mut s = Snapshot::fresh(Companion::new(kind), false);
     s.state = restorable_state(r.u32()?)?;
     s.terminate_requested = r.bool()?;
     s.model_exchange = r.bool()?;
@@ -87,20 +86,20 @@ pub fn deserialize(bytes: &[u8], kind: Kind) -> Result<CompanionSnapshot, String
     }
     count(&mut r, "parameters", model.parameters().len())?;
     for (k, q) in model.parameters().iter().enumerate() {
-        s.values.p[k] = r.f64()?;
-        check_range(q, s.values.p[k])?;
+        s.model.values.p[k] = r.f64()?;
+        check_range(q, s.model.values.p[k])?;
     }
     count(&mut r, "inputs", model.inputs().len())?;
     for (k, q) in model.inputs().iter().enumerate() {
-        s.values.u[k] = r.f64()?;
-        check_range(q, s.values.u[k])?;
+        s.model.values.u[k] = r.f64()?;
+        check_range(q, s.model.values.u[k])?;
     }
     if s.state & (states::INSTANTIATED | states::INITIALIZATION_MODE) == 0 {
-        model.check(&s.values)?;
+        model.check(&s.model.values)?;
     }
     let t = r.f64()?;
     count(&mut r, "states", model.states().len())?;
-    let mut y = super::CState::zeros();
+    let mut y = CState::zeros();
     for v in y.iter_mut().take(model.states().len()) {
         *v = r.f64()?;
     }
@@ -125,7 +124,7 @@ pub fn deserialize(bytes: &[u8], kind: Kind) -> Result<CompanionSnapshot, String
     // The stepper's weights as the instance had them: the default until initialization ends
     // (fresh), then from the experiment's tolerance or the parameter (exit_initialization_mode).
     let tolerance = if s.state & (states::INSTANTIATED | states::INITIALIZATION_MODE) != 0 {
-        super::DEFAULT_TOLERANCE
+        DEFAULT_TOLERANCE
     } else {
         s.experiment.tolerance.unwrap_or(s.tolerance_param)
     };
@@ -134,19 +133,19 @@ pub fn deserialize(bytes: &[u8], kind: Kind) -> Result<CompanionSnapshot, String
     integrator.h_max = h_max;
     integrator.last_accepted = last_h.map(|h| (h, last_err));
     integrator.stats = stats;
-    s.integrator = integrator;
+    s.model.integrator = integrator;
     Ok(s)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::component::{Companion, KINDS};
-    use crate::instance::Api;
+    use crate::instance::{Core, Instance};
 
     /// A companion of `kind` initialized and stepped: a state with a history.
-    fn running(kind: Kind) -> CompanionSnapshot {
-        let mut c = Companion::new(kind, "s".into(), Api::Fmi2, None, false, false);
+    fn running(kind: Kind) -> Snapshot<Companion> {
+        let mut c =
+            Instance::new(Core::new("s".into(), &crate::fmi2::DIALECT, None, false), Companion::new(kind), false);
         assert!(c.enter_initialization_mode().is_ok() && c.exit_initialization_mode().is_ok());
         for k in 0..3 {
             assert!(c.do_step(k as f64 * 0.01, 0.01).is_ok());

@@ -14,7 +14,7 @@
 //! Its rise over t_rise keeps the output continuous in time, so that a Model Exchange importer
 //! needs no time event.
 
-use super::{quantity as q, CState, Interface, Model, Quantity, StateInfo, Values, MAX_OUTPUTS, MAX_STATES};
+use super::{quantity as q, CState, Dynamics, Interface, Quantity, StateInfo, Values, MAX_OUTPUTS, MAX_STATES};
 use crate::model::{motor, Params};
 use nalgebra::SMatrix;
 use std::sync::LazyLock;
@@ -129,7 +129,7 @@ static INTERFACE: LazyLock<Interface> = LazyLock::new(|| Interface {
     parameters: &PARAMETERS,
 });
 
-impl Model for Drive {
+impl Dynamics for Drive {
     fn interface(&self) -> &'static Interface {
         &INTERFACE
     }

@@ -1,18 +1,17 @@
-//! The serialized FMU state: explicit, versioned, pointer-free, little-endian.
+//! The vibration table's serialized FMU state, magic "VTFMUSTA" in the frame of [`super`].
 //!
-//! ```text
-//! magic "VTFMUSTA" (8 bytes) | format version u32 | payload length u32 | payload | FNV-1a 64 of payload
-//! ```
 //! The payload lists every field of a [`Snapshot`] in a fixed order (see `write_snapshot`):
 //! call-sequence state, parameters (their count first, so a build with other parameters refuses
 //! the bytes), solver settings, experiment, inputs and their rates, and the whole integrator
 //! memory (time, state, next step size, controller history, counters, dense-output segment).
 //! A state saved in one process restores in another and steps on bit for bit.
 
-use super::{states, Experiment, Snapshot};
-use crate::model::{Inputs, Params, VibrationTable, N_INPUTS, N_STATES, PARAMETERS};
+use super::{frame_with, restorable_state, unframe, Parse, Reader, Writer};
+use crate::instance::{states, Experiment, Snapshot};
+use crate::model::{Inputs, Params, State, VibrationTable, N_INPUTS, N_STATES, PARAMETERS};
 use crate::simulation::Simulation;
-use crate::solver::{tableau, DenseSegment, Rosenbrock, Stats, Tolerances, DENSE_ROWS};
+use crate::solver::{tableau, DenseSegment, Rosenbrock, Tolerances, DENSE_ROWS};
+use crate::table::Table;
 use nalgebra::SVector;
 
 const MAGIC: &[u8; 8] = b"VTFMUSTA";
@@ -24,143 +23,24 @@ const MAGIC: &[u8; 8] = b"VTFMUSTA";
 /// predate it, are still read (no switching, a Rosenbrock segment).
 pub const FORMAT_VERSION: u32 = 5;
 const OLDEST_READ: u32 = 4;
-const HEADER: usize = 16;
-const TRAILER: usize = 8;
 
-fn fnv1a(bytes: &[u8]) -> u64 {
-    let mut hash: u64 = 0xcbf2_9ce4_8422_2325;
-    for &b in bytes {
-        hash ^= b as u64;
-        hash = hash.wrapping_mul(0x0000_0100_0000_01b3);
-    }
-    hash
-}
-
-pub(crate) struct Writer(pub(crate) Vec<u8>);
-
-impl Writer {
-    pub(crate) fn u8(&mut self, v: u8) {
-        self.0.push(v);
-    }
-    pub(crate) fn bool(&mut self, v: bool) {
-        self.u8(v as u8);
-    }
-    pub(crate) fn u32(&mut self, v: u32) {
-        self.0.extend_from_slice(&v.to_le_bytes());
-    }
-    pub(crate) fn u64(&mut self, v: u64) {
-        self.0.extend_from_slice(&v.to_le_bytes());
-    }
-    pub(crate) fn f64(&mut self, v: f64) {
-        self.0.extend_from_slice(&v.to_le_bytes());
-    }
-    pub(crate) fn opt(&mut self, v: Option<f64>) {
-        self.bool(v.is_some());
-        self.f64(v.unwrap_or(0.0));
-    }
-    pub(crate) fn vec(&mut self, v: &SVector<f64, N_STATES>) {
-        v.iter().for_each(|&x| self.f64(x));
-    }
-    /// A stepper's step-size history and counters: next h, largest h, the last accepted step
-    /// (h, error; 0 for the error of an absent one) and the five counters. Every model's state
-    /// has them in this order.
-    pub(crate) fn history<const N: usize>(&mut self, integ: &Rosenbrock<N>) {
-        self.opt(integ.h_next);
-        self.f64(integ.h_max);
-        self.opt(integ.last_accepted.map(|(h, _)| h));
-        self.f64(integ.last_accepted.map(|(_, e)| e).unwrap_or(0.0));
-        let st = &integ.stats;
-        for c in
-            [st.accepted_steps, st.rejected_steps, st.rhs_evaluations, st.jacobian_evaluations, st.lu_decompositions]
-        {
-            self.u64(c);
-        }
-    }
-}
-
-/// What [`Writer::history`] writes: (next h, largest h, last h, last error, counters).
-pub(crate) type History = (Option<f64>, f64, Option<f64>, f64, Stats);
-
-pub(crate) struct Reader<'a> {
-    pub(crate) bytes: &'a [u8],
-    pub(crate) pos: usize,
-}
-
-pub(crate) type Parse<T> = Result<T, String>;
-
-impl Reader<'_> {
-    pub(crate) fn take(&mut self, n: usize) -> Parse<&[u8]> {
-        let end = self.pos.checked_add(n).filter(|&e| e <= self.bytes.len()).ok_or("the state ends early")?;
-        let s = &self.bytes[self.pos..end];
-        self.pos = end;
-        Ok(s)
-    }
-    pub(crate) fn u8(&mut self) -> Parse<u8> {
-        Ok(self.take(1)?[0])
-    }
-    pub(crate) fn bool(&mut self) -> Parse<bool> {
-        match self.u8()? {
-            0 => Ok(false),
-            1 => Ok(true),
-            b => Err(format!("byte {b} where a boolean was expected")),
-        }
-    }
-    pub(crate) fn u32(&mut self) -> Parse<u32> {
-        Ok(u32::from_le_bytes(self.take(4)?.try_into().unwrap()))
-    }
-    pub(crate) fn u64(&mut self) -> Parse<u64> {
-        Ok(u64::from_le_bytes(self.take(8)?.try_into().unwrap()))
-    }
-    pub(crate) fn f64(&mut self) -> Parse<f64> {
-        Ok(f64::from_le_bytes(self.take(8)?.try_into().unwrap()))
-    }
-    /// An optional value; an absent one is written as +0.0 and must read so (one byte string
-    /// per state: what is accepted serializes back to the same bytes; found by fuzzing).
-    pub(crate) fn opt(&mut self) -> Parse<Option<f64>> {
-        let present = self.bool()?;
-        let v = self.f64()?;
-        if !present && v.to_bits() != 0 {
-            return Err("an absent optional value carries a value".into());
-        }
-        Ok(present.then_some(v))
-    }
-    pub(crate) fn history(&mut self) -> Parse<History> {
-        let (h_next, h_max, last_h, last_err) = (self.opt()?, self.f64()?, self.opt()?, self.f64()?);
-        let stats = Stats {
-            accepted_steps: self.u64()?,
-            rejected_steps: self.u64()?,
-            rhs_evaluations: self.u64()?,
-            jacobian_evaluations: self.u64()?,
-            lu_decompositions: self.u64()?,
-        };
-        Ok((h_next, h_max, last_h, last_err, stats))
-    }
-    pub(crate) fn vec(&mut self) -> Parse<SVector<f64, N_STATES>> {
-        let mut v = SVector::<f64, N_STATES>::zeros();
-        for x in v.iter_mut() {
-            *x = self.f64()?;
-        }
-        Ok(v)
-    }
-}
-
-fn write_snapshot(w: &mut Writer, s: &Snapshot) {
+fn write_snapshot(w: &mut Writer, s: &Snapshot<Table>) {
     w.u32(s.state);
     w.u32(PARAMETERS.len() as u32);
     for info in PARAMETERS {
-        w.f64((info.get)(s.sim.model.params()));
+        w.f64((info.get)(s.model.sim.model.params()));
     }
-    w.bool(s.sim.model.params().gravity_as_printed);
-    w.bool(s.sim.model.params().external_torque);
-    w.bool(s.sim.model.params().exact_kinematics);
+    w.bool(s.model.sim.model.params().gravity_as_printed);
+    w.bool(s.model.sim.model.params().external_torque);
+    w.bool(s.model.sim.model.params().exact_kinematics);
     w.f64(s.tolerance_param);
-    w.u32(s.method as u32);
+    w.u32(s.model.method as u32);
     w.opt(s.experiment.tolerance);
     w.f64(s.experiment.start_time);
     w.opt(s.experiment.stop_time);
     w.bool(s.terminate_requested);
     w.bool(s.model_exchange);
-    let sim = &s.sim;
+    let sim = &s.model.sim;
     (0..N_INPUTS).for_each(|k| w.f64(sim.inputs.get(k)));
     sim.rates.iter().for_each(|&r| w.f64(r));
     let integ = &sim.integrator;
@@ -200,27 +80,7 @@ fn write_snapshot(w: &mut Writer, s: &Snapshot) {
     w.f64(integ.last_switch.map(|(_, hl)| hl).unwrap_or(0.0));
 }
 
-/// A saved call-sequence state, if an instance can be put back into it.
-pub(crate) fn restorable_state(state: u32) -> Parse<u32> {
-    let known = [
-        states::INSTANTIATED,
-        states::INITIALIZATION_MODE,
-        states::STEP_COMPLETE,
-        states::STEP_FAILED,
-        states::STEP_CANCELED,
-        states::TERMINATED,
-        states::ERROR,
-        states::EVENT_MODE,
-        states::CONTINUOUS_TIME_MODE,
-    ];
-    if known.contains(&state) {
-        Ok(state)
-    } else {
-        Err(format!("call-sequence state {state:#x} cannot be restored"))
-    }
-}
-
-fn read_snapshot(r: &mut Reader, version: u32) -> Parse<Snapshot> {
+fn read_snapshot(r: &mut Reader, version: u32) -> Parse<Snapshot<Table>> {
     let state = restorable_state(r.u32()?)?;
     let n_params = r.u32()? as usize;
     if n_params != PARAMETERS.len() {
@@ -259,18 +119,18 @@ fn read_snapshot(r: &mut Reader, version: u32) -> Parse<Snapshot> {
     }
     let integ_tab = r.u32()? as usize;
     let integ_tab = *tableau::ALL.get(integ_tab).ok_or(format!("tableau {integ_tab} is unknown"))?;
-    let tol = Tolerances { rtol: r.vec()?, atol: r.vec()? };
+    let tol = Tolerances { rtol: r.vec::<N_STATES>()?, atol: r.vec()? };
     let t = r.f64()?;
-    let y = r.vec()?;
+    let y: State = r.vec()?;
     let (h_next, h_max, last_h, last_err, stats) = r.history()?;
     let t_comm = r.f64()?;
-    let y_comm = r.vec()?;
+    let y_comm: State = r.vec()?;
     let interpolate = r.bool()?;
     let stop_time = r.f64()?;
     let has_dense = r.bool()?;
-    let (t0, h, y0, y1) = (r.f64()?, r.f64()?, r.vec()?, r.vec()?);
+    let (t0, h, y0, y1): (f64, f64, State, State) = (r.f64()?, r.f64()?, r.vec()?, r.vec()?);
     let rows = if version >= 5 { DENSE_ROWS } else { 3 };
-    let mut k = [SVector::zeros(); DENSE_ROWS];
+    let mut k = [State::zeros(); DENSE_ROWS];
     for row in k.iter_mut().take(rows) {
         *row = r.vec()?;
     }
@@ -361,28 +221,28 @@ fn read_snapshot(r: &mut Reader, version: u32) -> Parse<Snapshot> {
     integrator.nonstiff_count = nonstiff_count;
     integrator.switches = switches;
     integrator.last_switch = switch_t.map(|t| (t, switch_hl));
+    let sim = Simulation {
+        model: VibrationTable::new(params),
+        inputs,
+        rates,
+        integrator,
+        t_comm,
+        y_comm,
+        interpolate,
+        stop_time,
+    };
     Ok(Snapshot {
         state,
         tolerance_param,
-        method,
         experiment,
-        sim: Simulation {
-            model: VibrationTable::new(params),
-            inputs,
-            rates,
-            integrator,
-            t_comm,
-            y_comm,
-            interpolate,
-            stop_time,
-        },
         terminate_requested,
         model_exchange,
+        model: Table { sim, method },
     })
 }
 
 /// The bytes of a snapshot.
-pub fn serialize(s: &Snapshot) -> Vec<u8> {
+pub fn serialize(s: &Snapshot<Table>) -> Vec<u8> {
     let mut payload = Writer(Vec::with_capacity(1600));
     write_snapshot(&mut payload, s);
     frame(&payload.0)
@@ -394,58 +254,13 @@ pub fn frame(payload: &[u8]) -> Vec<u8> {
     frame_as(payload, FORMAT_VERSION)
 }
 
-/// The version and payload of framed bytes with this `magic` and a version in `versions`; the
-/// error says what is wrong with them.
-pub(crate) fn unframe<'a>(
-    bytes: &'a [u8],
-    magic: &[u8; 8],
-    versions: std::ops::RangeInclusive<u32>,
-) -> Result<(u32, &'a [u8]), String> {
-    if bytes.len() < HEADER + TRAILER {
-        return Err(format!("{} bytes are too few for a serialized FMU state", bytes.len()));
-    }
-    if &bytes[..8] != magic {
-        return Err("the bytes are not a serialized state of this FMU (wrong magic)".into());
-    }
-    let version = u32::from_le_bytes(bytes[8..12].try_into().unwrap());
-    if !versions.contains(&version) {
-        return Err(format!(
-            "format version {version}; this FMU reads versions {} to {}",
-            versions.start(),
-            versions.end()
-        ));
-    }
-    let len = u32::from_le_bytes(bytes[12..16].try_into().unwrap()) as usize;
-    if bytes.len() != HEADER + len + TRAILER {
-        return Err(format!("{} bytes where the header announces {}", bytes.len(), HEADER + len + TRAILER));
-    }
-    let payload = &bytes[HEADER..HEADER + len];
-    let sum = u64::from_le_bytes(bytes[HEADER + len..].try_into().unwrap());
-    if fnv1a(payload) != sum {
-        return Err("checksum mismatch: the state is corrupt".into());
-    }
-    Ok((version, payload))
-}
-
 /// A payload framed with the given format version (the tests frame older payloads so).
 pub fn frame_as(payload: &[u8], version: u32) -> Vec<u8> {
     frame_with(MAGIC, payload, version)
 }
 
-/// The frame of every serialized state of this library: `magic` (the model's), version,
-/// length, payload, checksum.
-pub(crate) fn frame_with(magic: &[u8; 8], payload: &[u8], version: u32) -> Vec<u8> {
-    let mut out = Vec::with_capacity(HEADER + payload.len() + TRAILER);
-    out.extend_from_slice(magic);
-    out.extend_from_slice(&version.to_le_bytes());
-    out.extend_from_slice(&(payload.len() as u32).to_le_bytes());
-    out.extend_from_slice(payload);
-    out.extend_from_slice(&fnv1a(payload).to_le_bytes());
-    out
-}
-
 /// Parse and check bytes from [`serialize`]; the error says what is wrong with them.
-pub fn deserialize(bytes: &[u8]) -> Result<Snapshot, String> {
+pub fn deserialize(bytes: &[u8]) -> Result<Snapshot<Table>, String> {
     let (version, payload) = unframe(bytes, MAGIC, OLDEST_READ..=FORMAT_VERSION)?;
     let mut reader = Reader { bytes: payload, pos: 0 };
     let snapshot = read_snapshot(&mut reader, version)?;
@@ -460,7 +275,7 @@ mod tests {
     use super::*;
     use crate::simulation::SolverSettings;
 
-    fn running() -> Snapshot {
+    fn running() -> Snapshot<Table> {
         let params = Params { m_load: 50.0, gravity_as_printed: true, ..Params::default() };
         let mut sim = Simulation::new(
             VibrationTable::new(params),
@@ -475,11 +290,10 @@ mod tests {
         Snapshot {
             state: states::STEP_COMPLETE,
             tolerance_param: 1e-6,
-            method: 0,
             experiment: Experiment { tolerance: Some(1e-7), start_time: 0.0, stop_time: None },
-            sim,
             terminate_requested: false,
             model_exchange: false,
+            model: Table { sim, method: 0 },
         }
     }
 
@@ -488,7 +302,7 @@ mod tests {
         let s = running();
         let back = deserialize(&serialize(&s)).unwrap();
         assert_eq!(back, s);
-        let (mut a, mut b) = (s.sim, back.sim);
+        let (mut a, mut b) = (s.model.sim, back.model.sim);
         a.advance_to(0.1).unwrap();
         b.advance_to(0.1).unwrap();
         assert_eq!(a, b);
@@ -511,22 +325,22 @@ mod tests {
     /// (the bytes are re-serialized with a valid checksum, so only the range check can refuse).
     #[test]
     fn out_of_range_saved_values_are_refused() {
-        type Poison = fn(&mut Snapshot);
+        type Poison = fn(&mut Snapshot<Table>);
         let poison: [(&str, Poison); 10] = [
             ("tolerance", |s| s.experiment.tolerance = Some(-1.0)),
             ("start time", |s| s.experiment.start_time = f64::NAN),
             ("stop time", |s| s.experiment.stop_time = Some(-5.0)),
-            ("input derivative", |s| s.sim.rates[1] = f64::INFINITY),
-            ("tolerance of the stepper", |s| s.sim.integrator.tol.atol[3] = 0.0),
-            ("next step", |s| s.sim.integrator.h_next = Some(-1e-3)),
-            ("largest step", |s| s.sim.integrator.h_max = f64::NAN),
-            ("last step", |s| s.sim.integrator.last_accepted = Some((1e-3, f64::NAN))),
-            ("stop time lies", |s| s.sim.stop_time = -1.0),
-            ("dense-output", |s| s.sim.integrator.dense.as_mut().unwrap().k[1][4] = f64::NAN),
+            ("input derivative", |s| s.model.sim.rates[1] = f64::INFINITY),
+            ("tolerance of the stepper", |s| s.model.sim.integrator.tol.atol[3] = 0.0),
+            ("next step", |s| s.model.sim.integrator.h_next = Some(-1e-3)),
+            ("largest step", |s| s.model.sim.integrator.h_max = f64::NAN),
+            ("last step", |s| s.model.sim.integrator.last_accepted = Some((1e-3, f64::NAN))),
+            ("stop time lies", |s| s.model.sim.stop_time = -1.0),
+            ("dense-output", |s| s.model.sim.integrator.dense.as_mut().unwrap().k[1][4] = f64::NAN),
         ];
         for (what, change) in poison {
             let mut snap = running();
-            assert!(snap.sim.integrator.dense.is_some());
+            assert!(snap.model.sim.integrator.dense.is_some());
             change(&mut snap);
             let err = deserialize(&serialize(&snap)).expect_err(what);
             assert!(err.contains(what), "{what}: {err}");
@@ -546,17 +360,17 @@ mod tests {
         // fuzz/seeds/deserialize: a leading mode byte (0 raw, 1 framed payload), then a state
         // serialized by a running instance; the seeds must reach the field parser, not stop at
         // the version or the parameter count.
-        let raw = include_bytes!("../../fuzz/seeds/deserialize/state-raw");
+        let raw = include_bytes!("../../../fuzz/seeds/deserialize/state-raw");
         assert!(deserialize(&raw[1..]).is_ok(), "{:?}", deserialize(&raw[1..]).err());
-        let framed = include_bytes!("../../fuzz/seeds/deserialize/state-framed");
+        let framed = include_bytes!("../../../fuzz/seeds/deserialize/state-framed");
         assert!(deserialize(&frame(&framed[1..])).is_ok());
         // The regressions the fuzzer found are version 4 payloads.
-        let regression = include_bytes!("../../fuzz/seeds/deserialize/regression-absent-optional-with-value");
+        let regression = include_bytes!("../../../fuzz/seeds/deserialize/regression-absent-optional-with-value");
         let err = deserialize(&frame_as(&regression[1..], 4)).unwrap_err();
         assert!(!err.contains("parameters") && !err.contains("version"), "{err}");
         // A state the fuzzer found accepted but not round-tripping: the error of an absent last
         // step set to a non-zero value. Refused now, for that reason.
-        let found = include_bytes!("../../fuzz/seeds/deserialize/regression-absent-last-step-with-error");
+        let found = include_bytes!("../../../fuzz/seeds/deserialize/regression-absent-last-step-with-error");
         let err = deserialize(&frame_as(&found[1..], 4)).unwrap_err();
         assert!(err.contains("absent last step"), "{err}");
     }
@@ -566,16 +380,17 @@ mod tests {
     /// restores with Rodas5P, no switching, and steps on; it serializes again as version 5.
     #[test]
     fn a_version_4_state_is_still_read() {
-        let old = include_bytes!("../../fuzz/seeds/deserialize/state-raw-v4");
+        let old = include_bytes!("../../../fuzz/seeds/deserialize/state-raw-v4");
         assert_eq!(u32::from_le_bytes(old[9..13].try_into().unwrap()), 4);
         let snap = deserialize(&old[1..]).expect("a v4 state");
-        assert!(!snap.sim.integrator.auto && !snap.sim.integrator.explicit);
+        assert!(!snap.model.sim.integrator.auto && !snap.model.sim.integrator.explicit);
         let again = serialize(&snap);
         assert_eq!(u32::from_le_bytes(again[8..12].try_into().unwrap()), FORMAT_VERSION);
         assert_eq!(deserialize(&again).unwrap(), snap);
-        let mut inst = super::super::Instance::new("v4".into(), super::super::Api::Fmi2, None, false, false);
+        let core = crate::instance::Core::new("v4".into(), &crate::fmi2::DIALECT, None, false);
+        let mut inst = crate::instance::Instance::new(core, Table::default(), false);
         inst.now = snap;
-        let t = inst.now.sim.t_comm;
+        let t = inst.now.model.sim.t_comm;
         assert!(inst.do_step(t, 0.01).is_ok());
     }
 }

@@ -10,7 +10,7 @@
 //! ```
 //! with k = k_soil, and rocking_arm2 = L^2/12 for springs spread evenly under a base of length L.
 
-use super::{quantity as q, CState, Interface, Model, Quantity, StateInfo, Values, MAX_OUTPUTS, MAX_STATES};
+use super::{quantity as q, CState, Dynamics, Interface, Quantity, StateInfo, Values, MAX_OUTPUTS, MAX_STATES};
 use nalgebra::SMatrix;
 
 pub struct Foundation;
@@ -97,7 +97,7 @@ const INTERFACE: Interface = Interface {
     parameters: &PARAMETERS,
 };
 
-impl Model for Foundation {
+impl Dynamics for Foundation {
     fn interface(&self) -> &'static Interface {
         &INTERFACE
     }

@@ -1,172 +1,11 @@
-//! The table of variables: the single source of truth for value references, get/set dispatch,
-//! the modelDescription.xml and the README's variable list.
+//! The table of variables of the vibration table: the single source of truth for its value
+//! references, get/set dispatch, the modelDescription.xml and the variables page.
 
-use crate::model::{idx, ParamInfo, PARAMETERS};
+pub use crate::contract::variables::*;
+use crate::model::{idx, PARAMETERS};
 use std::sync::OnceLock;
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum VarType {
-    Real,
-    Integer,
-    Boolean,
-}
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Causality {
-    Parameter,
-    Input,
-    Output,
-    Local,
-    /// FMI 3.0's `time` only.
-    Independent,
-}
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Variability {
-    Fixed,
-    /// A parameter that may change at communication points (the load on the table).
-    Tunable,
-    /// Changes only at communication points (the solver's counters).
-    Discrete,
-    Continuous,
-}
-
-/// Parameters a master may change during the run: a load put on or taken off the table.
 pub const TUNABLE: [&str; 2] = ["m_load", "k_load"];
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Initial {
-    Exact,
-    Calculated,
-}
-
-impl Initial {
-    /// The name in modelDescription.xml.
-    pub fn name(self) -> &'static str {
-        match self {
-            Initial::Exact => "exact",
-            Initial::Calculated => "calculated",
-        }
-    }
-}
-
-impl VarType {
-    /// The element name in modelDescription.xml.
-    pub fn name(self) -> &'static str {
-        match self {
-            VarType::Real => "Real",
-            VarType::Integer => "Integer",
-            VarType::Boolean => "Boolean",
-        }
-    }
-}
-
-impl Causality {
-    /// The name in modelDescription.xml.
-    pub fn name(self) -> &'static str {
-        match self {
-            Causality::Parameter => "parameter",
-            Causality::Input => "input",
-            Causality::Output => "output",
-            Causality::Local => "local",
-            Causality::Independent => "independent",
-        }
-    }
-}
-
-impl Variability {
-    /// The name in modelDescription.xml.
-    pub fn name(self) -> &'static str {
-        match self {
-            Variability::Fixed => "fixed",
-            Variability::Tunable => "tunable",
-            Variability::Discrete => "discrete",
-            Variability::Continuous => "continuous",
-        }
-    }
-}
-
-impl Variable {
-    /// The start value as modelDescription.xml writes it (true/false, an integer, a real).
-    pub fn start_text(&self) -> Option<String> {
-        self.start.map(|s| match self.ty {
-            VarType::Boolean => (if s != 0.0 { "true" } else { "false" }).to_string(),
-            VarType::Integer => format!("{}", s as i64),
-            VarType::Real => format!("{s}"),
-        })
-    }
-}
-
-/// Inputs of the FMU, in the order of `Plant::rates` and `model::INPUT_NAMES`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum InputId {
-    Omega0 = 0,
-    USupply = 1,
-    MExt = 2,
-    XFound = 3,
-    YFound = 4,
-    PhiFound = 5,
-    XFoundDot = 6,
-    YFoundDot = 7,
-    PhiFoundDot = 8,
-}
-
-/// Quantities computed from the state and the inputs.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Derived {
-    Torque,
-    Accel(usize),
-    Overload,
-    Foundation(usize),
-    DrivePower,
-    Dissipated,
-    Loss(usize),
-    Energy,
-    /// Time derivative of the motor flux state k (X, Y), for Model Exchange.
-    FluxRate(usize),
-}
-
-/// What a value reference reads and writes.
-#[derive(Debug, Clone, Copy)]
-pub enum Binding {
-    /// A state: an output (or local) whose start value is the initial condition.
-    State(usize),
-    Param(&'static ParamInfo),
-    GravityAsPrinted,
-    ExternalTorque,
-    ExactKinematics,
-    Tolerance,
-    SolverMethod,
-    InterpolateCommunicationPoints,
-    /// Work counter k of the stepper: steps, rejected, f evaluations, Jacobians, LU.
-    SolverStat(usize),
-    Input(InputId),
-    Derived(Derived),
-    /// The independent variable of FMI 3.0 (`time`): read only.
-    Time,
-    /// A companion's parameter, input, computed output or state derivative, by its position in
-    /// the model's list (`component::Model`).
-    ComponentParam(usize),
-    ComponentInput(usize),
-    ComponentOutput(usize),
-    ComponentDerivative(usize),
-}
-
-#[derive(Debug, Clone)]
-pub struct Variable {
-    pub name: &'static str,
-    pub vr: u32,
-    pub ty: VarType,
-    pub causality: Causality,
-    pub variability: Variability,
-    pub initial: Option<Initial>,
-    pub binding: Binding,
-    pub unit: &'static str,
-    pub description: &'static str,
-    pub start: Option<f64>,
-    pub min: Option<f64>,
-    pub max: Option<f64>,
-}
 
 pub const MODEL_IDENTIFIER: &str = "VibrationTable";
 
@@ -261,41 +100,10 @@ const VALUE_REFERENCES: &[(&str, u32)] = &[
 /// last FMI 2.0 variable and the last position of the FMI 3.0 `ModelVariables`.
 pub const FMI3_TIME_VR: u32 = 76;
 
-impl Variable {
-    /// The FMI 3.0 type element: Float64 for the model, Int32 for an Integer parameter, UInt64
-    /// for the stepper's counters, Boolean for the switches.
-    pub fn fmi3_type(&self) -> &'static str {
-        match (self.ty, self.binding) {
-            (VarType::Real, _) => "Float64",
-            (VarType::Integer, Binding::SolverStat(_)) => "UInt64",
-            (VarType::Integer, _) => "Int32",
-            (VarType::Boolean, _) => "Boolean",
-        }
-    }
-}
-
 /// The FMI 3.0 independent variable `time` (FMI 3.0.2 section 2.4.7.4: exactly one variable
 /// has causality independent). Not an FMI 2.0 variable, so not in [`variables`] (the FMI 2.0
 /// XML and GUID do not see it); [`crate::description::render_fmi3`] writes it last.
 pub static FMI3_TIME: Variable = time_variable(FMI3_TIME_VR);
-
-/// FMI 3.0's independent variable `time` with value reference `vr` (the table's or a companion's).
-pub const fn time_variable(vr: u32) -> Variable {
-    Variable {
-        name: "time",
-        vr,
-        ty: VarType::Real,
-        causality: Causality::Independent,
-        variability: Variability::Continuous,
-        initial: None,
-        binding: Binding::Time,
-        unit: "s",
-        description: "Simulation time",
-        start: None,
-        min: None,
-        max: None,
-    }
-}
 
 /// The variable behind a value reference of the FMI 3.0 interface: an FMI 2.0 variable or `time`.
 pub fn find_fmi3(vr: u32) -> Option<&'static Variable> {
@@ -638,17 +446,6 @@ pub fn derivative_of_state(i: usize) -> Binding {
     }
 }
 
-/// Does a binding denote the same quantity as another (bindings hold references, so compare
-/// what they point at)?
-pub fn same_binding(a: &Binding, b: &Binding) -> bool {
-    match (a, b) {
-        (Binding::State(i), Binding::State(j)) => i == j,
-        (Binding::Derived(x), Binding::Derived(y)) => x == y,
-        (Binding::Input(x), Binding::Input(y)) => x == y,
-        _ => false,
-    }
-}
-
 struct Table {
     /// In value-reference order: the variable with value reference k sits at k - 1.
     vars: Vec<Variable>,
@@ -685,38 +482,6 @@ pub fn variables() -> &'static [Variable] {
 pub fn guid() -> &'static str {
     &table().guid
 }
-
-/// A GUID from the interface of `vars`: for each variable the line
-/// `name|valueReference|type|causality|variability|initial|unit` (as in modelDescription.xml,
-/// empty where absent), in (type, value reference) order (the XML's order and the descriptions
-/// do not matter). 128-bit FNV-1a (parameters from the FNV reference,
-/// http://www.isthe.com/chongo/tech/comp/fnv/), written in the 8-4-4-4-12 form.
-pub fn guid_of(vars: &[Variable]) -> String {
-    const OFFSET: u128 = 0x6c62272e07bb014262b821756295c58d;
-    const PRIME: u128 = 0x0000000001000000000000000000013b;
-    let mut sorted: Vec<&Variable> = vars.iter().collect();
-    sorted.sort_by_key(|v| (v.ty as u8, v.vr));
-    let mut hash = OFFSET;
-    for v in sorted {
-        let line = format!(
-            "{}|{}|{}|{}|{}|{}|{}\n",
-            v.name,
-            v.vr,
-            v.ty.name(),
-            v.causality.name(),
-            v.variability.name(),
-            v.initial.map_or("", Initial::name),
-            v.unit
-        );
-        for byte in line.bytes() {
-            hash ^= u128::from(byte);
-            hash = hash.wrapping_mul(PRIME);
-        }
-    }
-    let h = format!("{hash:032x}");
-    format!("{{{}-{}-{}-{}-{}}}", &h[..8], &h[8..12], &h[12..16], &h[16..20], &h[20..])
-}
-
 /// The variable behind a value reference (of any type; FMI 2.0's `time` is none).
 pub fn find(vr: u32) -> Option<&'static Variable> {
     (vr as usize).checked_sub(1).and_then(|i| table().vars.get(i))

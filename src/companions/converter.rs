@@ -23,7 +23,7 @@
 //! rated value below rated frequency (model-notes 4b: the same breakdown torque at every
 //! frequency) and holds the voltage at rated above it (field weakening).
 
-use super::{quantity as q, CState, Interface, Model, Quantity, StateInfo, Values, MAX_OUTPUTS, MAX_STATES};
+use super::{quantity as q, CState, Dynamics, Interface, Quantity, StateInfo, Values, MAX_OUTPUTS, MAX_STATES};
 use nalgebra::SMatrix;
 
 pub struct Converter;
@@ -147,7 +147,7 @@ const INTERFACE: Interface = Interface {
     parameters: &PARAMETERS,
 };
 
-impl Model for Converter {
+impl Dynamics for Converter {
     fn interface(&self) -> &'static Interface {
         &INTERFACE
     }

@@ -13,7 +13,7 @@
 //! small, the command sits at speed_max and the integral holds (anti-windup), so the loop takes
 //! over without a windup transient once the table vibrates.
 
-use super::{quantity as q, CState, Interface, Model, Quantity, StateInfo, Values, MAX_OUTPUTS, MAX_STATES};
+use super::{quantity as q, CState, Dynamics, Interface, Quantity, StateInfo, Values, MAX_OUTPUTS, MAX_STATES};
 use nalgebra::SMatrix;
 
 pub struct Amplitude;
@@ -93,7 +93,7 @@ const INTERFACE: Interface = Interface {
     parameters: &PARAMETERS,
 };
 
-impl Model for Amplitude {
+impl Dynamics for Amplitude {
     fn interface(&self) -> &'static Interface {
         &INTERFACE
     }

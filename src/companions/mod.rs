@@ -1,25 +1,21 @@
 //! The companions of the vibration table in a plant: the induction-motor drive, the frequency
 //! converter and the foundation (issue 22), each an FMU of its own built from this same library.
 //!
-//! A companion is a [`Model`]: a small continuous system with Real parameters, inputs, states and
-//! outputs, no events. [`Companion`] is the one instance core all of them share: the same call
-//! sequence, logger and refusal rules as the table's (`instance::Core`, `boundary`), its own
-//! variable table generated from the model's lists, Model Exchange on the model's derivatives,
-//! and Co-Simulation steps by the crate's Rosenbrock stepper (Rodas5P) with the inputs held.
-//! fmiXInstantiate picks the model by the GUID (instantiation token) of the archive; every
-//! archive carries this library under its own model identifier.
+//! Each companion's equations are a [`Dynamics`]: a small continuous system with Real
+//! parameters, inputs, states and outputs, no events, given by position in its lists.
+//! [`Companion`] makes any of them a model of the one instance core ([`crate::contract::Model`]),
+//! as the table is: its variable table generated from the lists, its values, and Co-Simulation
+//! steps by the crate's Rosenbrock stepper (Rodas5P) with the inputs held. fmiXInstantiate picks
+//! the model by the GUID (instantiation token) of the archive; every archive carries this library
+//! under its own model identifier.
 
 pub mod amplitude;
 pub mod converter;
 pub mod drive;
 pub mod foundation;
-pub mod serialize;
 
-use crate::boundary::Guarded;
-use crate::instance::variables::{guid_of, Binding, Causality, Initial, VarType, Variability, Variable};
-use crate::instance::{
-    refuse, states, Answer, Api, BooleanValue, Core, Experiment, IntegerValue, LogSink, Refusal, Saved, Status,
-};
+use crate::contract::variables::{guid_of, time_variable, Binding, Causality, Initial, VarType, Variability, Variable};
+use crate::contract::{Model, Seeds, StepFailure, StepperWork};
 use crate::solver::{tableau, FullLu, OdeSystem, Rosenbrock, Tolerances};
 use nalgebra::{SMatrix, SVector};
 use std::sync::OnceLock;
@@ -37,9 +33,6 @@ pub type CState = SVector<f64, MAX_STATES>;
 /// Default relative tolerance of a companion's stepper: tighter than the table's 1e-6, since a
 /// companion's steps cost little and the coupling error should be the master's alone.
 pub const DEFAULT_TOLERANCE: f64 = 1e-8;
-
-/// The refusal of a state made by another model's instance.
-pub const OTHER_MODEL: &str = "the FMU state was made by an instance of another model";
 
 /// A named Real quantity of a model: its unit, meaning, start value and admissible range.
 #[derive(Debug, Clone, Copy)]
@@ -110,8 +103,8 @@ pub struct Interface {
     pub parameters: &'static [Quantity],
 }
 
-/// A companion model. Everything is given by position in the model's lists.
-pub trait Model: Sync {
+/// A companion's equations. Everything is given by position in the model's lists.
+pub trait Dynamics: Sync {
     fn interface(&self) -> &'static Interface;
     fn identifier(&self) -> &'static str {
         self.interface().identifier
@@ -136,7 +129,7 @@ pub trait Model: Sync {
     fn derivatives(&self, v: &Values, y: &CState) -> CState;
     /// d(dy/dt)/dy.
     fn jacobian(&self, v: &Values, y: &CState) -> SMatrix<f64, MAX_STATES, MAX_STATES>;
-    /// The computed outputs at time `t`, in the order of [`Model::outputs`].
+    /// The computed outputs at time `t`, in the order of [`Dynamics::outputs`].
     fn output_values(&self, t: f64, v: &Values, y: &CState) -> [f64; MAX_OUTPUTS];
     /// Is this an operating point the model means (parameters and inputs together)? Else why not.
     fn check(&self, v: &Values) -> Result<(), String>;
@@ -167,7 +160,7 @@ pub enum Kind {
 pub const KINDS: [Kind; 4] = [Kind::Drive, Kind::Converter, Kind::Foundation, Kind::Amplitude];
 
 impl Kind {
-    pub fn model(self) -> &'static dyn Model {
+    pub fn model(self) -> &'static dyn Dynamics {
         match self {
             Kind::Drive => &drive::DRIVE,
             Kind::Converter => &converter::CONVERTER,
@@ -194,38 +187,36 @@ impl Kind {
         &table(self).guid
     }
 
-    /// The variable behind a value reference (FMI 2.0 and 3.0 alike: there is no `time` variable
-    /// in a companion's FMI 2.0 description, and FMI 3.0's `time` is [`Kind::time_vr`]).
-    pub fn find(self, vr: u32) -> Option<&'static Variable> {
-        let vars = self.variables();
-        vr.checked_sub(1).and_then(|i| vars.get(i as usize))
-    }
-
     /// FMI 3.0's `time`: the number after the last variable.
     pub fn time_vr(self) -> u32 {
-        self.variables().len() as u32 + 1
+        table(self).time.vr
     }
 }
 
 struct Table {
     vars: Vec<Variable>,
     guid: String,
+    /// FMI 3.0's independent variable, numbered after the last variable.
+    time: Variable,
+    nominals: Vec<f64>,
 }
 
 static TABLES: [OnceLock<Table>; KINDS.len()] = [const { OnceLock::new() }; KINDS.len()];
 
 fn table(kind: Kind) -> &'static Table {
     TABLES[kind as usize].get_or_init(|| {
-        let vars = build_variables(kind.model());
+        let model = kind.model();
+        let vars = build_variables(model);
         let guid = guid_of(&vars);
-        Table { vars, guid }
+        let time = time_variable(vars.len() as u32 + 1);
+        Table { vars, guid, time, nominals: model.states().iter().map(|s| s.nominal).collect() }
     })
 }
 
 /// The variable table of a companion: states, computed outputs, state derivatives, inputs,
 /// parameters, then `tolerance`; value references 1, 2, ... in this order (the 1-based
 /// positions, as for the table since 0.2.0).
-fn build_variables(model: &dyn Model) -> Vec<Variable> {
+fn build_variables(model: &dyn Dynamics) -> Vec<Variable> {
     let mut vars = vec![];
     let mut push = |name: &'static str,
                     causality: Causality,
@@ -322,7 +313,7 @@ fn build_variables(model: &dyn Model) -> Vec<Variable> {
 }
 
 /// The start values of a model's parameters and inputs.
-pub fn start_values(model: &dyn Model) -> Values {
+pub fn start_values(model: &dyn Dynamics) -> Values {
     let mut v = Values { p: [0.0; MAX_PARAMS], u: [0.0; MAX_INPUTS] };
     for (k, q) in model.parameters().iter().enumerate() {
         v.p[k] = q.start;
@@ -334,7 +325,7 @@ pub fn start_values(model: &dyn Model) -> Values {
 }
 
 /// The start values of a model's states.
-pub fn start_state(model: &dyn Model) -> CState {
+pub fn start_state(model: &dyn Dynamics) -> CState {
     let mut y = CState::zeros();
     for (i, s) in model.states().iter().enumerate() {
         y[i] = s.quantity.start;
@@ -343,7 +334,7 @@ pub fn start_state(model: &dyn Model) -> CState {
 }
 
 /// Is `value` within the quantity's range (finite always)? Else the refusal's reason.
-fn check_range(q: &Quantity, value: f64) -> Result<(), String> {
+pub(crate) fn check_range(q: &Quantity, value: f64) -> Result<(), String> {
     let low = q.min.is_some_and(|m| value < m);
     let high = q.max.is_some_and(|m| value > m);
     if !value.is_finite() {
@@ -364,7 +355,7 @@ fn check_range(q: &Quantity, value: f64) -> Result<(), String> {
 /// error norm is the root mean square over all [`MAX_STATES`] components, of which only the
 /// model's `n` carry error (the rest stay zero): the weights are scaled by sqrt(n / MAX_STATES)
 /// so that the norm is the root mean square over the model's own states, as for the table.
-pub fn tolerances(model: &dyn Model, tol: f64) -> Tolerances<MAX_STATES> {
+pub fn tolerances(model: &dyn Dynamics, tol: f64) -> Tolerances<MAX_STATES> {
     let n = model.states().len();
     let scale = (n as f64 / MAX_STATES as f64).sqrt();
     let mut rtol = SVector::<f64, MAX_STATES>::from_element(tol * scale);
@@ -380,7 +371,7 @@ pub fn tolerances(model: &dyn Model, tol: f64) -> Tolerances<MAX_STATES> {
 
 /// A model with held inputs as an ODE system for the stepper.
 struct Held<'a> {
-    model: &'a dyn Model,
+    model: &'a dyn Dynamics,
     values: Values,
 }
 
@@ -397,433 +388,163 @@ impl OdeSystem<MAX_STATES> for Held<'_> {
     }
 }
 
-/// Everything that defines where a companion instance is: what fmiXGetFMUState saves.
+/// A companion where it is: its model, the values of its parameters and inputs, and its
+/// stepper, whose time and states (landing on every communication point) are the model's.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct CompanionSnapshot {
+pub struct Companion {
     pub kind: Kind,
-    pub state: u32,
-    pub terminate_requested: bool,
-    pub model_exchange: bool,
-    pub experiment: Experiment,
-    pub tolerance_param: f64,
     pub values: Values,
-    /// Time and states (the stepper's own, which land on every communication point), step-size
-    /// history and counters.
     pub integrator: Rosenbrock<MAX_STATES>,
 }
 
-impl CompanionSnapshot {
-    pub fn fresh(kind: Kind, model_exchange: bool) -> Self {
+/// What a companion computes at a point: its state derivatives and its outputs.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Evaluation {
+    pub derivatives: CState,
+    pub outputs: [f64; MAX_OUTPUTS],
+}
+
+impl Companion {
+    /// A companion of `kind` at its start values, not initialized.
+    pub fn new(kind: Kind) -> Self {
         let model = kind.model();
         let tol = tolerances(model, DEFAULT_TOLERANCE);
-        CompanionSnapshot {
+        Companion {
             kind,
-            state: states::INSTANTIATED,
-            terminate_requested: false,
-            model_exchange,
-            experiment: Experiment { tolerance: None, start_time: 0.0, stop_time: None },
-            tolerance_param: DEFAULT_TOLERANCE,
             values: start_values(model),
             integrator: Rosenbrock::new(&tableau::RODAS5P, tol, 0.0, start_state(model)),
         }
     }
-}
 
-/// An instance of a companion model.
-pub struct Companion {
-    pub core: Core,
-    pub now: CompanionSnapshot,
-    /// The derivatives last asked for in Model Exchange, at the current states (as the table's).
-    derivative_cache: Option<CState>,
-}
-
-impl Companion {
-    pub fn new(kind: Kind, name: String, api: Api, logger: Option<LogSink>, logging_on: bool, me: bool) -> Self {
-        Self::with_core(kind, Core::new(name, api, logger, logging_on), me)
-    }
-
-    pub fn with_core(kind: Kind, core: Core, model_exchange: bool) -> Self {
-        Companion { core, now: CompanionSnapshot::fresh(kind, model_exchange), derivative_cache: None }
-    }
-
-    fn model(&self) -> &'static dyn Model {
-        self.now.kind.model()
-    }
-
-    pub fn n_states(&self) -> usize {
-        self.model().states().len()
-    }
-
-    // ---- logging and the call sequence ---------------------------------------------------
-
-    pub fn set_debug_logging(&mut self, on: bool, categories: &[String]) -> Answer {
-        self.core.set_debug_logging(on, categories)
-    }
-
-    #[inline]
-    pub fn check_state(&self, function: &str, mask: u32) -> Answer {
-        self.core.check_state(self.now.state, self.now.model_exchange, function, mask)
-    }
-
-    pub fn setup_experiment(&mut self, tolerance: Option<f64>, start: f64, stop: Option<f64>) -> Answer {
-        self.now.experiment = crate::instance::checked_experiment(tolerance, start, stop)?;
-        Ok(())
-    }
-
-    pub fn enter_initialization_mode(&mut self) -> Answer {
-        self.now.state = states::INITIALIZATION_MODE;
-        Ok(())
-    }
-
-    pub fn exit_initialization_mode(&mut self) -> Answer {
-        let model = self.model();
-        let s = &mut self.now;
-        model.check(&s.values).or_else(refuse)?;
-        let tolerance = s.experiment.tolerance.unwrap_or(s.tolerance_param);
-        let y0 = s.integrator.y;
-        s.integrator = Rosenbrock::new(&tableau::RODAS5P, tolerances(model, tolerance), s.experiment.start_time, y0);
-        s.state = if s.model_exchange { states::EVENT_MODE } else { states::STEP_COMPLETE };
-        if !s.model_exchange {
-            let message = format!(
-                "{} initialized at t = {} with Rodas5P at tolerance {tolerance:e}",
-                model.identifier(),
-                s.experiment.start_time
-            );
-            self.log(Status::Ok, "logSolver", &message);
-        }
-        Ok(())
-    }
-
-    pub fn terminate(&mut self) -> Answer {
-        self.now.state = states::TERMINATED;
-        Ok(())
-    }
-
-    pub fn reset(&mut self) -> Answer {
-        self.now = CompanionSnapshot::fresh(self.now.kind, self.now.model_exchange);
-        Ok(())
-    }
-
-    // ---- values --------------------------------------------------------------------------
-
-    /// The variable behind `vr`, which must be a Real (Float64): a companion has no other type.
-    fn lookup(&self, ty: VarType, vr: u32) -> Answer<&'static Variable> {
-        let found = self.now.kind.find(vr);
-        let time = self.core.api == Api::Fmi3 && vr == self.now.kind.time_vr();
-        match (found, ty) {
-            (Some(v), VarType::Real) => Ok(v),
-            (Some(v), _) => {
-                refuse(format!("value reference {vr} is {} of type Float64 (Real), not {}", v.name, ty.name()))
-            }
-            (None, VarType::Real) if time => Ok(&TIME),
-            (None, _) if time => refuse(format!("value reference {vr} is time, of type Float64")),
-            (None, _) => refuse(format!(
-                "unknown {} value reference {vr} (this FMU's variables are Real: {}..={})",
-                ty.name(),
-                1,
-                self.now.kind.variables().len()
-            )),
-        }
-    }
-
-    fn outputs(&self) -> [f64; MAX_OUTPUTS] {
-        self.model().output_values(self.now.integrator.t, &self.now.values, &self.now.integrator.y)
-    }
-
-    fn derivatives(&self) -> CState {
-        self.model().derivatives(&self.now.values, &self.now.integrator.y)
-    }
-
-    pub fn get_real(&self, vrs: &[u32], values: &mut [f64]) -> Answer {
-        let mut outputs = None;
-        let mut derivatives = None;
-        for (vr, value) in vrs.iter().zip(values.iter_mut()) {
-            let var = self.lookup(VarType::Real, *vr)?;
-            *value = match var.binding {
-                Binding::State(i) => self.now.integrator.y[i],
-                Binding::ComponentOutput(k) => outputs.get_or_insert_with(|| self.outputs())[k],
-                Binding::ComponentDerivative(i) => {
-                    derivatives.get_or_insert_with(|| self.derivative_cache.unwrap_or_else(|| self.derivatives()))[i]
-                }
-                Binding::ComponentInput(k) => self.now.values.u[k],
-                Binding::ComponentParam(k) => self.now.values.p[k],
-                Binding::Tolerance => self.now.tolerance_param,
-                Binding::Time => self.now.integrator.t,
-                _ => return refuse(format!("{} is not a Real", var.name)),
-            };
-        }
-        Ok(())
-    }
-
-    /// A companion has only Real variables: any value reference given to another type's getter
-    /// or setter is refused with what it is (checking the first suffices, every one refuses).
-    fn none_of_type(&self, ty: VarType, vrs: &[u32]) -> Answer {
-        match vrs.first() {
-            Some(&vr) => self.lookup(ty, vr).map(|_| ()),
-            None => Ok(()),
-        }
-    }
-
-    pub fn get_integer<T: IntegerValue>(&self, vrs: &[u32], _values: &mut [T]) -> Answer {
-        self.none_of_type(VarType::Integer, vrs)
-    }
-
-    pub fn get_boolean<T: BooleanValue>(&self, vrs: &[u32], _values: &mut [T]) -> Answer {
-        self.none_of_type(VarType::Boolean, vrs)
-    }
-
-    pub fn set_integer<T: IntegerValue>(&mut self, vrs: &[u32], _values: &[T]) -> Answer {
-        self.none_of_type(VarType::Integer, vrs)
-    }
-
-    pub fn set_boolean<T: BooleanValue>(&mut self, vrs: &[u32], _values: &[T]) -> Answer {
-        self.none_of_type(VarType::Boolean, vrs)
-    }
-
-    fn initializing(&self) -> bool {
-        self.now.state & (states::INSTANTIATED | states::INITIALIZATION_MODE) != 0
-    }
-
-    /// Set Real values, all or nothing: every value is checked before any is stored.
-    pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Answer {
-        let model = self.model();
-        let mut next = self.now;
-        let mut inputs_changed = false;
-        let in_me_mode =
-            self.now.model_exchange && self.now.state & (states::EVENT_MODE | states::CONTINUOUS_TIME_MODE) != 0;
-        for (vr, &value) in vrs.iter().zip(values) {
-            let var = self.lookup(VarType::Real, *vr)?;
-            if !value.is_finite() {
-                return refuse(format!("{} = {value} is not finite", var.name));
-            }
-            match var.binding {
-                Binding::ComponentInput(k) => {
-                    check_range(&model.inputs()[k], value).or_else(refuse)?;
-                    inputs_changed |= next.values.u[k] != value;
-                    next.values.u[k] = value;
-                }
-                // FMI 3.0.2 sections 3.2.1 and 2.3.6: the importer may set continuous-time states
-                // in Event and Continuous-Time Mode; start values before initialization ends.
-                Binding::State(i) if self.initializing() || (in_me_mode && self.core.api == Api::Fmi3) => {
-                    next.integrator.y[i] = value;
-                }
-                Binding::ComponentParam(k) if self.initializing() => {
-                    check_range(&model.parameters()[k], value).or_else(refuse)?;
-                    next.values.p[k] = value;
-                }
-                Binding::Tolerance if self.initializing() => {
-                    crate::simulation::check_tolerance(value).or_else(refuse)?;
-                    next.tolerance_param = value;
-                }
-                Binding::State(_) | Binding::ComponentParam(_) | Binding::Tolerance => {
-                    return refuse(format!(
-                        "{} is a fixed {} and can only be set before {}",
-                        var.name,
-                        if var.causality == Causality::Parameter { "parameter" } else { "start value" },
-                        self.core.api.call("ExitInitializationMode")
-                    ))
-                }
-                _ if var.causality == Causality::Independent => {
-                    return refuse(format!(
-                        "{} is the independent variable: it is set by the step and by fmi3SetTime",
-                        var.name
-                    ))
-                }
-                _ => return refuse(format!("{} is calculated by the FMU and cannot be set", var.name)),
-            }
-        }
-        // The operating point as a whole (the drive's supply: omega0 and u_supply together) is
-        // checked where it is used, by the step: a master that sets connected inputs one at a
-        // time (fmpy's loop, libcosim) passes through combinations no step will see.
-        if inputs_changed && next.state == states::STEP_COMPLETE {
-            // A jump of an input: the step-size history belongs to the old input.
-            let (t, y) = (next.integrator.t, next.integrator.y);
-            next.integrator.restart_after_jump(t, y);
-        }
-        self.now = next;
-        Ok(())
-    }
-
-    /// fmi2SetRealInputDerivatives: a companion holds its inputs over a step
-    /// (canInterpolateInputs = false).
-    pub fn set_input_derivatives(&mut self, _vrs: &[u32], _orders: &[i32], _values: &[f64]) -> Answer {
-        refuse("this FMU holds its inputs over a communication step (canInterpolateInputs = false): input derivatives are not used")
-    }
-
-    pub fn clear_input_derivatives(&mut self) {}
-
-    pub fn get_output_derivatives(&self, _vrs: &[u32], _orders: &[i32], _values: &mut [f64]) -> Answer {
-        refuse("this FMU provides no output derivatives (maxOutputDerivativeOrder = 0)")
-    }
-
-    // ---- stepping ------------------------------------------------------------------------
-
-    pub fn do_step(&mut self, current: f64, step: f64) -> Answer {
-        let t = self.now.integrator.t;
-        let target = crate::instance::checked_step(current, step, t, self.now.experiment.stop_time)?;
-        let model = self.model();
-        if let Err(why) = model.check(&self.now.values) {
-            return refuse(format!("{why}; nothing was done (set the inputs to an operating point, then step)"));
-        }
-        let sys = Held { model, values: self.now.values };
-        let before = self.now.integrator.stats;
-        match self.now.integrator.advance(&sys, target, target, false) {
-            Ok(()) => {
-                // The last step lands on the target up to rounding: the communication time is
-                // the master's.
-                self.now.integrator.t = target;
-                if self.core.enabled(4) {
-                    let s = self.now.integrator.stats;
-                    self.log(
-                        Status::Ok,
-                        "logSolver",
-                        &format!(
-                            "t = {target}: {} steps ({} rejected), {} f evaluations",
-                            s.accepted_steps - before.accepted_steps,
-                            s.rejected_steps - before.rejected_steps,
-                            s.rhs_evaluations - before.rhs_evaluations
-                        ),
-                    );
-                }
-                Ok(())
-            }
-            Err(e) if self.core.api == Api::Fmi2 => {
-                self.now.state = states::STEP_FAILED;
-                self.now.terminate_requested = true;
-                Err(Refusal {
-                    status: Status::Discard,
-                    message: format!(
-                        "{e}; the FMU stopped at t = {} (fmi2LastSuccessfulTime); restore an earlier FMU state to go on",
-                        self.now.integrator.t
-                    ),
-                })
-            }
-            Err(e) => Err(Refusal {
-                status: Status::Discard,
-                message: format!("{e}; nothing was done: the FMU is back at t = {t} as before the call"),
-            }),
-        }
-    }
-
-    pub fn last_successful_time(&self) -> f64 {
-        self.now.integrator.t
-    }
-
-    // ---- Model Exchange ------------------------------------------------------------------
-
-    fn wrong_length<T>(&self, what: &str, n: usize) -> Answer<T> {
-        refuse(format!("{what}: nx = {n}, this FMU has {} continuous states", self.n_states()))
-    }
-
-    pub fn set_time(&mut self, t: f64) -> Answer {
-        if !t.is_finite() {
-            return refuse(format!("time = {t} is not finite"));
-        }
-        self.now.integrator.t = t;
-        Ok(())
-    }
-
-    pub fn set_continuous_states(&mut self, x: &[f64]) -> Answer {
-        let n = self.n_states();
-        if x.len() != n {
-            return self.wrong_length("x", x.len());
-        }
-        if let Some(i) = x.iter().position(|v| !v.is_finite()) {
-            let status = if self.core.api == Api::Fmi3 { Status::Discard } else { Status::Error };
-            let name = self.model().states()[i].quantity.name;
-            return Err(Refusal { status, message: format!("state {name} = {} is not finite", x[i]) });
-        }
-        self.now.integrator.y.as_mut_slice()[..n].copy_from_slice(x);
-        self.derivative_cache = None;
-        Ok(())
-    }
-
-    pub fn get_continuous_states(&self, x: &mut [f64]) -> Answer {
-        let n = self.n_states();
-        if x.len() != n {
-            return self.wrong_length("x", x.len());
-        }
-        x.copy_from_slice(&self.now.integrator.y.as_slice()[..n]);
-        Ok(())
-    }
-
-    pub fn get_derivatives(&mut self, dx: &mut [f64]) -> Answer {
-        let n = self.n_states();
-        if dx.len() != n {
-            return self.wrong_length("derivatives", dx.len());
-        }
-        let d = match self.derivative_cache {
-            Some(d) => d,
-            None => *self.derivative_cache.insert(self.derivatives()),
-        };
-        dx.copy_from_slice(&d.as_slice()[..n]);
-        Ok(())
-    }
-
-    pub fn get_nominals(&self, x: &mut [f64]) -> Answer {
-        let states = self.model().states();
-        if x.len() != states.len() {
-            return self.wrong_length("x_nominal", x.len());
-        }
-        for (out, s) in x.iter_mut().zip(states) {
-            *out = s.nominal;
-        }
-        Ok(())
-    }
-
-    pub fn directional_derivative(&self, _u: &[u32], _k: &[u32], _seed: &[f64], _out: &mut [f64]) -> Answer {
-        refuse("this FMU provides no directional derivatives (providesDirectionalDerivative = false)")
-    }
-
-    pub fn adjoint_derivative(&self, _u: &[u32], _k: &[u32], _seed: &[f64], _out: &mut [f64]) -> Answer {
-        refuse("this FMU provides no adjoint derivatives (providesAdjointDerivatives = false)")
+    pub fn dynamics(&self) -> &'static dyn Dynamics {
+        self.kind.model()
     }
 }
 
-/// FMI 3.0's independent variable of a companion (its value reference is [`Kind::time_vr`]).
-static TIME: Variable = crate::instance::variables::time_variable(0);
+impl Model for Companion {
+    type Evaluation = Evaluation;
 
-impl crate::boundary::Guarded for Companion {
-    fn core(&self) -> &Core {
-        &self.core
+    fn identifier(&self) -> &'static str {
+        self.dynamics().identifier()
     }
-    #[inline]
-    fn check_state(&self, function: &str, mask: u32) -> Answer {
-        Companion::check_state(self, function, mask)
+    fn variables(&self) -> &'static [Variable] {
+        self.kind.variables()
     }
-    fn checkpoint(&mut self) -> Saved {
-        self.derivative_cache = None;
-        Saved::Companion(self.now)
+    fn time_variable(&self) -> &'static Variable {
+        &table(self.kind).time
     }
-    fn rollback(&mut self, saved: Saved) {
-        if let Saved::Companion(snapshot) = saved {
-            self.now = snapshot;
+    fn default_tolerance(&self) -> f64 {
+        DEFAULT_TOLERANCE
+    }
+
+    fn n_states(&self) -> usize {
+        self.dynamics().states().len()
+    }
+    fn time(&self) -> f64 {
+        self.integrator.t
+    }
+    fn set_time(&mut self, t: f64) {
+        self.integrator.t = t;
+    }
+    fn states(&self) -> &[f64] {
+        &self.integrator.y.as_slice()[..self.n_states()]
+    }
+    fn set_states(&mut self, x: &[f64]) {
+        self.integrator.y.as_mut_slice()[..x.len()].copy_from_slice(x);
+    }
+    fn set_state(&mut self, i: usize, value: f64) {
+        self.integrator.y[i] = value;
+    }
+    fn state_name(&self, i: usize) -> &'static str {
+        self.dynamics().states()[i].quantity.name
+    }
+    fn nominals(&self) -> &[f64] {
+        &table(self.kind).nominals
+    }
+    fn derivatives(&self, dx: &mut [f64]) {
+        let d = self.dynamics().derivatives(&self.values, &self.integrator.y);
+        dx.copy_from_slice(&d.as_slice()[..dx.len()]);
+    }
+
+    fn evaluate(&self) -> Evaluation {
+        let (model, y) = (self.dynamics(), &self.integrator.y);
+        Evaluation {
+            derivatives: model.derivatives(&self.values, y),
+            outputs: model.output_values(self.integrator.t, &self.values, y),
         }
     }
-    fn make_fatal(&mut self) {
-        self.now.state = states::FATAL;
-    }
-    fn save(&self) -> Saved {
-        Saved::Companion(self.now)
-    }
-    fn restore(&mut self, saved: &Saved) -> Answer {
-        let Saved::Companion(snapshot) = saved else {
-            return refuse(OTHER_MODEL);
-        };
-        if snapshot.kind != self.now.kind {
-            return refuse(OTHER_MODEL);
+    fn computed(&self, binding: Binding, e: &Evaluation) -> Option<f64> {
+        match binding {
+            Binding::ComponentOutput(k) => Some(e.outputs[k]),
+            Binding::ComponentDerivative(i) => Some(e.derivatives[i]),
+            _ => None,
         }
-        crate::instance::check_restorable(
-            self.core.api,
-            self.now.model_exchange,
-            snapshot.model_exchange,
-            snapshot.state,
-        )?;
-        self.now = *snapshot;
+    }
+    fn stored(&self, binding: Binding) -> Option<f64> {
+        match binding {
+            Binding::ComponentInput(k) => Some(self.values.u[k]),
+            Binding::ComponentParam(k) => Some(self.values.p[k]),
+            _ => None,
+        }
+    }
+    fn store(&mut self, var: &Variable, value: f64) -> Result<bool, String> {
+        let model = self.dynamics();
+        match var.binding {
+            Binding::ComponentInput(k) => {
+                check_range(&model.inputs()[k], value)?;
+                let changed = self.values.u[k] != value;
+                self.values.u[k] = value;
+                Ok(changed)
+            }
+            Binding::ComponentParam(k) => {
+                check_range(&model.parameters()[k], value)?;
+                self.values.p[k] = value;
+                Ok(false)
+            }
+            _ => Err(format!("{} is not a Real", var.name)),
+        }
+    }
+    // The operating point as a whole (the drive's supply: omega0 and u_supply together) is
+    // checked where it is used, by the step: a master that sets connected inputs one at a time
+    // (fmpy's loop, libcosim) passes through combinations no step will see.
+    fn restart(&mut self) {
+        let (t, y) = (self.integrator.t, self.integrator.y);
+        self.integrator.restart_after_jump(t, y);
+    }
+
+    fn initialize(&mut self, tolerance: f64, start: f64, _stop: Option<f64>) -> Result<String, String> {
+        let model = self.dynamics();
+        model.check(&self.values)?;
+        let y0 = self.integrator.y;
+        self.integrator = Rosenbrock::new(&tableau::RODAS5P, tolerances(model, tolerance), start, y0);
+        Ok("Rodas5P".into())
+    }
+
+    fn step_to(&mut self, target: f64) -> Result<(), StepFailure> {
+        let model = self.dynamics();
+        if let Err(why) = model.check(&self.values) {
+            return Err(StepFailure::Refused(format!(
+                "{why}; nothing was done (set the inputs to an operating point, then step)"
+            )));
+        }
+        let sys = Held { model, values: self.values };
+        self.integrator.advance(&sys, target, target, false).map_err(|e| StepFailure::Failed(e.to_string()))?;
+        // The last step lands on the target up to rounding: the communication time is the
+        // master's.
+        self.integrator.t = target;
         Ok(())
     }
-    fn deserialize(&self, bytes: &[u8]) -> Answer<Saved> {
-        serialize::deserialize(bytes, self.now.kind).map(Saved::Companion).or_else(|e| refuse(format!("refused: {e}")))
+
+    fn stepper_work(&self) -> StepperWork {
+        let integ = &self.integrator;
+        StepperWork { stats: integ.stats, h_next: integ.h_next, switches: 0, last_switch: None, explicit: false }
+    }
+
+    fn directional(&self, _seeds: &Seeds) -> Option<Evaluation> {
+        None
+    }
+    fn rates(&self) -> Option<Evaluation> {
+        None
     }
 }
 
@@ -833,7 +554,7 @@ mod tests {
 
     /// Each generic point and points spread around it: states and inputs moved by up to +-30 %
     /// (a fixed pseudo-random sequence), so the checks below see more than the points the XML used.
-    fn around(model: &dyn Model) -> Vec<(Values, CState)> {
+    fn around(model: &dyn Dynamics) -> Vec<(Values, CState)> {
         let mut seed = 0x2545_f491_4f6c_dd1du64;
         let mut next = move || {
             seed ^= seed << 13;
