@@ -7,9 +7,12 @@ set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 cd "$root"
 
-# Each section prints the second it starts at; the section times go to benchmarks/test_times.txt
-# at the end (the one place they are written down; the book includes it). CI's limit is 90
-# minutes; a clean clone should take under 25.
+# Each section prints the second it starts at and the summary its times. With
+# `--write-times` (or VIBTABLE_WRITE_TEST_TIMES=1) they also go to benchmarks/test_times.txt,
+# the one place they are written down (the book includes it); a plain run leaves that tracked
+# file alone. CI's limit is 90 minutes; a clean clone should take under 25.
+write_times="${VIBTABLE_WRITE_TEST_TIMES:-}"
+[ "${1:-}" = "--write-times" ] && write_times=1
 times=()
 current=""
 started=0
@@ -34,6 +37,9 @@ section "cargo clippy"
 cargo clippy --all-targets --quiet -- -D warnings
 
 section "Rust tests (unit, C ABI)"
+# Tests that cannot run some of their checks list them here (tests/common: skipped).
+skipped_list="target/tmp/skipped.txt"
+rm -f "$skipped_list"
 if cargo nextest --version >/dev/null 2>&1; then
   cargo nextest run --no-fail-fast
 else
@@ -53,11 +59,19 @@ section "fuzzing, a short run of each target"
 bash scripts/fuzz.sh 15
 
 section "Python tests (fmpy)"
-.venv/bin/python -m pytest -q python/tests
+.venv/bin/python -m pytest -q -rs python/tests
 section "done"
-{
+summary() {
   echo "./scripts/test.sh, section times of the last complete run ($(date -u +%Y-%m-%d), $(nproc) cores${CI:+, CI=true})"
   printf '%s\n' "${times[@]}"
   printf '%-52s %5d s\n' "all tests" "$SECONDS"
-} >benchmarks/test_times.txt
-echo "== all tests passed in ${SECONDS} s (section times: benchmarks/test_times.txt)"
+}
+summary
+if [ -n "$write_times" ]; then
+  summary >benchmarks/test_times.txt
+fi
+if [ -s "$skipped_list" ]; then
+  echo "== checks skipped, with the reason (each test said so where it ran):"
+  sort -u "$skipped_list" | sed 's/^/  /'
+fi
+echo "== all tests passed in ${SECONDS} s${write_times:+ (section times: benchmarks/test_times.txt)}"

@@ -5,7 +5,7 @@
 //! the only place of the crate with `unsafe` code.
 
 use crate::companions::{Companion, Kind, KINDS};
-use crate::instance::{refuse, Answer, Core, Instance, Refusal, Saved, Saves, Snapshot, Status};
+use crate::instance::{refuse, Answer, Core, Instance, Outcome, Refusal, Saved, Saves, Snapshot, Status};
 use crate::table::Table;
 use std::collections::{HashMap, HashSet};
 use std::ffi::{c_char, c_void, CStr, CString};
@@ -123,18 +123,43 @@ impl Live {
     }
 }
 
-/// A standard's rules for a call that did not succeed: the status it answers and what becomes
-/// of the instance (undone to `before`, or, for a failed step, the standard's own state). The
-/// message may grow by what the standard tells the importer to do next.
+/// A standard's rules where the standards differ on a call that did not succeed: the status of
+/// a rejected value, and what a failed step answers and leaves behind (its message may grow by
+/// what the standard tells the importer to do next).
 pub trait Standard {
-    fn settle<M: Saves>(instance: &mut Instance<M>, before: Option<Snapshot<M>>, refusal: &mut Refusal) -> Status;
+    /// The status of [`Outcome::Rejected`] (nothing is changed either way).
+    const REJECTED: Status;
+    fn failed_step<M: Saves>(instance: &mut Instance<M>, before: Option<&Snapshot<M>>, refusal: &mut Refusal)
+        -> Status;
+}
+
+/// The status a refused call answers under standard `S`, and what becomes of the instance: a
+/// refusal undoes whatever the call changed (to `before`, where the entry kept a copy); a warning
+/// changes nothing; a failed step is the standard's.
+fn settle<S: Standard, M: Saves>(
+    instance: &mut Instance<M>,
+    before: Option<&Snapshot<M>>,
+    refusal: &mut Refusal,
+) -> Status {
+    match refusal.outcome {
+        Outcome::Status(Status::Warning) => Status::Warning,
+        Outcome::Status(status) => {
+            undo(instance, before);
+            status
+        }
+        Outcome::Rejected => {
+            undo(instance, before);
+            S::REJECTED
+        }
+        Outcome::StepFailed => S::failed_step(instance, before, refusal),
+    }
 }
 
 /// Undo a refused call: put the instance back where it was before (a call that refuses before it
 /// changes anything keeps no copy, and needs none).
-pub fn undo<M: Saves>(instance: &mut Instance<M>, before: Option<Snapshot<M>>) {
+pub fn undo<M: Saves>(instance: &mut Instance<M>, before: Option<&Snapshot<M>>) {
     if let Some(before) = before {
-        instance.rollback(before);
+        instance.rollback(*before);
     }
 }
 
@@ -170,13 +195,12 @@ pub fn free(c: Handle, function: &str) {
 /// the caller's status type (fmi2Status, fmi3Status). The body is written once against the
 /// generic [`Instance`] and compiled for each model type, so each runs statically dispatched.
 macro_rules! dispatch_with {
-    ($standard:ty, $entry:expr, $c:expr, $function:expr, $mask:expr, $args:expr, |$inst:pat_param| $body:expr $(,)?) => {
-        $crate::boundary::dispatch::<$standard, _>(
+    ($standard:ty, $checkpoint:literal, $c:expr, $function:expr, $mask:expr, $args:expr, |$inst:pat_param| $body:expr $(,)?) => {
+        $crate::boundary::dispatch::<$standard, _, $checkpoint>(
             $c,
             $function,
             $mask,
             $args,
-            $entry,
             |$inst: &mut $crate::instance::Instance<$crate::table::Table>| $body,
             |$inst: &mut $crate::instance::Instance<$crate::companions::Companion>| $body,
         )
@@ -185,13 +209,18 @@ macro_rules! dispatch_with {
 pub(crate) use dispatch_with;
 
 /// The entry behind `dispatch_with!`: the pointer check, then the body for the instance's model.
+/// `CHECKPOINT`: keep a copy of the instance to undo a refusal; false for a body that refuses
+/// before it changes anything (it checks all its arguments first) and changes neither the
+/// parameters nor the inputs: Model Exchange's per-evaluation calls (set time, set states, get
+/// states or derivatives), which a tool's own solver makes for every f, and the getters, which a
+/// master calls after every step. Such a call needs no copy, and keeps the instance's cached
+/// derivatives, which every other call drops (issue 21).
 #[inline(always)]
-pub fn dispatch<S: Standard, R: From<Status>>(
+pub fn dispatch<S: Standard, R: From<Status>, const CHECKPOINT: bool>(
     c: Handle,
     function: &str,
     mask: u32,
     args: std::fmt::Arguments,
-    entry: Entry,
     table: impl FnOnce(&mut Instance<Table>) -> Answer,
     companion: impl FnOnce(&mut Instance<Companion>) -> Answer,
 ) -> R {
@@ -204,31 +233,17 @@ pub fn dispatch<S: Standard, R: From<Status>>(
     // 2.1.5, FMI 3.0.2 section 2.2.4).
     let live = unsafe { &mut *(c as *mut Live) };
     R::from(match live {
-        Live::Table(instance) => guarded::<S, _>(instance, function, mask, args, entry, table),
-        Live::Companion(instance) => guarded::<S, _>(instance, function, mask, args, entry, companion),
+        Live::Table(instance) => guarded::<S, _, CHECKPOINT>(instance, function, mask, args, table),
+        Live::Companion(instance) => guarded::<S, _, CHECKPOINT>(instance, function, mask, args, companion),
     })
 }
 
-/// Which calls keep a copy of the instance to undo a refusal.
-#[derive(PartialEq)]
-pub enum Entry {
-    Any,
-    /// A body that refuses before it changes anything (it checks all its arguments first) and
-    /// changes neither the parameters nor the inputs: Model Exchange's per-evaluation calls (set
-    /// time, set states, get states or derivatives), which a tool's own solver makes for every
-    /// f, and the getters, which a master calls after every step. Such a call needs no copy of
-    /// the instance to undo a refusal, and keeps the instance's cached derivatives, which every
-    /// other call drops (issue 21).
-    RefusesBeforeChanging,
-}
-
 #[inline(always)]
-fn guarded<S: Standard, M: Saves>(
+fn guarded<S: Standard, M: Saves, const CHECKPOINT: bool>(
     instance: &mut Instance<M>,
     function: &str,
     mask: u32,
     args: std::fmt::Arguments,
-    entry: Entry,
     body: impl FnOnce(&mut Instance<M>) -> Answer,
 ) -> Status {
     instance.core.log_call(|| format!("{function}({args})"));
@@ -238,26 +253,56 @@ fn guarded<S: Standard, M: Saves>(
     }
     // A refused call changes nothing unless its standard says otherwise (FMI 2.0's failed step
     // moves to Step Failed): whatever the body did before it found the reason to refuse is
-    // undone by the standard's `settle`, for every function at once.
-    let before = (entry == Entry::Any).then(|| instance.checkpoint());
+    // undone by the standard's `settle`, for every function at once. Only the entry that keeps
+    // a copy holds one on its stack.
+    if CHECKPOINT {
+        let before = instance.checkpoint();
+        run::<S, M>(instance, function, Some(&before), body)
+    } else {
+        run::<S, M>(instance, function, None, body)
+    }
+}
+
+#[inline(always)]
+fn run<S: Standard, M: Saves>(
+    instance: &mut Instance<M>,
+    function: &str,
+    before: Option<&Snapshot<M>>,
+    body: impl FnOnce(&mut Instance<M>) -> Answer,
+) -> Status {
     match catch_unwind(AssertUnwindSafe(|| body(&mut *instance))) {
         Ok(Ok(())) => Status::Ok,
-        Ok(Err(mut refusal)) => {
-            let status = S::settle(instance, before, &mut refusal);
-            instance.core.log_status(function, status, &refusal.message);
-            status
-        }
-        Err(panic) => {
-            let what = panic
-                .downcast_ref::<&str>()
-                .map(|s| s.to_string())
-                .or_else(|| panic.downcast_ref::<String>().cloned())
-                .unwrap_or_else(|| "unknown panic".into());
-            instance.make_fatal();
-            instance.core.log(Status::Fatal, "logStatusError", &format!("{function}: internal error: {what}"));
-            Status::Fatal
-        }
+        Ok(Err(refusal)) => refused::<S, M>(instance, function, before, refusal),
+        Err(panic) => panicked(instance, function, panic),
     }
+}
+
+/// A refused call, settled by its standard and logged (off the path of a call that succeeds).
+#[cold]
+#[inline(never)]
+fn refused<S: Standard, M: Saves>(
+    instance: &mut Instance<M>,
+    function: &str,
+    before: Option<&Snapshot<M>>,
+    mut refusal: Refusal,
+) -> Status {
+    let status = settle::<S, M>(instance, before, &mut refusal);
+    instance.core.log_status(function, status, &refusal.message);
+    status
+}
+
+/// A panic in a body: the instance is Fatal, the panic's message logged.
+#[cold]
+#[inline(never)]
+fn panicked<M: Saves>(instance: &mut Instance<M>, function: &str, panic: Box<dyn std::any::Any + Send>) -> Status {
+    let what = panic
+        .downcast_ref::<&str>()
+        .map(|s| s.to_string())
+        .or_else(|| panic.downcast_ref::<String>().cloned())
+        .unwrap_or_else(|| "unknown panic".into());
+    instance.make_fatal();
+    instance.core.log(Status::Fatal, "logStatusError", &format!("{function}: internal error: {what}"));
+    Status::Fatal
 }
 
 /// Run an instantiate function's body without letting a panic cross the boundary.

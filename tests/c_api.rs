@@ -15,8 +15,13 @@ use vibtable::table::variables::guid;
 /// Under valgrind (scripts/valgrind_c_abi.sh) the long numerical runs are left out: they go
 /// through the same few C calls as the short tests thousands of times, which memcheck makes
 /// 50 x slower without checking anything new at the boundary. They run in the normal test run.
-fn numerics_only_under_valgrind() -> bool {
-    std::env::var_os("UNDER_VALGRIND").is_some()
+/// True when `test` is to be skipped; the skip is recorded with its reason (`common::skipped`).
+fn skipped_under_valgrind(test: &str) -> bool {
+    let under = std::env::var_os("UNDER_VALGRIND").is_some();
+    if under {
+        common::skipped(test, "a long numerical run, left out under valgrind (it runs in the Rust tests)");
+    }
+    under
 }
 
 #[test]
@@ -197,7 +202,7 @@ fn restoring_an_fmu_state_repeats_the_same_numbers() {
 
 #[test]
 fn start_up_meets_the_reference_figures() {
-    if numerics_only_under_valgrind() {
+    if skipped_under_valgrind("c_api::start_up_meets_the_reference_figures") {
         return;
     }
     let run = common::startup::simulate(library(), 1e-4, 2.0, &[], 0.0).unwrap();
@@ -238,7 +243,7 @@ fn rk4_reference(params: Params, inputs: Inputs, t_end: f64) -> State {
 
 #[test]
 fn other_parameter_sets_agree_with_an_independent_integrator() {
-    if numerics_only_under_valgrind() {
+    if skipped_under_valgrind("c_api::other_parameter_sets_agree_with_an_independent_integrator") {
         return;
     }
     let loaded = (
@@ -391,7 +396,7 @@ fn counters(s: &Slave) -> Vec<i32> {
 
 #[test]
 fn interpolating_communication_points_saves_steps_and_keeps_accuracy() {
-    if numerics_only_under_valgrind() {
+    if skipped_under_valgrind("c_api::interpolating_communication_points_saves_steps_and_keeps_accuracy") {
         return;
     }
     let names = ["x1", "y1", "phi1", "phi2", "phi3", "x1_dot", "y1_dot", "phi1_dot", "phi2_dot", "phi3_dot"];
@@ -507,7 +512,7 @@ fn ramped_inputs_follow_the_ramp_inside_a_step() {
 
 #[test]
 fn exact_kinematics_agrees_with_the_small_angle_model_on_the_fast_amplitudes() {
-    if numerics_only_under_valgrind() {
+    if skipped_under_valgrind("c_api::exact_kinematics_agrees_with_the_small_angle_model_on_the_fast_amplitudes") {
         return;
     }
     let figures = |exact: bool| {
@@ -693,7 +698,7 @@ fn within(a: &[f64], b: &[f64], rel: f64) -> bool {
 
 #[test]
 fn auto_runs_dop853_at_the_paper_parameters_and_agrees_with_rodas5p() {
-    if numerics_only_under_valgrind() {
+    if skipped_under_valgrind("c_api::auto_runs_dop853_at_the_paper_parameters_and_agrees_with_rodas5p") {
         return;
     }
     let (reference, _, _) = run_with_method(0, 1e-11, &[], 1.0);
@@ -712,7 +717,7 @@ const STIFF_MOTOR: [(&str, f64); 2] = [("T_D", 2e-6), ("s_k", 1.0 / (314.0 * 2e-
 
 #[test]
 fn auto_hands_a_stiff_motor_to_rodas5p_and_agrees_with_it() {
-    if numerics_only_under_valgrind() {
+    if skipped_under_valgrind("c_api::auto_hands_a_stiff_motor_to_rodas5p_and_agrees_with_it") {
         return;
     }
     let (reference, _, _) = run_with_method(0, 1e-10, &STIFF_MOTOR, 0.3);
@@ -734,7 +739,7 @@ fn auto_hands_a_stiff_motor_to_rodas5p_and_agrees_with_it() {
 
 #[test]
 fn the_switch_is_reported_in_its_log_category() {
-    if numerics_only_under_valgrind() {
+    if skipped_under_valgrind("c_api::the_switch_is_reported_in_its_log_category") {
         return;
     }
     let s = Slave::instantiate(library(), "switch-log", guid(), true).unwrap();
@@ -764,7 +769,7 @@ fn the_switch_is_reported_in_its_log_category() {
 /// tighter tolerance (a different method) to the tolerance's order.
 #[test]
 fn auto_restarts_cleanly_after_input_and_parameter_jumps() {
-    if numerics_only_under_valgrind() {
+    if skipped_under_valgrind("c_api::auto_restarts_cleanly_after_input_and_parameter_jumps") {
         return;
     }
     let run = |method: i32, tolerance: f64| {
@@ -792,7 +797,7 @@ fn auto_restarts_cleanly_after_input_and_parameter_jumps() {
 /// than landing on every point takes.
 #[test]
 fn auto_answers_between_its_steps_from_dop853s_dense_output() {
-    if numerics_only_under_valgrind() {
+    if skipped_under_valgrind("c_api::auto_answers_between_its_steps_from_dop853s_dense_output") {
         return;
     }
     let names = ["x1", "y1", "phi1", "phi2", "phi3", "phi2_dot"];

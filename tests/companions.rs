@@ -7,8 +7,9 @@ mod common;
 
 use common::importer::Slave;
 use common::library;
-use vibtable::companions::Kind;
+use vibtable::companions::{Kind, KINDS};
 use vibtable::fmi2::types::{Fmi2Status, FMI2_MODEL_EXCHANGE};
+use vibtable::fmi3::types::Fmi3Status;
 
 fn vr(kind: Kind, name: &str) -> u32 {
     kind.variables().iter().find(|v| v.name == name).unwrap_or_else(|| panic!("{name}")).vr
@@ -290,4 +291,300 @@ fn each_companion_answers_only_its_own_guid_and_tells_the_others() {
     for id in ["VibrationTable", "InductionMotorDrive", "FrequencyConverter", "Foundation"] {
         assert!(text.contains(id), "{text}");
     }
+}
+
+/// One Model Exchange instance of a companion through either standard's C functions: what the
+/// directional-derivative test below needs (set states and inputs, read derivatives and
+/// outputs, ask for a directional derivative).
+trait MeInstance {
+    fn set_states(&self, x: &[f64]);
+    fn set_input(&self, vr: u32, value: f64);
+    fn derivatives(&self, n: usize) -> Vec<f64>;
+    fn reals(&self, vrs: &[u32]) -> Vec<f64>;
+    fn directional(&self, unknowns: &[u32], known: u32) -> Vec<f64>;
+}
+
+struct Me2(Slave<'static>);
+
+impl MeInstance for Me2 {
+    fn set_states(&self, x: &[f64]) {
+        // SAFETY: a live instance; x.len() states.
+        let status = unsafe { (library().fns.set_continuous_states)(self.0.component, x.as_ptr(), x.len()) };
+        assert_eq!(status, Fmi2Status::Ok, "{}", self.0.last_message());
+    }
+    fn set_input(&self, vr: u32, value: f64) {
+        assert_eq!(self.0.set_real(&[vr], &[value]), Fmi2Status::Ok, "{}", self.0.last_message());
+    }
+    fn derivatives(&self, n: usize) -> Vec<f64> {
+        let mut dx = vec![0.0; n];
+        // SAFETY: a live instance; n derivatives.
+        let status = unsafe { (library().fns.get_derivatives)(self.0.component, dx.as_mut_ptr(), n) };
+        assert_eq!(status, Fmi2Status::Ok, "{}", self.0.last_message());
+        dx
+    }
+    fn reals(&self, vrs: &[u32]) -> Vec<f64> {
+        let mut values = vec![0.0; vrs.len()];
+        assert_eq!(self.0.get_real(vrs, &mut values), Fmi2Status::Ok, "{}", self.0.last_message());
+        values
+    }
+    fn directional(&self, unknowns: &[u32], known: u32) -> Vec<f64> {
+        let mut out = vec![0.0; unknowns.len()];
+        // SAFETY: a live instance; the arrays' lengths as passed.
+        let status = unsafe {
+            (library().fns.get_directional_derivative)(
+                self.0.component,
+                unknowns.as_ptr(),
+                unknowns.len(),
+                &known,
+                1,
+                &1.0,
+                out.as_mut_ptr(),
+            )
+        };
+        assert_eq!(status, Fmi2Status::Ok, "{}", self.0.last_message());
+        out
+    }
+}
+
+struct Me3(common::fmi3::Handle, Box<common::fmi3::Sink>);
+
+impl Drop for Me3 {
+    fn drop(&mut self) {
+        fmi3!("fmi3FreeInstance": fn(common::fmi3::Handle); self.0);
+    }
+}
+
+impl Me3 {
+    fn new(kind: Kind) -> Me3 {
+        use common::fmi3::{collect, Handle, Instance3, LogMessage, Sink};
+        use std::ffi::{c_char, c_void, CString};
+        let sink = Instance3::new_sink();
+        let (name, token) = (CString::new("me3").unwrap(), CString::new(kind.guid()).unwrap());
+        let ptr = fmi3!("fmi3InstantiateModelExchange": fn(
+            *const c_char, *const c_char, *const c_char, u8, u8, *mut c_void, Option<LogMessage>) -> Handle;
+            name.as_ptr(), token.as_ptr(), std::ptr::null(), 0, 0, &*sink as *const Sink as *mut c_void, Some(collect));
+        assert!(!ptr.is_null());
+        let me = Me3(ptr, sink);
+        let ok = |s: Fmi3Status| assert_eq!(s, Fmi3Status::Ok, "{:?}", me.1.messages.lock().unwrap().last());
+        ok(fmi3!("fmi3EnterInitializationMode": fn(Handle, u8, f64, f64, u8, f64) -> Fmi3Status;
+            me.0, 0, 0.0, 0.0, 0, 0.0));
+        ok(fmi3!("fmi3ExitInitializationMode": fn(Handle) -> Fmi3Status; me.0));
+        ok(fmi3!("fmi3EnterContinuousTimeMode": fn(Handle) -> Fmi3Status; me.0));
+        me
+    }
+
+    fn ok(&self, status: Fmi3Status) {
+        assert_eq!(status, Fmi3Status::Ok, "{:?}", self.1.messages.lock().unwrap().last());
+    }
+}
+
+impl MeInstance for Me3 {
+    fn set_states(&self, x: &[f64]) {
+        use common::fmi3::Handle;
+        self.ok(fmi3!("fmi3SetContinuousStates": fn(Handle, *const f64, usize) -> Fmi3Status;
+            self.0, x.as_ptr(), x.len()));
+    }
+    fn set_input(&self, vr: u32, value: f64) {
+        use common::fmi3::Handle;
+        self.ok(fmi3!("fmi3SetFloat64": fn(Handle, *const u32, usize, *const f64, usize) -> Fmi3Status;
+            self.0, &vr, 1, &value, 1));
+    }
+    fn derivatives(&self, n: usize) -> Vec<f64> {
+        use common::fmi3::Handle;
+        let mut dx = vec![0.0; n];
+        self.ok(fmi3!("fmi3GetContinuousStateDerivatives": fn(Handle, *mut f64, usize) -> Fmi3Status;
+            self.0, dx.as_mut_ptr(), n));
+        dx
+    }
+    fn reals(&self, vrs: &[u32]) -> Vec<f64> {
+        use common::fmi3::Handle;
+        let mut values = vec![0.0; vrs.len()];
+        self.ok(fmi3!("fmi3GetFloat64": fn(Handle, *const u32, usize, *mut f64, usize) -> Fmi3Status;
+            self.0, vrs.as_ptr(), vrs.len(), values.as_mut_ptr(), vrs.len()));
+        values
+    }
+    fn directional(&self, unknowns: &[u32], known: u32) -> Vec<f64> {
+        use common::fmi3::Handle;
+        let mut out = vec![0.0; unknowns.len()];
+        self.ok(fmi3!("fmi3GetDirectionalDerivative": fn(
+            Handle, *const u32, usize, *const u32, usize, *const f64, usize, *mut f64, usize) -> Fmi3Status;
+            self.0, unknowns.as_ptr(), unknowns.len(), &known, 1, &1.0, 1, out.as_mut_ptr(), unknowns.len()));
+        out
+    }
+}
+
+/// A known moved by h of its scale: the states and inputs there.
+type Move = Box<dyn Fn(f64) -> (Vec<f64>, Vec<f64>)>;
+
+/// Issue 30: every companion's Model Exchange directional derivatives of its state derivatives
+/// and computed outputs, by every state and every Real input, agree to 1e-6 relative with
+/// central differences of the same quantities read through the same standard's functions (a
+/// different method), at each model's generic points, through FMI 2.0 and FMI 3.0.
+#[test]
+fn every_companions_directional_derivatives_agree_with_central_differences() {
+    use vibtable::contract::variables::{Binding, Causality};
+    let _instances = common::shared();
+    for kind in KINDS {
+        let model = kind.model();
+        let n = model.states().len();
+        let vars = kind.variables();
+        let of =
+            |pick: fn(&Binding) -> bool| vars.iter().filter(|v| pick(&v.binding)).map(|v| v.vr).collect::<Vec<_>>();
+        let derivatives = of(|b| matches!(b, Binding::ComponentDerivative(_)));
+        let outputs = of(|b| matches!(b, Binding::ComponentOutput(_)));
+        let unknowns: Vec<u32> = derivatives.iter().chain(&outputs).copied().collect();
+        let inputs: Vec<(usize, u32)> = vars
+            .iter()
+            .filter(|v| v.causality == Causality::Input)
+            .map(|v| (v.binding.input_index().unwrap(), v.vr))
+            .collect();
+        let me2 = || {
+            let s = Slave::instantiate_as(library(), "me2", kind.guid(), false, FMI2_MODEL_EXCHANGE).unwrap();
+            assert_eq!(s.enter_initialization_mode(), Fmi2Status::Ok);
+            assert_eq!(s.exit_initialization_mode(), Fmi2Status::Ok, "{}", s.last_message());
+            // SAFETY: a live Model Exchange instance in Event Mode.
+            assert_eq!(unsafe { (library().fns.enter_continuous_time_mode)(s.component) }, Fmi2Status::Ok);
+            Box::new(Me2(s)) as Box<dyn MeInstance>
+        };
+        let me3 = || Box::new(Me3::new(kind)) as Box<dyn MeInstance>;
+        for (standard, make) in [("FMI 2.0", &me2 as &dyn Fn() -> Box<dyn MeInstance>), ("FMI 3.0", &me3)] {
+            let inst = make();
+            let (mut compared, mut kinks) = (0, 0);
+            for (values, y) in model.generic_points() {
+                let x = &y.as_slice()[..n];
+                let put = |x: &[f64], u: &[f64]| {
+                    inst.set_states(x);
+                    for &(k, vr) in &inputs {
+                        inst.set_input(vr, u[k]);
+                    }
+                };
+                // All derivatives and outputs at the point (outputs read by value reference).
+                let read = || {
+                    let mut all = inst.derivatives(n);
+                    all.extend(inst.reals(&outputs));
+                    all
+                };
+                let mut knowns: Vec<(u32, Move)> = vec![];
+                for (j, var) in vars.iter().enumerate().filter(|(_, v)| matches!(v.binding, Binding::State(_))) {
+                    let (x0, u0) = (x.to_vec(), values.u.to_vec());
+                    let scale = model.states()[j].nominal;
+                    knowns.push((
+                        var.vr,
+                        Box::new(move |h| {
+                            let mut x = x0.clone();
+                            x[j] += h * scale;
+                            (x, u0.clone())
+                        }),
+                    ));
+                }
+                for &(k, vr) in &inputs {
+                    let (x0, u0) = (x.to_vec(), values.u.to_vec());
+                    knowns.push((
+                        vr,
+                        Box::new(move |h| {
+                            let mut u = u0.clone();
+                            u[k] += h * u0[k].abs().max(1.0);
+                            (x0.clone(), u)
+                        }),
+                    ));
+                }
+                for (known, moved) in &knowns {
+                    let (x_up, u_up) = moved(1e-6);
+                    let step = x_up
+                        .iter()
+                        .chain(&u_up)
+                        .zip(x.iter().chain(&values.u))
+                        .map(|(a, b)| a - b)
+                        .find(|d| *d != 0.0)
+                        .unwrap();
+                    let (x_down, u_down) = moved(-1e-6);
+                    put(&x_up, &u_up);
+                    let up = read();
+                    put(&x_down, &u_down);
+                    let down = read();
+                    put(x, &values.u);
+                    let at = read();
+                    let exact = inst.directional(&unknowns, *known);
+                    for (i, &unknown) in unknowns.iter().enumerate() {
+                        let fd = (up[i] - down[i]) / (2.0 * step);
+                        // A generic point may sit on a kink (the amplitude's square root at a
+                        // mean square of 0): there the one-sided differences disagree and there
+                        // is no derivative to compare.
+                        let (forward, backward) = ((up[i] - at[i]) / step, (at[i] - down[i]) / step);
+                        if (forward - backward).abs() > 1e-3 * forward.abs().max(backward.abs()).max(1e-9) {
+                            kinks += 1;
+                            continue;
+                        }
+                        let scale = fd.abs().max(exact[i].abs()).max(1e-6);
+                        assert!(
+                            (fd - exact[i]).abs() <= 1e-6 * scale,
+                            "{standard} {}: d {} / d {}: {} against central differences {fd}",
+                            model.identifier(),
+                            vars[unknown as usize - 1].name,
+                            vars[*known as usize - 1].name,
+                            exact[i]
+                        );
+                        compared += 1;
+                    }
+                }
+            }
+            assert!(kinks * 20 < compared, "{standard} {}: {kinks} kinks, {compared} compared", model.identifier());
+        }
+    }
+}
+
+fn output_derivatives(s: &Slave, vrs: &[u32]) -> Vec<f64> {
+    let (orders, mut values) = (vec![1; vrs.len()], vec![0.0; vrs.len()]);
+    // SAFETY: a live instance; arrays of vrs.len() elements.
+    let status = unsafe {
+        (library().fns.get_real_output_derivatives)(
+            s.component,
+            vrs.as_ptr(),
+            vrs.len(),
+            orders.as_ptr(),
+            values.as_mut_ptr(),
+        )
+    };
+    assert_eq!(status, Fmi2Status::Ok, "{}", s.last_message());
+    values
+}
+
+fn reals(s: &Slave, vrs: &[u32]) -> Vec<f64> {
+    let mut values = vec![0.0; vrs.len()];
+    assert_eq!(s.get_real(vrs, &mut values), Fmi2Status::Ok, "{}", s.last_message());
+    values
+}
+
+/// The companions' output derivatives (maxOutputDerivativeOrder = 1) against time derivatives
+/// derived from their equations: the foundation's energy balance dE/dt = F_x x' + F_y y' + M
+/// phi' - P_soil (the soil springs store, the dampers dissipate), and the drive's torque
+/// M_motor = -2 Mmax psi flux_Y, so dM_motor/dt = -2 Mmax psi flux_Y', with M = M_motor - M_load r(t)
+/// inside the load's rise adding -M_load / t_rise; states' derivatives are their rates.
+#[test]
+fn output_derivatives_follow_the_equations() {
+    let _instances = common::shared();
+    let k = Kind::Foundation;
+    let s = started(k, &[("F_x", 300.0), ("F_y", -800.0), ("M", 40.0)], 1e-8);
+    steps(&s, 0.0, 0.01, 5);
+    let v = |name| vr(k, name);
+    let d = output_derivatives(&s, &[v("E"), v("x"), v("phi")]);
+    let r = reals(&s, &[v("x_dot"), v("y_dot"), v("phi_dot"), v("P_soil"), v("F_x"), v("F_y"), v("M")]);
+    let balance = r[4] * r[0] + r[5] * r[1] + r[6] * r[2] - r[3];
+    assert!((d[0] - balance).abs() <= 1e-9 * balance.abs().max(1e-9), "dE/dt {} against {balance}", d[0]);
+    assert_eq!((d[1], d[2]), (r[0], r[2]));
+
+    let k = Kind::Drive;
+    let (m_load, t_load, t_rise) = (2.0, 0.02, 0.05);
+    let start = [("shaft_speed", 250.0), ("M_load", m_load), ("t_load", t_load), ("t_rise", t_rise)];
+    let s = started(k, &start, 1e-8);
+    let v = |name| vr(k, name);
+    let t = steps(&s, 0.0, 0.01, 4);
+    let d = output_derivatives(&s, &[v("M"), v("M_motor")]);
+    let r = reals(&s, &[v("der_flux_Y"), v("Mmax"), v("u_supply"), v("omega_nom"), v("omega0")]);
+    let psi = r[2] * r[3] / r[4];
+    let motor = -2.0 * r[1] * psi * r[0];
+    assert!(t > t_load && t < t_load + t_rise);
+    assert!((d[1] - motor).abs() <= 1e-12 * motor.abs(), "dM_motor/dt {} against {motor}", d[1]);
+    let with_load = motor - m_load / t_rise;
+    assert!((d[0] - with_load).abs() <= 1e-12 * with_load.abs(), "dM/dt {} against {with_load}", d[0]);
 }

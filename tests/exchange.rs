@@ -1,6 +1,6 @@
 //! Across platforms (issues 9 and 24): the 2 s start-up figures, and an FMU state serialized on
 //! one platform and restored on another. The serialized layout is explicit little-endian
-//! (`src/instance/serialize.rs`), so a state must restore anywhere; and since every platform
+//! (`src/instance/saved/`), so a state must restore anywhere; and since every platform
 //! computes with the same mathematical functions (`src/math.rs`) and the same operations in the
 //! same order, every platform must give the same bits: the same 17-digit figures, the same
 //! serialized bytes at 1 s, and a state from one platform continues on another exactly as it
@@ -85,6 +85,12 @@ fn figures_and_serialized_states_agree_across_platforms() {
     let peers: Vec<String> = std::env::var("VIBTABLE_EXCHANGE_PEERS")
         .map(|p| p.split(',').filter(|s| !s.is_empty()).map(String::from).collect())
         .unwrap_or_default();
+    if peers.is_empty() {
+        common::skipped(
+            "exchange::figures_and_serialized_states_agree_across_platforms",
+            "the comparison with other platforms: VIBTABLE_EXCHANGE_PEERS names none (scripts/wine_tests.sh sets it)",
+        );
+    }
     for peer in &peers {
         assert_ne!(peer, os, "VIBTABLE_EXCHANGE_PEERS names this platform");
         let state = dir.join(format!("{peer}-state.bin"));

@@ -12,7 +12,8 @@ At equal error, CVODE's CPU time is interpolated (log-log, between the two CVODE
 errors bracket ours) and the ratio CVODE time / our time printed. Beside it, the fixed cost of a
 run (fmusim's start, unpacking the archive, instantiation, initialization and a 0.01 s run), which
 every run pays alike: no ratio can exceed CVODE's time over it. The default run (100 s) writes
-its output to benchmarks/fmusim_peer.txt, which the manual includes.
+its output to benchmarks/fmusim_peer.txt and its work-precision diagram (error against CPU time)
+to docs/book/src/img/fmusim_work_precision.png, both of which the manual shows.
 
     FMUSIM=~/.cache/fmitools/bin/fmusim .venv/bin/python python/benchmarks/fmusim_peer.py [STOP]
 """
@@ -76,6 +77,8 @@ def main():
     for tol in (1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10, 1e-11, 1e-12):
         t, y, cpu = run("me", tol, stop)
         cvode.append((error(t, y), cpu, tol))
+    # (run, tolerance, error, CPU s) of every run, for the diagram.
+    points = [("CVODE (fmusim) on our ME", tol, e, cpu) for e, cpu, tol in cvode]
     fixed = min(run("cs", 1e-6, 0.01, method=m)[2] for m in (0, 3))
     say(f"fmusim {stop:g} s, output 0.01 s; error = max |y1 - y1_ref| / max |y1_ref| (ref: Rodas5P at 1e-11)")
     say(f"{'run':34} {'tolerance':>9} {'error':>9} {'CPU s':>8} {'CVODE s at equal error':>24} {'ratio':>7} {'ceiling':>8}")
@@ -102,6 +105,7 @@ def main():
         for tol in (1e-5, 1e-6, 1e-7, 1e-8):
             t, y, cpu = run("cs", tol, stop, method=method, interpolate=interpolate)
             e = error(t, y)
+            points.append((name, tol, e, cpu))
             peer = cvode_cpu_at(e)
             ratio = f"{peer / cpu:7.2f}" if peer else "      -"
             ceiling = f"{peer / fixed:8.1f}" if peer else "       -"
@@ -125,6 +129,34 @@ def main():
         out = ROOT / "benchmarks" / "fmusim_peer.txt"
         out.write_text("\n".join(lines) + "\n")
         print(f"wrote {out}")
+        plot(points, stop, fixed, ROOT / "docs" / "book" / "src" / "img" / "fmusim_work_precision.png")
+
+
+def plot(points, stop, fixed, out):
+    """Error against CPU time of every run, one line per solver, each point labelled by its
+    tolerance; the fixed cost of a run as a vertical line."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(7.5, 4.8))
+    styles = {"CVODE (fmusim) on our ME": "s--", "our CS, Rodas5P (default)": "o-",
+              "our CS, auto (DOP853/Rodas5P)": "^-", "our CS, auto, interpolating": "v:"}
+    for name, style in styles.items():
+        pts = [(cpu, e, tol) for n, tol, e, cpu in points if n == name]
+        ax.loglog([p[0] for p in pts], [p[1] for p in pts], style, label=name)
+        for cpu, e, tol in pts:
+            ax.annotate(f"{tol:.0e}", (cpu, e), fontsize=6, alpha=0.6, xytext=(3, 3), textcoords="offset points")
+    ax.axvline(fixed, color="k", lw=0.6, ls=":", label=f"fixed cost of a run ({fixed:.3f} s)")
+    ax.set_xlabel("CPU time of the fmusim run [s] (best of 5)")
+    ax.set_ylabel("largest error of y1 on the 0.01 s grid / amplitude")
+    ax.set_title(f"fmusim, {stop:g} s of operation: lower left is better")
+    ax.grid(alpha=0.3, which="both")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(out, dpi=100)
+    print(f"wrote {out}")
 
 
 if __name__ == "__main__":

@@ -13,7 +13,9 @@
 //! small, the command sits at speed_max and the integral holds (anti-windup), so the loop takes
 //! over without a windup transient once the table vibrates.
 
-use super::{quantity as q, CState, Dynamics, Interface, Quantity, StateInfo, Values, MAX_OUTPUTS, MAX_STATES};
+use super::{
+    quantity as q, CState, Dynamics, Interface, Quantity, Sensitivities, StateInfo, Values, MAX_OUTPUTS, MAX_STATES,
+};
 use nalgebra::SMatrix;
 
 pub struct Amplitude;
@@ -113,6 +115,24 @@ impl Dynamics for Amplitude {
         jac[(1, 0)] = d_ms;
         jac[(1, 1)] = d_zz;
         jac
+    }
+
+    fn sensitivities(&self, _t: f64, v: &Values, y: &CState) -> Sensitivities {
+        let [target, kp, ki, tau, nominal, lo, hi, ..] = v.p;
+        let mut s = Sensitivities::zeros();
+        // mean_square' = (a^2 - mean_square)/tau; z' does not see the input directly.
+        s.f_u[(0, 0)] = 2.0 * v.u[0] / tau;
+        // amplitude = sqrt(2 mean_square) (0 where the estimate is not positive); the setpoint
+        // follows c = nominal + kp (target - amplitude) + ki z inside its range.
+        let amplitude = (2.0 * y[0].max(0.0)).sqrt();
+        let d_amplitude = if y[0] > 0.0 { 1.0 / amplitude } else { 0.0 };
+        let c = nominal + kp * (target - amplitude) + ki * y[1];
+        s.out_y[(1, 0)] = d_amplitude;
+        if (lo..=hi).contains(&c) {
+            s.out_y[(0, 0)] = -kp * d_amplitude;
+            s.out_y[(0, 1)] = ki;
+        }
+        s
     }
 
     fn output_values(&self, _t: f64, v: &Values, y: &CState) -> [f64; MAX_OUTPUTS] {

@@ -14,7 +14,7 @@
 //! ```
 //! where s_range rises from 0 to 1 as the command passes the range (in the direction e drives
 //! it) by 0 to 1 rad/s, and s_ramp as the rate (omega_command - omega0)/T_f passes the ramp by 0
-//! to 5 % of it (`component::windup_share`).
+//! to 5 % of it (`companions::windup_share`).
 //!
 //! The last line is the anti-windup (conditional integration, Astrom and Hagglund, "Advanced
 //! PID Control", 2006, section 3.5): while the range or the ramp limits the output, the
@@ -23,7 +23,9 @@
 //! rated value below rated frequency (model-notes 4b: the same breakdown torque at every
 //! frequency) and holds the voltage at rated above it (field weakening).
 
-use super::{quantity as q, CState, Dynamics, Interface, Quantity, StateInfo, Values, MAX_OUTPUTS, MAX_STATES};
+use super::{
+    quantity as q, CState, Dynamics, Interface, Quantity, Sensitivities, StateInfo, Values, MAX_OUTPUTS, MAX_STATES,
+};
 use nalgebra::SMatrix;
 
 pub struct Converter;
@@ -102,6 +104,13 @@ struct Law {
     d_omega0_d: [f64; 2],
     /// d z' / d omega0 and / d z.
     d_z_d: [f64; 2],
+    /// d omega0' and d z' by the inputs (speed_setpoint, speed).
+    d_omega0_du: [f64; 2],
+    d_z_du: [f64; 2],
+    /// d command / d z and by the inputs; d u_supply / d omega0.
+    command_dz: f64,
+    command_du: [f64; 2],
+    u_supply_d: f64,
 }
 
 fn law(v: &Values, y: &CState) -> Law {
@@ -111,7 +120,11 @@ fn law(v: &Values, y: &CState) -> Law {
     let e = setpoint - speed;
     let c = setpoint + kp * e + ki * z;
     let r = c.clamp(omega_min, omega_max);
-    let dr_dz = if (omega_min..=omega_max).contains(&c) { ki } else { 0.0 };
+    let in_range = (omega_min..=omega_max).contains(&c);
+    let dr_dz = if in_range { ki } else { 0.0 };
+    // d e and d c by (speed_setpoint, speed); the command follows c inside the range.
+    let (de_du, dc_du) = ([1.0, -1.0], [1.0 + kp, -kp]);
+    let dr_du = if in_range { dc_du } else { [0.0, 0.0] };
     let rate = (r - omega0) / t_f;
     let d_omega0 = rate.clamp(-ramp, ramp);
     let ramp_free = rate.abs() < ramp;
@@ -123,16 +136,27 @@ fn law(v: &Values, y: &CState) -> Law {
     let (s_r, ds_r) = super::windup_share(ramp_excess, RAMP_BAND_SHARE * ramp);
     let d_z = e * (1.0 - s_c) * (1.0 - s_r);
     // d s_c/d z = ds_c * range_d * ki; d s_r/d omega0 = ds_r * ramp_d * (-1/T_f),
-    // d s_r/d z = ds_r * ramp_d * dr_dz / T_f.
+    // d s_r/d z = ds_r * ramp_d * dr_dz / T_f; by an input k, d s_c = ds_c * range_d * dc_du[k]
+    // and d s_r = ds_r * ramp_d * dr_du[k] / T_f.
     let ds_c_dz = ds_c * range_d * ki;
+    let d_z_du = [0, 1].map(|k| {
+        let (ds_c_k, ds_r_k) = (ds_c * range_d * dc_du[k], ds_r * ramp_d * dr_du[k] / t_f);
+        de_du[k] * (1.0 - s_c) * (1.0 - s_r) - e * ds_c_k * (1.0 - s_r) - e * (1.0 - s_c) * ds_r_k
+    });
     let ds_r = [ds_r * ramp_d * (-1.0 / t_f), ds_r * ramp_d * dr_dz / t_f];
+    let ratio = omega0 / omega_nom;
     Law {
         d_omega0,
         d_z,
-        u_supply: (omega0 / omega_nom).clamp(0.0, 1.0),
+        u_supply: ratio.clamp(0.0, 1.0),
         command: r,
         d_omega0_d: if ramp_free { [-1.0 / t_f, dr_dz / t_f] } else { [0.0, 0.0] },
         d_z_d: [-e * (1.0 - s_c) * ds_r[0], -e * (ds_c_dz * (1.0 - s_r) + (1.0 - s_c) * ds_r[1])],
+        d_omega0_du: if ramp_free { dr_du.map(|d| d / t_f) } else { [0.0, 0.0] },
+        d_z_du,
+        command_dz: dr_dz,
+        command_du: dr_du,
+        u_supply_d: if (0.0..=1.0).contains(&ratio) { 1.0 / omega_nom } else { 0.0 },
     }
 }
 
@@ -168,6 +192,19 @@ impl Dynamics for Converter {
         jac[(1, 0)] = l.d_z_d[0];
         jac[(1, 1)] = l.d_z_d[1];
         jac
+    }
+
+    fn sensitivities(&self, _t: f64, v: &Values, y: &CState) -> Sensitivities {
+        let l = law(v, y);
+        let mut s = Sensitivities::zeros();
+        for k in 0..2 {
+            s.f_u[(0, k)] = l.d_omega0_du[k];
+            s.f_u[(1, k)] = l.d_z_du[k];
+            s.out_u[(1, k)] = l.command_du[k];
+        }
+        s.out_y[(0, 0)] = l.u_supply_d;
+        s.out_y[(1, 1)] = l.command_dz;
+        s
     }
 
     fn output_values(&self, _t: f64, v: &Values, y: &CState) -> [f64; MAX_OUTPUTS] {

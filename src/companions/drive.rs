@@ -14,7 +14,9 @@
 //! Its rise over t_rise keeps the output continuous in time, so that a Model Exchange importer
 //! needs no time event.
 
-use super::{quantity as q, CState, Dynamics, Interface, Quantity, StateInfo, Values, MAX_OUTPUTS, MAX_STATES};
+use super::{
+    quantity as q, CState, Dynamics, Interface, Quantity, Sensitivities, StateInfo, Values, MAX_OUTPUTS, MAX_STATES,
+};
 use crate::model::{motor, Params};
 use nalgebra::SMatrix;
 use std::sync::LazyLock;
@@ -151,6 +153,33 @@ impl Dynamics for Drive {
             jac[(i, 1)] = row[2];
         }
         jac
+    }
+
+    fn sensitivities(&self, t: f64, v: &Values, y: &CState) -> Sensitivities {
+        let (p, supply, w) = (Self::params(v), Self::supply(v), v.u[0]);
+        let mut s = Sensitivities::zeros();
+        // Inputs (w, omega0, u_supply): the flux by w from the state Jacobian's first column.
+        let by_w = motor::flux_jacobian(&p, &supply, w, y[0], y[1]);
+        let by_supply = motor::flux_input_jacobian(&p, &supply, w, y[0], y[1]);
+        for i in 0..2 {
+            s.f_u[(i, 0)] = by_w[i][0];
+            s.f_u[(i, 1)] = by_supply[i][0];
+            s.f_u[(i, 2)] = by_supply[i][1];
+        }
+        // M_motor = torque_dy(omega0, u) Y; M = M_motor - M_load r(t); P_shaft = M_motor w.
+        let (torque_dy, torque) = (motor::torque_dy(&p, &supply), motor::torque(&p, &supply, y[1]));
+        let [d_omega0, d_u] = motor::torque_input_derivative(&p, &supply, y[1]);
+        for (row, scale) in [(0, 1.0), (1, 1.0), (2, w)] {
+            s.out_y[(row, 1)] = torque_dy * scale;
+            s.out_u[(row, 1)] = d_omega0 * scale;
+            s.out_u[(row, 2)] = d_u * scale;
+        }
+        s.out_u[(2, 0)] = torque;
+        let (m_load, t_load, t_rise) = (v.p[4], v.p[5], v.p[6]);
+        if t > t_load && t < t_load + t_rise {
+            s.out_t[0] = -m_load / t_rise;
+        }
+        s
     }
 
     fn output_values(&self, t: f64, v: &Values, y: &CState) -> [f64; MAX_OUTPUTS] {

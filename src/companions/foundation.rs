@@ -10,7 +10,9 @@
 //! ```
 //! with k = k_soil, and rocking_arm2 = L^2/12 for springs spread evenly under a base of length L.
 
-use super::{quantity as q, CState, Dynamics, Interface, Quantity, StateInfo, Values, MAX_OUTPUTS, MAX_STATES};
+use super::{
+    quantity as q, CState, Dynamics, Interface, Quantity, Sensitivities, StateInfo, Values, MAX_OUTPUTS, MAX_STATES,
+};
 use nalgebra::SMatrix;
 
 pub struct Foundation;
@@ -119,6 +121,18 @@ impl Dynamics for Foundation {
             jac[(3 + i, 3 + i)] = -damping / inertia;
         }
         jac
+    }
+
+    fn sensitivities(&self, _t: f64, v: &Values, y: &CState) -> Sensitivities {
+        let mut s = Sensitivities::zeros();
+        for (i, (inertia, stiffness, damping)) in axes(v).into_iter().enumerate() {
+            s.f_u[(3 + i, i)] = 1.0 / inertia;
+            // E = sum 1/2 I rate^2 + 1/2 k q^2, P_soil = sum c rate^2.
+            s.out_y[(0, i)] = stiffness * y[i];
+            s.out_y[(0, 3 + i)] = inertia * y[3 + i];
+            s.out_y[(1, 3 + i)] = 2.0 * damping * y[3 + i];
+        }
+        s
     }
 
     fn output_values(&self, _t: f64, v: &Values, y: &CState) -> [f64; MAX_OUTPUTS] {

@@ -103,6 +103,29 @@ pub struct Interface {
     pub parameters: &'static [Quantity],
 }
 
+/// The partial derivatives of a companion at a point beyond the stepper's Jacobian: of its
+/// right-hand side by the inputs, and of its outputs by the states, the inputs and time
+/// (entries past the model's own stay zero). With the Jacobian they give the directional
+/// derivatives and the outputs' time derivatives exactly.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sensitivities {
+    pub f_u: SMatrix<f64, MAX_STATES, MAX_INPUTS>,
+    pub out_y: SMatrix<f64, MAX_OUTPUTS, MAX_STATES>,
+    pub out_u: SMatrix<f64, MAX_OUTPUTS, MAX_INPUTS>,
+    pub out_t: SVector<f64, MAX_OUTPUTS>,
+}
+
+impl Sensitivities {
+    pub fn zeros() -> Self {
+        Sensitivities {
+            f_u: SMatrix::zeros(),
+            out_y: SMatrix::zeros(),
+            out_u: SMatrix::zeros(),
+            out_t: SVector::zeros(),
+        }
+    }
+}
+
 /// A companion's equations. Everything is given by position in the model's lists.
 pub trait Dynamics: Sync {
     fn interface(&self) -> &'static Interface;
@@ -129,6 +152,8 @@ pub trait Dynamics: Sync {
     fn derivatives(&self, v: &Values, y: &CState) -> CState;
     /// d(dy/dt)/dy.
     fn jacobian(&self, v: &Values, y: &CState) -> SMatrix<f64, MAX_STATES, MAX_STATES>;
+    /// The partial derivatives beyond d(dy/dt)/dy at time `t` ([`Sensitivities`]), exactly.
+    fn sensitivities(&self, t: f64, v: &Values, y: &CState) -> Sensitivities;
     /// The computed outputs at time `t`, in the order of [`Dynamics::outputs`].
     fn output_values(&self, t: f64, v: &Values, y: &CState) -> [f64; MAX_OUTPUTS];
     /// Is this an operating point the model means (parameters and inputs together)? Else why not.
@@ -419,6 +444,34 @@ impl Companion {
     pub fn dynamics(&self) -> &'static dyn Dynamics {
         self.kind.model()
     }
+
+    /// The change of every computed value with parameter `k`, times `seed`: central differences
+    /// in the parameter, Richardson-extrapolated (error O(h^4) with h = 1e-4 of the parameter's
+    /// size), as the table's parameter derivatives; the states and inputs stay.
+    fn parameter_derivative(&self, k: usize, seed: f64) -> Evaluation {
+        let value = self.values.p[k];
+        let start = self.dynamics().parameters()[k].start;
+        let h = 1e-4 * value.abs().max(1e-3 * start.abs()).max(1e-6);
+        let at = |dh: f64| {
+            let mut c = *self;
+            c.values.p[k] = value + dh;
+            c.evaluate()
+        };
+        let central = |h: f64| at(h).scaled(0.5 * seed / h).plus(&at(-h).scaled(-0.5 * seed / h));
+        central(h / 2.0).scaled(4.0 / 3.0).plus(&central(h).scaled(-1.0 / 3.0))
+    }
+}
+
+impl Evaluation {
+    fn plus(&self, other: &Evaluation) -> Evaluation {
+        let mut outputs = self.outputs;
+        outputs.iter_mut().zip(other.outputs).for_each(|(a, b)| *a += b);
+        Evaluation { derivatives: self.derivatives + other.derivatives, outputs }
+    }
+
+    fn scaled(&self, factor: f64) -> Evaluation {
+        Evaluation { derivatives: self.derivatives * factor, outputs: self.outputs.map(|o| o * factor) }
+    }
 }
 
 impl Model for Companion {
@@ -461,9 +514,10 @@ impl Model for Companion {
     fn nominals(&self) -> &[f64] {
         &table(self.kind).nominals
     }
-    fn derivatives(&self, dx: &mut [f64]) {
+    fn derivatives(&self, dx: &mut [f64; crate::contract::MAX_STATES]) {
         let d = self.dynamics().derivatives(&self.values, &self.integrator.y);
-        dx.copy_from_slice(&d.as_slice()[..dx.len()]);
+        *dx = [0.0; crate::contract::MAX_STATES];
+        dx[..MAX_STATES].copy_from_slice(d.as_slice());
     }
 
     fn evaluate(&self) -> Evaluation {
@@ -540,11 +594,32 @@ impl Model for Companion {
         StepperWork { stats: integ.stats, h_next: integ.h_next, switches: 0, last_switch: None, explicit: false }
     }
 
-    fn directional(&self, _seeds: &Seeds) -> Option<Evaluation> {
-        None
+    fn directional(&self, seeds: &Seeds) -> Option<Evaluation> {
+        let (model, v, y, t) = (self.dynamics(), &self.values, &self.integrator.y, self.integrator.t);
+        let (n, m) = (model.states().len(), model.inputs().len());
+        let mut dy = CState::zeros();
+        dy.as_mut_slice()[..n].copy_from_slice(&seeds.states[..n]);
+        let mut du = SVector::<f64, MAX_INPUTS>::zeros();
+        du.as_mut_slice()[..m].copy_from_slice(&seeds.inputs[..m]);
+        let s = model.sensitivities(t, v, y);
+        let mut e = Evaluation {
+            derivatives: model.jacobian(v, y) * dy + s.f_u * du,
+            outputs: (s.out_y * dy + s.out_u * du).into(),
+        };
+        for &(binding, seed) in &seeds.parameters {
+            if let Binding::ComponentParam(k) = binding {
+                e = e.plus(&self.parameter_derivative(k, seed));
+            }
+        }
+        Some(e)
     }
+
     fn rates(&self) -> Option<Evaluation> {
-        None
+        // Inputs held over the step (canInterpolateInputs = false): d/dt g(t, y) = g_y f + g_t.
+        let (model, v, y, t) = (self.dynamics(), &self.values, &self.integrator.y, self.integrator.t);
+        let f = model.derivatives(v, y);
+        let s = model.sensitivities(t, v, y);
+        Some(Evaluation { derivatives: model.jacobian(v, y) * f, outputs: (s.out_y * f + s.out_t).into() })
     }
 }
 
@@ -575,32 +650,83 @@ mod tests {
         points
     }
 
-    /// The analytic Jacobian against central differences of the derivatives (a different method).
+    /// The analytic Jacobian and sensitivities against central differences of the derivatives
+    /// and outputs (a different method), by every state, every input and time.
     #[test]
-    fn every_jacobian_matches_central_differences() {
+    fn every_jacobian_and_sensitivity_matches_central_differences() {
+        let t = 0.5;
+        // (analytic, value below, at, above the point, step): where the one-sided differences
+        // disagree the function has a kink there (the amplitude's square root at 0, a clamp's
+        // corner) and no derivative to compare; elsewhere the central difference must agree.
+        let (compared, kinks) = (std::cell::Cell::new(0), std::cell::Cell::new(0));
+        let close = |what: &str, analytic: f64, (down, at, up, h): (f64, f64, f64, f64)| {
+            let (forward, backward, fd) = ((up - at) / h, (at - down) / h, (up - down) / (2.0 * h));
+            let scale = fd.abs().max(analytic.abs()).max(1e-9);
+            if (forward - backward).abs() <= 1e-3 * forward.abs().max(backward.abs()).max(1e-9) {
+                assert!((fd - analytic).abs() <= 1e-5 * scale, "{what}: {analytic} against {fd}");
+                compared.set(compared.get() + 1);
+            } else {
+                kinks.set(kinks.get() + 1);
+            }
+        };
         for kind in KINDS {
             let model = kind.model();
+            let (n, m, o) = (model.states().len(), model.inputs().len(), model.outputs().len());
             for (v, y) in around(model) {
                 let jac = model.jacobian(&v, &y);
-                for j in 0..model.states().len() {
+                let s = model.sensitivities(t, &v, &y);
+                let id = model.identifier();
+                for j in 0..n {
                     let h = 1e-6 * y[j].abs().max(model.states()[j].nominal);
                     let (mut up, mut down) = (y, y);
                     up[j] += h;
                     down[j] -= h;
-                    let fd = (model.derivatives(&v, &up) - model.derivatives(&v, &down)) / (2.0 * h);
+                    let (f_up, f_at, f_down) =
+                        (model.derivatives(&v, &up), model.derivatives(&v, &y), model.derivatives(&v, &down));
+                    let (o_up, o_at, o_down) = (
+                        model.output_values(t, &v, &up),
+                        model.output_values(t, &v, &y),
+                        model.output_values(t, &v, &down),
+                    );
                     for i in 0..MAX_STATES {
-                        let scale = fd[i].abs().max(jac[(i, j)].abs()).max(1e-9);
-                        assert!(
-                            (fd[i] - jac[(i, j)]).abs() <= 1e-5 * scale,
-                            "{} d f{i}/d y{j}: {} against {}",
-                            model.identifier(),
-                            jac[(i, j)],
-                            fd[i]
-                        );
+                        close(&format!("{id} d f{i}/d y{j}"), jac[(i, j)], (f_down[i], f_at[i], f_up[i], h));
                     }
+                    for i in 0..o {
+                        close(&format!("{id} d out{i}/d y{j}"), s.out_y[(i, j)], (o_down[i], o_at[i], o_up[i], h));
+                    }
+                }
+                for k in 0..m {
+                    let h = 1e-6 * v.u[k].abs().max(1e-3);
+                    let (mut up, mut down) = (v, v);
+                    up.u[k] += h;
+                    down.u[k] -= h;
+                    let (f_up, f_at, f_down) =
+                        (model.derivatives(&up, &y), model.derivatives(&v, &y), model.derivatives(&down, &y));
+                    let (o_up, o_at, o_down) = (
+                        model.output_values(t, &up, &y),
+                        model.output_values(t, &v, &y),
+                        model.output_values(t, &down, &y),
+                    );
+                    for i in 0..n {
+                        close(&format!("{id} d f{i}/d u{k}"), s.f_u[(i, k)], (f_down[i], f_at[i], f_up[i], h));
+                    }
+                    for i in 0..o {
+                        close(&format!("{id} d out{i}/d u{k}"), s.out_u[(i, k)], (o_down[i], o_at[i], o_up[i], h));
+                    }
+                }
+                let h = 1e-7;
+                let (o_up, o_at, o_down) = (
+                    model.output_values(t + h, &v, &y),
+                    model.output_values(t, &v, &y),
+                    model.output_values(t - h, &v, &y),
+                );
+                for i in 0..o {
+                    close(&format!("{id} d out{i}/d t"), s.out_t[i], (o_down[i], o_at[i], o_up[i], h));
                 }
             }
         }
+        // Kinks are rare: the points lie inside the models' smooth regions but for a few.
+        assert!(kinks.get() * 50 < compared.get(), "{} kinks against {} compared", kinks.get(), compared.get());
     }
 
     /// No unknown moves with a known that its ModelStructure entry (found at the generic points)

@@ -82,8 +82,10 @@ pub trait Model: Copy + PartialEq + std::fmt::Debug + 'static {
     fn set_state(&mut self, i: usize, value: f64);
     fn state_name(&self, i: usize) -> &'static str;
     fn nominals(&self) -> &[f64];
-    /// dx/dt at the current point, `dx.len() == n_states()`.
-    fn derivatives(&self, dx: &mut [f64]);
+    /// dx/dt at the current point into `dx`; entries past `n_states()` are zero. A fixed-size
+    /// array, so that Model Exchange's per-evaluation path fills, checks and copies it without
+    /// loops of unknown length or calls to memcpy.
+    fn derivatives(&self, dx: &mut [f64; MAX_STATES]);
 
     // ---- values ----------------------------------------------------------------------------
 

@@ -145,7 +145,7 @@ pub enum Binding {
     /// The independent variable of FMI 3.0 (`time`): read only.
     Time,
     /// A companion's parameter, input, computed output or state derivative, by its position in
-    /// the model's list (`component::Model`).
+    /// the model's list (`companions::Dynamics`).
     ComponentParam(usize),
     ComponentInput(usize),
     ComponentOutput(usize),
@@ -216,13 +216,11 @@ pub fn same_binding(a: &Binding, b: &Binding) -> bool {
 /// do not matter). 128-bit FNV-1a (parameters from the FNV reference,
 /// http://www.isthe.com/chongo/tech/comp/fnv/), written in the 8-4-4-4-12 form.
 pub fn guid_of(vars: &[Variable]) -> String {
-    const OFFSET: u128 = 0x6c62272e07bb014262b821756295c58d;
-    const PRIME: u128 = 0x0000000001000000000000000000013b;
     let mut sorted: Vec<&Variable> = vars.iter().collect();
     sorted.sort_by_key(|v| (v.ty as u8, v.vr));
-    let mut hash = OFFSET;
+    let mut text = String::new();
     for v in sorted {
-        let line = format!(
+        text += &format!(
             "{}|{}|{}|{}|{}|{}|{}\n",
             v.name,
             v.vr,
@@ -232,13 +230,17 @@ pub fn guid_of(vars: &[Variable]) -> String {
             v.initial.map_or("", Initial::name),
             v.unit
         );
-        for byte in line.bytes() {
-            hash ^= u128::from(byte);
-            hash = hash.wrapping_mul(PRIME);
-        }
     }
-    let h = format!("{hash:032x}");
+    let h = format!("{:032x}", fnv1a_128(text.as_bytes()));
     format!("{{{}-{}-{}-{}-{}}}", &h[..8], &h[8..12], &h[12..16], &h[16..20], &h[20..])
+}
+
+/// The 128-bit FNV-1a hash (offset basis and prime from the FNV reference,
+/// http://www.isthe.com/chongo/tech/comp/fnv/).
+pub fn fnv1a_128(bytes: &[u8]) -> u128 {
+    const OFFSET: u128 = 0x6c62272e07bb014262b821756295c58d;
+    const PRIME: u128 = 0x0000000001000000000000000000013b;
+    bytes.iter().fold(OFFSET, |hash, &byte| (hash ^ u128::from(byte)).wrapping_mul(PRIME))
 }
 
 impl Binding {

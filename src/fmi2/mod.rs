@@ -6,9 +6,9 @@
 pub mod functions;
 pub mod types;
 
-use crate::boundary::{undo, Standard};
+use crate::boundary::Standard;
 use crate::contract::variables::{VarType, Variable};
-use crate::instance::{states, Dialect, Instance, Outcome, Refusal, Saves, Snapshot, Status};
+use crate::instance::{states, Dialect, Instance, Refusal, Saves, Snapshot, Status};
 
 /// FMI 2.0's names: the state between steps is Step Complete, and there is no `time` variable.
 pub static DIALECT: Dialect = Dialect {
@@ -44,47 +44,40 @@ pub fn state_name(state: u32) -> &'static str {
 pub struct Fmi2;
 
 impl Standard for Fmi2 {
-    fn settle<M: Saves>(instance: &mut Instance<M>, before: Option<Snapshot<M>>, refusal: &mut Refusal) -> Status {
-        match refusal.outcome {
-            Outcome::Status(Status::Warning) => Status::Warning,
-            Outcome::Status(status) => {
-                undo(instance, before);
-                status
-            }
-            // A non-finite state is an error of the call (FMI 2.0.4 has no Discard for it).
-            Outcome::Rejected => {
-                undo(instance, before);
-                Status::Error
-            }
-            // FMI 2.0.4 section 4.2.3 (fmi2DoStep returns fmi2Discard): the slave stopped where
-            // its stepper could go no further and asks to terminate (fmi2GetBooleanStatus
-            // fmi2Terminated); the master may restore an earlier FMU state, which clears it.
-            Outcome::StepFailed => {
-                instance.now.state = states::STEP_FAILED;
-                instance.now.terminate_requested = true;
-                refusal.message += &format!(
-                    "; the FMU stopped at t = {} (fmi2LastSuccessfulTime); restore an earlier FMU state to go on",
-                    instance.last_successful_time()
-                );
-                Status::Discard
-            }
-        }
+    /// A non-finite state is an error of the call (FMI 2.0.4 has no Discard for it).
+    const REJECTED: Status = Status::Error;
+
+    /// FMI 2.0.4 section 4.2.3 (fmi2DoStep returns fmi2Discard): the slave stopped where its
+    /// stepper could go no further and asks to terminate (fmi2GetBooleanStatus fmi2Terminated);
+    /// the master may restore an earlier FMU state, which clears it.
+    fn failed_step<M: Saves>(
+        instance: &mut Instance<M>,
+        _before: Option<&Snapshot<M>>,
+        refusal: &mut Refusal,
+    ) -> Status {
+        instance.now.state = states::STEP_FAILED;
+        instance.now.terminate_requested = true;
+        refusal.message += &format!(
+            "; the FMU stopped at t = {} (fmi2LastSuccessfulTime); restore an earlier FMU state to go on",
+            instance.last_successful_time()
+        );
+        Status::Discard
     }
 }
 
 /// `boundary::dispatch_with!` under FMI 2.0's rules, for any call.
 macro_rules! with_instance {
     ($($call:tt)*) => {
-        $crate::boundary::dispatch_with!($crate::fmi2::Fmi2, $crate::boundary::Entry::Any, $($call)*)
+        $crate::boundary::dispatch_with!($crate::fmi2::Fmi2, true, $($call)*)
     };
 }
 pub(crate) use with_instance;
 
 /// As [`with_instance!`], for a body that refuses before it changes anything and changes neither
-/// parameters nor inputs (`boundary::Entry::RefusesBeforeChanging`).
+/// parameters nor inputs (no checkpoint: `boundary::dispatch`).
 macro_rules! with_instance_checked_first {
     ($($call:tt)*) => {
-        $crate::boundary::dispatch_with!($crate::fmi2::Fmi2, $crate::boundary::Entry::RefusesBeforeChanging, $($call)*)
+        $crate::boundary::dispatch_with!($crate::fmi2::Fmi2, false, $($call)*)
     };
 }
 pub(crate) use with_instance_checked_first;

@@ -9,7 +9,7 @@ pub mod types;
 
 use crate::boundary::{undo, Standard};
 use crate::contract::variables::{VarType, Variable};
-use crate::instance::{refuse, states, Answer, Dialect, Instance, Outcome, Refusal, Saved, Saves, Snapshot, Status};
+use crate::instance::{refuse, states, Answer, Dialect, Instance, Refusal, Saved, Saves, Snapshot, Status};
 
 /// FMI 3.0's names: the state between steps is Step Mode; `time` is a variable (FMI 3.0.2
 /// section 2.4.7.4) and the Float64 setter may set continuous states in Model Exchange
@@ -41,32 +41,25 @@ pub fn state_name(state: u32) -> &'static str {
 pub struct Fmi3;
 
 impl Standard for Fmi3 {
-    fn settle<M: Saves>(instance: &mut Instance<M>, before: Option<Snapshot<M>>, refusal: &mut Refusal) -> Status {
-        match refusal.outcome {
-            Outcome::Status(Status::Warning) => Status::Warning,
-            Outcome::Status(status) => {
-                undo(instance, before);
-                status
-            }
-            // FMI 3.0.2 section 3.2.1 (fmi3SetContinuousStates): "fmi3Discard should be
-            // returned if the FMU rejects any of the state values"; nothing is stored.
-            Outcome::Rejected => {
-                undo(instance, before);
-                Status::Discard
-            }
-            // FMI 3.0.2 sections 4.2.1 (fmi3DoStep) and 2.2.3 (fmi3Discard): the FMU is in the
-            // same state as before the call and the computation may go on, e.g. with a shorter
-            // step. There is no Step Failed state in FMI 3.0.
-            Outcome::StepFailed => {
-                undo(instance, before);
-                refusal.message += &format!(
-                    "; nothing was done: the FMU is back at t = {} as before the call (a shorter step, other \
-                     inputs or an earlier FMU state can go on)",
-                    instance.last_successful_time()
-                );
-                Status::Discard
-            }
-        }
+    /// FMI 3.0.2 section 3.2.1 (fmi3SetContinuousStates): "fmi3Discard should be returned if
+    /// the FMU rejects any of the state values"; nothing is stored.
+    const REJECTED: Status = Status::Discard;
+
+    /// FMI 3.0.2 sections 4.2.1 (fmi3DoStep) and 2.2.3 (fmi3Discard): the FMU is in the same
+    /// state as before the call and the computation may go on, e.g. with a shorter step. There
+    /// is no Step Failed state in FMI 3.0.
+    fn failed_step<M: Saves>(
+        instance: &mut Instance<M>,
+        before: Option<&Snapshot<M>>,
+        refusal: &mut Refusal,
+    ) -> Status {
+        undo(instance, before);
+        refusal.message += &format!(
+            "; nothing was done: the FMU is back at t = {} as before the call (a shorter step, other inputs \
+             or an earlier FMU state can go on)",
+            instance.last_successful_time()
+        );
+        Status::Discard
     }
 }
 
@@ -88,16 +81,16 @@ pub fn admit(saved: &Saved) -> Answer {
 /// `boundary::dispatch_with!` under FMI 3.0's rules, for any call.
 macro_rules! with_instance {
     ($($call:tt)*) => {
-        $crate::boundary::dispatch_with!($crate::fmi3::Fmi3, $crate::boundary::Entry::Any, $($call)*)
+        $crate::boundary::dispatch_with!($crate::fmi3::Fmi3, true, $($call)*)
     };
 }
 pub(crate) use with_instance;
 
 /// As [`with_instance!`], for a body that refuses before it changes anything and changes neither
-/// parameters nor inputs (`boundary::Entry::RefusesBeforeChanging`).
+/// parameters nor inputs (no checkpoint: `boundary::dispatch`).
 macro_rules! with_instance_checked_first {
     ($($call:tt)*) => {
-        $crate::boundary::dispatch_with!($crate::fmi3::Fmi3, $crate::boundary::Entry::RefusesBeforeChanging, $($call)*)
+        $crate::boundary::dispatch_with!($crate::fmi3::Fmi3, false, $($call)*)
     };
 }
 pub(crate) use with_instance_checked_first;

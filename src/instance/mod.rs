@@ -199,13 +199,16 @@ pub struct Instance<M: Model> {
     /// again at the same point, and f is then not evaluated twice. Outside the snapshot, so FMU
     /// states never carry it. Dropped by fmiXSetContinuousStates and by every call that may
     /// change parameters, inputs or the state ([`Instance::checkpoint`]); fmiXSetTime keeps it
-    /// (the models are autonomous, and Model Exchange holds the inputs).
-    derivative_cache: Option<[f64; MAX_STATES]>,
+    /// (the models are autonomous, and Model Exchange holds the inputs). In place rather than
+    /// an Option: the per-evaluation path writes it without a copy.
+    derivative_cache: [f64; MAX_STATES],
+    cached: bool,
 }
 
 impl<M: Model> Instance<M> {
     pub fn new(core: Core, model: M, model_exchange: bool) -> Self {
-        Instance { core, now: Snapshot::fresh(model, model_exchange), start: model, derivative_cache: None }
+        let now = Snapshot::fresh(model, model_exchange);
+        Instance { core, now, start: model, derivative_cache: [0.0; MAX_STATES], cached: false }
     }
 
     // ---- logging and the call sequence -----------------------------------------------------
@@ -224,7 +227,7 @@ impl<M: Model> Instance<M> {
     /// Keep what a refused call must give back; drop the cached derivatives, which any call that
     /// may change parameters, inputs or the state makes stale.
     pub fn checkpoint(&mut self) -> Snapshot<M> {
-        self.derivative_cache = None;
+        self.cached = false;
         self.now
     }
 
@@ -628,15 +631,26 @@ impl<M: Model> Instance<M> {
 
     pub fn set_continuous_states(&mut self, x: &[f64]) -> Answer {
         self.check_length("x", x.len())?;
-        // One pass that the compiler unrolls; the position only when there is something to say.
-        if !x.iter().fold(true, |all, v| all & v.is_finite()) {
-            let i = x.iter().position(|v| !v.is_finite()).unwrap_or(0);
-            let message = format!("state {} = {} is not finite", self.now.model.state_name(i), x[i]);
-            return Err(Refusal { outcome: Outcome::Rejected, message });
+        // One pass that the compiler unrolls where the length is the room's (the table's 12);
+        // the position only when there is something to say.
+        let finite = match <&[f64; MAX_STATES]>::try_from(x) {
+            Ok(full) => all_finite(full),
+            Err(_) => x.iter().all(|v| v.is_finite()),
+        };
+        if !finite {
+            return self.non_finite_state(x);
         }
         self.now.model.set_states(x);
-        self.derivative_cache = None;
+        self.cached = false;
         Ok(())
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn non_finite_state(&self, x: &[f64]) -> Answer {
+        let i = x.iter().position(|v| !v.is_finite()).unwrap_or(0);
+        let message = format!("state {} = {} is not finite", self.now.model.state_name(i), x[i]);
+        Err(Refusal { outcome: Outcome::Rejected, message })
     }
 
     pub fn get_continuous_states(&self, x: &mut [f64]) -> Answer {
@@ -647,23 +661,24 @@ impl<M: Model> Instance<M> {
 
     fn derivatives(&self) -> [f64; MAX_STATES] {
         let mut dx = [0.0; MAX_STATES];
-        self.now.model.derivatives(&mut dx[..self.n_states()]);
+        self.now.model.derivatives(&mut dx);
         dx
     }
 
     pub fn get_derivatives(&mut self, dx: &mut [f64]) -> Answer {
         self.check_length("derivatives", dx.len())?;
-        let derivatives = match self.derivative_cache {
-            Some(d) => d,
-            None => {
-                let d = self.derivatives();
-                if !d.iter().fold(true, |all, v| all & v.is_finite()) {
-                    return self.non_finite_derivative(&d);
-                }
-                *self.derivative_cache.insert(d)
+        if !self.cached {
+            self.now.model.derivatives(&mut self.derivative_cache);
+            // Entries past the model's states are zero: the whole room is checked at once.
+            if !all_finite(&self.derivative_cache) {
+                return self.non_finite_derivative(&self.derivative_cache);
             }
-        };
-        dx.copy_from_slice(&derivatives[..dx.len()]);
+            self.cached = true;
+        }
+        match <&mut [f64; MAX_STATES]>::try_from(&mut *dx) {
+            Ok(full) => *full = self.derivative_cache,
+            Err(_) => dx.copy_from_slice(&self.derivative_cache[..dx.len()]),
+        }
         Ok(())
     }
 
@@ -778,6 +793,26 @@ impl<M: Saves> Instance<M> {
     pub fn deserialize(&self, bytes: &[u8]) -> Answer<Saved> {
         M::read(bytes, &self.start).map(M::wrap).or_else(|e| refuse(format!("refused: {e}")))
     }
+}
+
+/// Are all of `x` finite? Their sum is finite when they are, and NaN or infinite when one is
+/// not; summed in two independent lanes (which the compiler keeps in one vector register) it is
+/// a few additions on Model Exchange's per-evaluation path. Finite values whose sum overflows are
+/// settled by the exact test, off that path.
+#[inline]
+fn all_finite(x: &[f64; MAX_STATES]) -> bool {
+    let mut lanes = [0.0f64; 2];
+    for pair in x.chunks_exact(2) {
+        lanes[0] += pair[0];
+        lanes[1] += pair[1];
+    }
+    (lanes[0] + lanes[1]).is_finite() || each_finite(x)
+}
+
+#[cold]
+#[inline(never)]
+fn each_finite(x: &[f64]) -> bool {
+    x.iter().all(|v| v.is_finite())
 }
 
 /// The experiment of fmi2SetupExperiment / fmi3EnterInitializationMode, checked.

@@ -4,7 +4,7 @@
 pub mod variables;
 
 use crate::contract::variables::{Binding, Variable};
-use crate::contract::{Model, Seeds, StepFailure, StepperWork};
+use crate::contract::{Model, Seeds, StepFailure, StepperWork, MAX_STATES};
 use crate::model::{Inputs, Outputs, State, VibrationTable, N_INPUTS, N_STATES, STATE_NAMES};
 use crate::simulation::{Simulation, SolverSettings, DEFAULT_TOLERANCE, NOMINALS};
 use variables::derived_value;
@@ -79,9 +79,8 @@ impl Model for Table {
         &NOMINALS
     }
     #[inline]
-    fn derivatives(&self, dx: &mut [f64]) {
-        let d = self.sim.model.derivatives(self.sim.state(), &self.sim.inputs);
-        dx.copy_from_slice(d.as_slice());
+    fn derivatives(&self, dx: &mut [f64; MAX_STATES]) {
+        *dx = self.sim.model.derivatives(self.sim.state(), &self.sim.inputs).into();
     }
 
     fn evaluate(&self) -> Outputs {

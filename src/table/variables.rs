@@ -533,7 +533,12 @@ mod tests {
     fn the_guid_changes_exactly_when_the_interface_does() {
         let vars = variables().to_vec();
         let base = guid_of(&vars);
-        assert_eq!(base, guid());
+        // The hash against the FNV reference's test vectors (the empty string hashes to the
+        // offset basis; "a"), and the GUID against the one release 0.2.0 shipped in its
+        // modelDescription.xml (the table's interface has not changed since).
+        assert_eq!(fnv1a_128(b""), 0x6c62272e07bb014262b821756295c58d);
+        assert_eq!(fnv1a_128(b"a"), 0xd228cb696f1a8caf78912b704e4a8964);
+        assert_eq!(guid(), "{6fc38e45-b819-c28f-9688-72ce59a74ee2}");
         assert!(base.len() == 38 && base.starts_with('{') && base.ends_with('}'), "{base}");
         // Not the interface: descriptions, start values, the order in the XML.
         let mut v = vars.clone();

@@ -59,6 +59,19 @@ pub fn advance(s: &Slave, t0: f64, t1: f64, h: f64) {
     }
 }
 
+/// A test that cannot run (some of) its checks says so: libtest has no skip at run time, so the
+/// test records the reason in `skipped.txt` of cargo's temporary directory for tests, and
+/// scripts/test.sh prints that list with its summary (and fails nothing for it). Printed to
+/// stderr too, for a run by hand.
+pub fn skipped(test: &str, reason: &str) {
+    use std::io::Write;
+    let path = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("skipped.txt");
+    eprintln!("SKIPPED {test}: {reason}");
+    if let Ok(mut file) = std::fs::OpenOptions::new().create(true).append(true).open(path) {
+        let _ = writeln!(file, "{test}: {reason}");
+    }
+}
+
 /// A test that calls functions on a freed instance pointer runs alone in its binary: the freed
 /// address may be handed to the instance another test thread makes next (`cargo test` runs a
 /// binary's tests as threads of one process, as under Wine), and the call would then reach that
