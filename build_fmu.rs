@@ -8,15 +8,19 @@
 #[path = "build_fmu/book.rs"]
 mod book;
 #[allow(dead_code)]
+#[path = "build_fmu/description.rs"]
+mod description;
+#[path = "build_fmu/fmu_page.rs"]
+mod fmu_page;
+#[allow(dead_code)]
 #[path = "build_fmu/importer.rs"]
 mod importer;
+#[path = "build_fmu/main_job.rs"]
+mod main_job;
 #[path = "build_fmu/platforms.rs"]
 mod platforms;
 #[path = "build_fmu/ssp.rs"]
 mod ssp;
-#[allow(dead_code)]
-#[path = "build_fmu/startup.rs"]
-mod startup;
 
 use importer::Library;
 use platforms::{CrossTools, Platform};
@@ -25,7 +29,6 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 use vibtable::analysis::Figures;
 use vibtable::companions::KINDS;
-use vibtable::description;
 use vibtable::table::variables::{self, Causality, MODEL_IDENTIFIER};
 
 const USAGE: &str = "\
@@ -228,7 +231,7 @@ fn generation_time() -> String {
 fn reference_results(lib: &Library) -> Result<(String, String), String> {
     let names: Vec<&str> =
         variables::variables().iter().filter(|v| v.causality == Causality::Output).map(|v| v.name).collect();
-    let rows = startup::record(lib, 1e-3, 2.0, &names, &[("tolerance", 1e-10)], 0.0)?;
+    let rows = main_job::record(lib, 1e-3, 2.0, &names, &[("tolerance", 1e-10)], 0.0)?;
     let mut csv: String =
         std::iter::once("time").chain(names.iter().copied()).map(|n| format!("\"{n}\"")).collect::<Vec<_>>().join(",");
     csv.push('\n');
@@ -340,7 +343,7 @@ fn run() -> Result<(), String> {
     };
     let (binaries, binaries_fmi3) = (named(&library_files, id), named(&library_files_fmi3, id));
     let (ref_csv, ref_opt) = reference_results(&Library::load(&library)?)?;
-    let doc = vibtable::docs::index_html(id);
+    let doc = fmu_page::index_html(id);
     let ls = "extra/org.fmi-standard.fmi-ls-ref";
     let manifest = manifest();
     let mut entries: Vec<(String, &[u8])> = vec![("modelDescription.xml".into(), packaged_xml.as_bytes())];
@@ -373,7 +376,7 @@ fn run() -> Result<(), String> {
     for kind in KINDS {
         let cid = kind.model().identifier();
         let ropts = description::RenderOptions { model_identifier: cid, generated_at: Some(&generated_at) };
-        let page = vibtable::docs::component_html(kind);
+        let page = fmu_page::component_html(kind);
         for (fmi3, xml, files) in [
             (false, description::render_component(kind, &ropts), &library_files),
             (true, description::render_component_fmi3(kind, &ropts), &library_files_fmi3),
@@ -438,7 +441,7 @@ fn main_job(opts: &Options, chosen: &[Platform], library: &Path, id: &str, root:
     };
     let lib = Library::load(&binary)?;
     let start = std::time::Instant::now();
-    let run = startup::simulate(&lib, opts.step, 2.0, &[], 0.0)?;
+    let run = main_job::simulate(&lib, opts.step, 2.0, &[], 0.0)?;
     let wall = start.elapsed();
     let csv = opts.out.with_file_name("startup.csv");
     std::fs::write(&csv, &run.csv).map_err(|e| e.to_string())?;

@@ -6,9 +6,9 @@
 //! SystemStructureParameterValues.xsd define them; the Python tests validate the files
 //! against those schemas (the copies fmpy ships).
 
+use super::description::Xml;
 use std::path::Path;
 use vibtable::companions::Kind;
-use vibtable::description::Xml;
 use vibtable::table::variables::{self, Causality, VarType, Variable};
 
 const SSD: &str = "http://ssp-standard.org/SSP1/SystemStructureDescription";
@@ -245,8 +245,7 @@ pub fn ssd(package: &Package) -> Result<String, String> {
     units.dedup();
     xml.open("ssd:Units", &[]);
     for unit in units {
-        let attrs =
-            vibtable::description::base_unit_attributes(unit).ok_or(format!("unit {unit} has no definition"))?;
+        let attrs = super::description::base_unit_attributes(unit).ok_or(format!("unit {unit} has no definition"))?;
         xml.open("ssc:Unit", &[("name", unit.into())]);
         xml.empty("ssc:BaseUnit", &attrs);
         xml.close("ssc:Unit");

@@ -11,8 +11,8 @@
 #[path = "../build_fmu/importer.rs"]
 mod importer;
 #[allow(dead_code)]
-#[path = "../build_fmu/startup.rs"]
-mod startup;
+#[path = "../build_fmu/main_job.rs"]
+mod main_job;
 
 use importer::{built_library_near, Library};
 use std::fmt::Write as _;
@@ -35,12 +35,12 @@ fn main() -> Result<(), String> {
     let path = built_library_near(&exe).ok_or("build the library first: cargo build --release --lib")?;
     let lib = Library::load(&path)?;
     let step = 1e-3;
-    let short = startup::simulate(&lib, step, 2.0, &[], 0.0)?;
+    let short = main_job::simulate(&lib, step, 2.0, &[], 0.0)?;
     let reference = Figures::of(&short.series, 9.81);
     let mut results = vec![];
     for tol in [1e-6, 1e-8] {
         let start = Instant::now();
-        let run = startup::simulate(&lib, step, hours, &[("tolerance", tol)], hours - 0.25)?;
+        let run = main_job::simulate(&lib, step, hours, &[("tolerance", tol)], hours - 0.25)?;
         let wall = start.elapsed().as_secs_f64();
         let fig = Figures::of(&run.series, 9.81);
         let phi2 = *run.series.phi2.last().unwrap();

@@ -205,7 +205,7 @@ fn start_up_meets_the_reference_figures() {
     if skipped_under_valgrind("c_api::start_up_meets_the_reference_figures") {
         return;
     }
-    let run = common::startup::simulate(library(), 1e-4, 2.0, &[], 0.0).unwrap();
+    let run = common::main_job::simulate(library(), 1e-4, 2.0, &[], 0.0).unwrap();
     let f = Figures::of(&run.series, 9.81);
     // Model-notes section 5: steady speed within 0.1 %, amplitudes within 1 %, the pendulum
     // period within 1 % (the reference values are given to 3-4 digits).

@@ -67,7 +67,7 @@ fn figures_and_serialized_states_agree_across_platforms() {
     let dir = exchange_dir();
     let os = std::env::consts::OS;
 
-    let run = startup::simulate(library(), 1e-4, 2.0, &[], 0.0).unwrap();
+    let run = main_job::simulate(library(), 1e-4, 2.0, &[], 0.0).unwrap();
     let figures: Vec<f64> = Figures::of(&run.series, 9.81).table().iter().map(|row| row.3).collect();
     write_numbers(dir.join(format!("{os}-figures.txt")), &figures);
 

@@ -623,32 +623,33 @@ impl Model for Companion {
     }
 }
 
+/// Each model's generic points and points spread around them: states and inputs moved by up
+/// to +-30 % (a fixed pseudo-random sequence), so that the checks of the derivatives and of the
+/// ModelStructure (the tests, the packager's) see more than the points the XML's were found at.
+pub fn points_around(model: &dyn Dynamics) -> Vec<(Values, CState)> {
+    let mut seed = 0x2545_f491_4f6c_dd1du64;
+    let mut next = move || {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        0.7 + 0.6 * (seed >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let mut points = vec![];
+    for (v, y) in model.generic_points() {
+        points.push((v, y));
+        for _ in 0..20 {
+            let (mut v, mut y) = (v, y);
+            v.u.iter_mut().for_each(|u| *u *= next());
+            y.iter_mut().for_each(|x| *x *= next());
+            points.push((v, y));
+        }
+    }
+    points
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    /// Each generic point and points spread around it: states and inputs moved by up to +-30 %
-    /// (a fixed pseudo-random sequence), so the checks below see more than the points the XML used.
-    fn around(model: &dyn Dynamics) -> Vec<(Values, CState)> {
-        let mut seed = 0x2545_f491_4f6c_dd1du64;
-        let mut next = move || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            0.7 + 0.6 * (seed >> 11) as f64 / (1u64 << 53) as f64
-        };
-        let mut points = vec![];
-        for (v, y) in model.generic_points() {
-            points.push((v, y));
-            for _ in 0..20 {
-                let (mut v, mut y) = (v, y);
-                v.u.iter_mut().for_each(|u| *u *= next());
-                y.iter_mut().for_each(|x| *x *= next());
-                points.push((v, y));
-            }
-        }
-        points
-    }
 
     /// The analytic Jacobian and sensitivities against central differences of the derivatives
     /// and outputs (a different method), by every state, every input and time.
@@ -672,7 +673,7 @@ mod tests {
         for kind in KINDS {
             let model = kind.model();
             let (n, m, o) = (model.states().len(), model.inputs().len(), model.outputs().len());
-            for (v, y) in around(model) {
+            for (v, y) in points_around(model) {
                 let jac = model.jacobian(&v, &y);
                 let s = model.sensitivities(t, &v, &y);
                 let id = model.identifier();
@@ -727,57 +728,6 @@ mod tests {
         }
         // Kinks are rare: the points lie inside the models' smooth regions but for a few.
         assert!(kinks.get() * 50 < compared.get(), "{} kinks against {} compared", kinks.get(), compared.get());
-    }
-
-    /// No unknown moves with a known that its ModelStructure entry (found at the generic points)
-    /// leaves out, at any of the points around them.
-    #[test]
-    fn the_description_lists_every_dependency_seen_around_the_generic_points() {
-        for kind in KINDS {
-            let model = kind.model();
-            let xml = crate::description::render_component(
-                kind,
-                &crate::description::RenderOptions { model_identifier: model.identifier(), generated_at: None },
-            );
-            let listed = |index: u32| -> Vec<u32> {
-                let tag = format!("<Unknown index=\"{index}\" dependencies=\"");
-                let outputs_and_derivatives = &xml[..xml.find("<InitialUnknowns>").unwrap()];
-                let at = outputs_and_derivatives.rfind(&tag).unwrap_or_else(|| panic!("{index} not listed"));
-                let rest = &outputs_and_derivatives[at + tag.len()..];
-                rest[..rest.find('"').unwrap()].split_whitespace().map(|d| d.parse().unwrap()).collect()
-            };
-            let n = model.states().len();
-            for (v, y) in around(model) {
-                let base_d = model.derivatives(&v, &y);
-                let base_o = model.output_values(0.5, &v, &y);
-                for known in kind.variables() {
-                    let (mut w, mut z) = (v, y);
-                    match known.binding {
-                        Binding::State(i) => z[i] += 1e-6 * z[i].abs().max(1e-3),
-                        Binding::ComponentInput(k) => w.u[k] += 1e-6 * w.u[k].abs().max(1e-3),
-                        _ => continue,
-                    }
-                    let (d, o) = (model.derivatives(&w, &z), model.output_values(0.5, &w, &z));
-                    for unknown in kind.variables() {
-                        let moved = match unknown.binding {
-                            Binding::ComponentDerivative(i) => d[i] != base_d[i],
-                            Binding::ComponentOutput(k) => o[k] != base_o[k],
-                            _ => false,
-                        };
-                        if moved {
-                            assert!(
-                                listed(unknown.vr).contains(&known.vr),
-                                "{}: {} moves with {} (not listed)",
-                                model.identifier(),
-                                unknown.name,
-                                known.name
-                            );
-                        }
-                    }
-                    assert!(n <= MAX_STATES);
-                }
-            }
-        }
     }
 
     #[test]

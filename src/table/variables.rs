@@ -102,7 +102,7 @@ pub const FMI3_TIME_VR: u32 = 76;
 
 /// The FMI 3.0 independent variable `time` (FMI 3.0.2 section 2.4.7.4: exactly one variable
 /// has causality independent). Not an FMI 2.0 variable, so not in [`variables`] (the FMI 2.0
-/// XML and GUID do not see it); [`crate::description::render_fmi3`] writes it last.
+/// XML and GUID do not see it); the packager's FMI 3.0 renderer writes it last.
 pub static FMI3_TIME: Variable = time_variable(FMI3_TIME_VR);
 
 /// The variable behind a value reference of the FMI 3.0 interface: an FMI 2.0 variable or `time`.

@@ -8,8 +8,8 @@ use vibtable::table::variables::{self, guid};
 pub mod fmi3;
 #[path = "../../build_fmu/importer.rs"]
 pub mod importer;
-#[path = "../../build_fmu/startup.rs"]
-pub mod startup;
+#[path = "../../build_fmu/main_job.rs"]
+pub mod main_job;
 
 use importer::{built_library_near, library_file_name, Library, Slave};
 

@@ -3,9 +3,9 @@
 //! the solver, and the start-up plot, all generated from the code's own tables and a run of the
 //! model, so the page cannot drift from the FMU it ships in.
 
-use crate::model::{idx, Inputs, State, VibrationTable};
-use crate::simulation::{Simulation, SolverSettings};
-use crate::table::variables;
+use vibtable::model::{idx, Inputs, State, VibrationTable};
+use vibtable::simulation::{Simulation, SolverSettings};
+use vibtable::table::variables;
 
 fn escape(s: &str) -> String {
     s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
@@ -304,14 +304,14 @@ dependencies at run time (they are in the model description).</p>
 
 /// A companion FMU's documentation page: what it is, its equations (the module documentation of
 /// its model, where they are written once), how it connects to the table, and its variables.
-pub fn component_html(kind: crate::companions::Kind) -> String {
+pub fn component_html(kind: vibtable::companions::Kind) -> String {
     let model = kind.model();
     let id = model.identifier();
     let equations = match kind {
-        crate::companions::Kind::Drive => crate::companions::drive::EQUATIONS,
-        crate::companions::Kind::Converter => crate::companions::converter::EQUATIONS,
-        crate::companions::Kind::Foundation => crate::companions::foundation::EQUATIONS,
-        crate::companions::Kind::Amplitude => crate::companions::amplitude::EQUATIONS,
+        vibtable::companions::Kind::Drive => vibtable::companions::drive::EQUATIONS,
+        vibtable::companions::Kind::Converter => vibtable::companions::converter::EQUATIONS,
+        vibtable::companions::Kind::Foundation => vibtable::companions::foundation::EQUATIONS,
+        vibtable::companions::Kind::Amplitude => vibtable::companions::amplitude::EQUATIONS,
     };
     format!(
         r#"<!DOCTYPE html>
@@ -373,7 +373,7 @@ mod tests {
 
     #[test]
     fn every_companion_page_lists_its_variables_and_links_nowhere() {
-        for kind in crate::companions::KINDS {
+        for kind in vibtable::companions::KINDS {
             let page = component_html(kind);
             for v in kind.variables() {
                 assert!(page.contains(&format!("<code>{}</code>", v.name)), "{}", v.name);

@@ -1,11 +1,11 @@
 //! modelDescription.xml, rendered from the table of variables.
 
-use crate::companions::{self, Kind};
-use crate::instance::LOG_CATEGORIES;
-use crate::model::{idx, Inputs, Params, State, VibrationTable, N_INPUTS, N_STATES};
-use crate::table::variables::{self, Binding, Causality, Derived, Initial, InputId, VarType, Variable};
 use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, Event};
 use quick_xml::Writer;
+use vibtable::companions::{self, Kind};
+use vibtable::instance::LOG_CATEGORIES;
+use vibtable::model::{idx, Inputs, Params, State, VibrationTable, N_INPUTS, N_STATES};
+use vibtable::table::variables::{self, Binding, Causality, Derived, Initial, InputId, VarType, Variable};
 
 /// Where the committed copy lives, relative to the crate root.
 pub const COMMITTED_PATH: &str = "modelDescription/modelDescription.xml";
@@ -63,11 +63,11 @@ struct Sparsity {
     /// For each state derivative i: (states, inputs).
     derivative: Vec<(Vec<usize>, Vec<InputId>)>,
     /// Probe results for the derived outputs, per state: (perturbed outputs - base) != 0.
-    outputs: Vec<Vec<(crate::model::Outputs, crate::model::Outputs)>>,
+    outputs: Vec<Vec<(vibtable::model::Outputs, vibtable::model::Outputs)>>,
     /// The same per input (direct feedthrough).
-    input_probes: Vec<Vec<(crate::model::Outputs, crate::model::Outputs)>>,
+    input_probes: Vec<Vec<(vibtable::model::Outputs, vibtable::model::Outputs)>>,
     /// The same per model parameter (a Real one moved by 1e-3 of its size, a Boolean flipped).
-    parameters: Vec<(&'static Variable, Vec<(crate::model::Outputs, crate::model::Outputs)>)>,
+    parameters: Vec<(&'static Variable, Vec<(vibtable::model::Outputs, vibtable::model::Outputs)>)>,
 }
 
 const INPUTS: [InputId; N_INPUTS] = [
@@ -84,7 +84,7 @@ const INPUTS: [InputId; N_INPUTS] = [
 
 /// Inputs away from zero and symmetry (a moving foundation, a torque on the shaft).
 fn generic_inputs() -> Inputs {
-    let base = crate::model::Base { q: [2.1e-5, -3.2e-5, 1.3e-5], qd: [1.1e-3, -2.3e-3, 4.7e-4] };
+    let base = vibtable::model::Base { q: [2.1e-5, -3.2e-5, 1.3e-5], qd: [1.1e-3, -2.3e-3, 4.7e-4] };
     Inputs { m_ext: 2.5, base, ..Inputs::default() }
 }
 
@@ -122,7 +122,7 @@ impl Sparsity {
             let base = model.outputs(&y, &inputs);
             for (j, probes) in outputs.iter_mut().enumerate() {
                 let mut shifted = y;
-                shifted[j] += 1e-3 * (y[j].abs() + crate::simulation::NOMINALS[j]);
+                shifted[j] += 1e-3 * (y[j].abs() + vibtable::simulation::NOMINALS[j]);
                 probes.push((base, model.outputs(&shifted, &inputs)));
             }
             for (k, probes) in input_probes.iter_mut().enumerate() {
@@ -150,7 +150,7 @@ impl Sparsity {
 
     /// The model parameters a derived quantity depends on (for <InitialUnknowns>).
     fn parameters_of(&self, d: Derived) -> Vec<&'static Variable> {
-        let value = |o: &crate::model::Outputs| variables::derived_value(d, o, 9.81);
+        let value = |o: &vibtable::model::Outputs| variables::derived_value(d, o, 9.81);
         self.parameters
             .iter()
             .filter(|(_, probes)| probes.iter().any(|(base, moved)| value(base) != value(moved)))
@@ -164,8 +164,8 @@ impl Sparsity {
             Derived::Accel(k) => self.derivative[idx::X1_DOT + k].clone(),
             Derived::FluxRate(k) => self.derivative[idx::FLUX_X + k].clone(),
             _ => {
-                let value = |o: &crate::model::Outputs| variables::derived_value(d, o, 9.81);
-                let moves = |probes: &Vec<(crate::model::Outputs, crate::model::Outputs)>| {
+                let value = |o: &vibtable::model::Outputs| variables::derived_value(d, o, 9.81);
+                let moves = |probes: &Vec<(vibtable::model::Outputs, vibtable::model::Outputs)>| {
                     probes.iter().any(|(base, probe)| value(base) != value(probe))
                 };
                 let states = (0..N_STATES).filter(|&j| moves(&self.outputs[j])).collect();
@@ -186,7 +186,7 @@ struct Structure<'a> {
 
 impl<'a> Structure<'a> {
     fn new(vars: &'a [Variable]) -> Structure<'a> {
-        let derivatives = (0..crate::model::N_STATES)
+        let derivatives = (0..vibtable::model::N_STATES)
             .map(|i| {
                 let b = variables::derivative_of_state(i);
                 vars.iter().find(|w| variables::same_binding(&w.binding, &b)).expect("derivative in table")
@@ -370,14 +370,14 @@ fn table_doc() -> Doc<'static> {
     let derivative_of = vars
         .iter()
         .map(|v| {
-            (0..crate::model::N_STATES)
+            (0..vibtable::model::N_STATES)
                 .find(|&i| variables::same_binding(&variables::derivative_of_state(i), &v.binding))
                 .map(|i| vars.iter().find(|w| matches!(w.binding, Binding::State(j) if j == i)).unwrap())
         })
         .collect();
     let nominal = vars
         .iter()
-        .map(|v| if let Binding::State(i) = v.binding { Some(crate::simulation::NOMINALS[i]) } else { None })
+        .map(|v| if let Binding::State(i) = v.binding { Some(vibtable::simulation::NOMINALS[i]) } else { None })
         .collect();
     let outputs = vars.iter().filter(|v| v.causality == Causality::Output).map(|v| (v, structure.knowns(v))).collect();
     let derivatives = structure.derivatives.iter().map(|v| (*v, structure.knowns(v))).collect();
@@ -392,7 +392,7 @@ fn table_doc() -> Doc<'static> {
         outputs,
         derivatives,
         initial_unknowns,
-        experiment: (2.0, crate::simulation::DEFAULT_TOLERANCE, 0.001),
+        experiment: (2.0, vibtable::simulation::DEFAULT_TOLERANCE, 0.001),
         time: variables::FMI3_TIME.clone(),
         table: true,
     }
@@ -818,7 +818,7 @@ pub fn book_variables_page() -> String {
          adds `time`). Units are the XML's unit names.\n\n## VibrationTable\n\n",
     );
     out += &variables_table(variables::variables());
-    for kind in crate::companions::KINDS {
+    for kind in vibtable::companions::KINDS {
         let model = kind.model();
         out += &format!("\n## {}\n\n{}\n\n", model.identifier(), model.description());
         out += &variables_table(kind.variables());
@@ -829,6 +829,55 @@ pub fn book_variables_page() -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// No unknown moves with a known that its ModelStructure entry (found at the generic points)
+    /// leaves out, at any of the points around them.
+    #[test]
+    fn the_description_lists_every_dependency_seen_around_the_generic_points() {
+        for kind in vibtable::companions::KINDS {
+            let model = kind.model();
+            let xml =
+                render_component(kind, &RenderOptions { model_identifier: model.identifier(), generated_at: None });
+            let listed = |index: u32| -> Vec<u32> {
+                let tag = format!("<Unknown index=\"{index}\" dependencies=\"");
+                let outputs_and_derivatives = &xml[..xml.find("<InitialUnknowns>").unwrap()];
+                let at = outputs_and_derivatives.rfind(&tag).unwrap_or_else(|| panic!("{index} not listed"));
+                let rest = &outputs_and_derivatives[at + tag.len()..];
+                rest[..rest.find('"').unwrap()].split_whitespace().map(|d| d.parse().unwrap()).collect()
+            };
+            let n = model.states().len();
+            for (v, y) in vibtable::companions::points_around(model) {
+                let base_d = model.derivatives(&v, &y);
+                let base_o = model.output_values(0.5, &v, &y);
+                for known in kind.variables() {
+                    let (mut w, mut z) = (v, y);
+                    match known.binding {
+                        Binding::State(i) => z[i] += 1e-6 * z[i].abs().max(1e-3),
+                        Binding::ComponentInput(k) => w.u[k] += 1e-6 * w.u[k].abs().max(1e-3),
+                        _ => continue,
+                    }
+                    let (d, o) = (model.derivatives(&w, &z), model.output_values(0.5, &w, &z));
+                    for unknown in kind.variables() {
+                        let moved = match unknown.binding {
+                            Binding::ComponentDerivative(i) => d[i] != base_d[i],
+                            Binding::ComponentOutput(k) => o[k] != base_o[k],
+                            _ => false,
+                        };
+                        if moved {
+                            assert!(
+                                listed(unknown.vr).contains(&known.vr),
+                                "{}: {} moves with {} (not listed)",
+                                model.identifier(),
+                                unknown.name,
+                                known.name
+                            );
+                        }
+                    }
+                    assert!(n <= vibtable::companions::MAX_STATES);
+                }
+            }
+        }
+    }
 
     #[test]
     fn committed_model_description_is_current() {
@@ -852,7 +901,7 @@ mod tests {
 
     #[test]
     fn committed_companion_descriptions_are_current() {
-        for kind in crate::companions::KINDS {
+        for kind in vibtable::companions::KINDS {
             let opts = RenderOptions { model_identifier: kind.model().identifier(), generated_at: None };
             for (fmi3, xml) in [(false, render_component(kind, &opts)), (true, render_component_fmi3(kind, &opts))] {
                 let path = committed_component_path(kind, fmi3);
@@ -877,7 +926,7 @@ mod tests {
 
     #[test]
     fn every_unit_has_a_definition() {
-        let companions = crate::companions::KINDS.iter().flat_map(|k| k.variables());
+        let companions = vibtable::companions::KINDS.iter().flat_map(|k| k.variables());
         for v in variables::variables().iter().chain(companions).filter(|v| v.ty == VarType::Real) {
             assert!(base_unit(v.unit).is_some(), "{}: unit {}", v.name, v.unit);
         }
