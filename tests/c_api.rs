@@ -283,19 +283,7 @@ fn other_parameter_sets_agree_with_an_independent_integrator() {
 
 fn output_derivatives(s: &Slave, names: &[&str]) -> (Fmi2Status, Vec<f64>) {
     let vrs: Vec<u32> = names.iter().map(|n| vr(n)).collect();
-    let orders = vec![1; names.len()];
-    let mut values = vec![f64::NAN; names.len()];
-    // SAFETY: three arrays of names.len() elements.
-    let status = unsafe {
-        (library().fns.get_real_output_derivatives)(
-            s.component,
-            vrs.as_ptr(),
-            vrs.len(),
-            orders.as_ptr(),
-            values.as_mut_ptr(),
-        )
-    };
-    (status, values)
+    common::output_derivatives(s, &vrs)
 }
 
 #[test]

@@ -132,8 +132,8 @@ pub enum Outcome {
     /// A value the instance cannot take (a non-finite continuous state): refused, nothing
     /// changed.
     Rejected,
-    /// A step the stepper could not finish: the model stands at the last good point, the
-    /// communication point the step started from.
+    /// A step the stepper could not finish: the model stands at the last point the stepper
+    /// reached.
     StepFailed,
 }
 
@@ -543,26 +543,22 @@ impl<M: Model> Instance<M> {
 
     // ---- stepping --------------------------------------------------------------------------
 
-    /// One communication step. A step the stepper cannot finish, or whose end would make a
-    /// state or a computed value non-finite, leaves the model where the step began and answers
-    /// [`Outcome::StepFailed`].
+    /// One communication step. A step the stepper cannot finish (its states would become
+    /// non-finite, its step size underflows, ...) answers [`Outcome::StepFailed`] with the model
+    /// where the stepper stopped. The computed values at the step's end are not evaluated here:
+    /// each is checked where it is answered (GetReal, GetDerivatives, GetRealOutputDerivatives),
+    /// since an evaluation on every step would cost a quarter more in an interpolating run.
     pub fn do_step(&mut self, current: f64, step: f64) -> Answer {
         let t = self.now.model.time();
         let target = checked_step(current, step, t, self.now.experiment.stop_time)?;
-        let before = self.now.model;
-        let work = before.stepper_work();
+        let work = self.now.model.stepper_work();
         let result = self.now.model.step_to(target);
         self.log_work(&work, target, result.is_ok());
-        let failure = match result {
-            Ok(()) => match Self::non_finite(&self.now.model) {
-                None => return Ok(()),
-                Some(problem) => format!("the step to t = {target} would make {problem} (not finite)"),
-            },
-            Err(StepFailure::Refused(why)) => return refuse(why),
-            Err(StepFailure::Failed(why)) => why,
-        };
-        self.now.model = before;
-        Err(Refusal { outcome: Outcome::StepFailed, message: failure })
+        match result {
+            Ok(()) => Ok(()),
+            Err(StepFailure::Refused(why)) => refuse(why),
+            Err(StepFailure::Failed(why)) => Err(Refusal { outcome: Outcome::StepFailed, message: why }),
+        }
     }
 
     /// logSolver's and logStepperSwitch's report of a step to `target`, from the stepper's

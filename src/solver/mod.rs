@@ -172,8 +172,8 @@ pub const NONSTIFF_RUN: u32 = 6;
 pub const SPREAD_STEPS: f64 = 16.0;
 
 /// How much longer than the controller's size an evenly divided step may be when that saves a
-/// step: 3 %, within the controller's safety factor 0.9 (longer stretches fail more error tests:
-/// 1.06 and 1.10 took 6 and 9 rejected steps where 1.03 took 4, examples/step_cost.rs, 20 s).
+/// step: 3 %, within the controller's safety factor 0.9 (longer stretches fail more error tests;
+/// the Performance chapter has the measurement).
 pub const SPREAD_STRETCH: f64 = 1.03;
 
 /// Controller constants (RODAS defaults).
@@ -416,11 +416,10 @@ impl<const N: usize> Rosenbrock<N> {
 
     /// DOP853's step size from the controller's `h` when the steps must land on `land_at`
     /// within [`SPREAD_STEPS`] steps: the remaining interval in equal parts, each at most
-    /// [`SPREAD_STRETCH`] h, instead of full steps and a short last one. The step after a short
-    /// one starts from the controller's size again, and at these tolerances about one in six of
-    /// those failed its error test (examples/step_cost.rs, 20 s at 1e-6 landing every 0.01 s:
-    /// 1178 rejected steps of 7127, 86347 f; evenly divided: 4 of 5951, 73409 f). The Rosenbrock
-    /// steps keep their sizes: the default method's results stay bit for bit as released.
+    /// [`SPREAD_STRETCH`] h, instead of full steps and a short last one: the step after a short
+    /// one starts from the controller's size again and often fails its error test
+    /// (examples/step_cost.rs measures it). The Rosenbrock steps keep their sizes: the default
+    /// method's results stay bit for bit as released.
     fn spread(&self, h: f64, land_at: f64) -> f64 {
         let remaining = land_at - self.t;
         if !(remaining.is_finite() && h < remaining * 0.99) {
@@ -655,9 +654,8 @@ impl<const N: usize> Rosenbrock<N> {
         }
         // |trace J| / N bounds rho from below (the trace is the eigenvalues' sum): where it alone
         // says the step is far beyond DOP853's reach, as while a stiff mode dominates, the power
-        // iteration (8 products with J every fourth step) is not needed: 4 % of a stiff run
-        // under auto (examples/explicit_peer.rs: heavily damped isolators 0.645 -> 0.620 ms at
-        // 1e-6, the same steps).
+        // iteration (8 products with J every fourth step) is not needed (examples/explicit_peer.rs
+        // measures what it saves).
         let bound = h_next * trace_bound(jac);
         let h_rho = if bound >= 3.0 { bound } else { h_next * spectral_radius(jac, increment) };
         if h_rho < 3.0 {

@@ -50,6 +50,23 @@ pub fn get(s: &Slave, names: &[&str]) -> Vec<f64> {
     values
 }
 
+/// First output derivatives of `vrs` (fmi2GetRealOutputDerivatives, order 1): status, values.
+pub fn output_derivatives(s: &Slave, vrs: &[u32]) -> (Fmi2Status, Vec<f64>) {
+    let orders = vec![1; vrs.len()];
+    let mut values = vec![f64::NAN; vrs.len()];
+    // SAFETY: three arrays of vrs.len() elements.
+    let status = unsafe {
+        (library().fns.get_real_output_derivatives)(
+            s.component,
+            vrs.as_ptr(),
+            vrs.len(),
+            orders.as_ptr(),
+            values.as_mut_ptr(),
+        )
+    };
+    (status, values)
+}
+
 /// Step from `t0` to `t1` in steps of `h`.
 pub fn advance(s: &Slave, t0: f64, t1: f64, h: f64) {
     let n = ((t1 - t0) / h).round() as usize;
