@@ -736,13 +736,13 @@ fn render_fmi3_of(doc: &Doc, opts: &RenderOptions) -> String {
         if let Some(start) = v.start_text() {
             attrs.push(("start", start));
         }
-        xml.empty(v.fmi3_type(), &attrs);
+        xml.empty(vibtable::fmi3::type_name(v), &attrs);
     }
     // The independent variable last: its value reference is the number after the last FMI 2.0
     // variable and equals its position, like every other (issue 24).
     let time = &doc.time;
     xml.empty(
-        time.fmi3_type(),
+        vibtable::fmi3::type_name(time),
         &[
             ("name", time.name.to_string()),
             ("valueReference", time.vr.to_string()),

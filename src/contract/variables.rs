@@ -169,15 +169,10 @@ pub struct Variable {
 }
 
 impl Variable {
-    /// The FMI 3.0 type element: Float64 for the model, Int32 for an Integer parameter, UInt64
-    /// for the stepper's counters, Boolean for the switches.
-    pub fn fmi3_type(&self) -> &'static str {
-        match (self.ty, self.binding) {
-            (VarType::Real, _) => "Float64",
-            (VarType::Integer, Binding::SolverStat(_)) => "UInt64",
-            (VarType::Integer, _) => "Int32",
-            (VarType::Boolean, _) => "Boolean",
-        }
+    /// Is it a count that needs 64 bits without sign (the stepper's counters), rather than an
+    /// index or a small integer? A standard with typed integers gives it its unsigned 64-bit type.
+    pub fn is_count(&self) -> bool {
+        matches!(self.binding, Binding::SolverStat(_))
     }
 }
 

@@ -21,13 +21,24 @@ pub static DIALECT: Dialect = Dialect {
     time_is_a_variable: true,
     typed_accessors: true,
     setter_sets_states: true,
-    type_name: Variable::fmi3_type,
+    type_name,
     generic_type_name: |ty: VarType| match ty {
         VarType::Real => "Float64",
         VarType::Integer => "Int32",
         VarType::Boolean => "Boolean",
     },
 };
+
+/// The FMI 3.0 type element of a variable (FMI 3.0.2 section 2.4.7): Float64 for the models'
+/// Reals, UInt64 for the stepper's counters, Int32 for other Integers, Boolean for the switches.
+pub fn type_name(v: &Variable) -> &'static str {
+    match v.ty {
+        VarType::Real => "Float64",
+        VarType::Integer if v.is_count() => "UInt64",
+        VarType::Integer => "Int32",
+        VarType::Boolean => "Boolean",
+    }
+}
 
 /// The name of a call-sequence state in FMI 3.0.2 (sections 2.3, 3.2 and 4.2).
 pub fn state_name(state: u32) -> &'static str {

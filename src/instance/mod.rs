@@ -60,15 +60,16 @@ pub mod states {
 /// An integer type of a getter or setter: FMI 2.0's Integer and FMI 3.0's Int32 (i32), FMI 3.0's
 /// UInt64 (u64).
 pub trait IntegerValue: Copy {
-    /// The FMI 3.0 type name a variable must have to be read or written as this type.
-    const FMI3_TYPE: &'static str;
+    /// The name of this type where the standard's accessors are typed (`Dialect::typed_accessors`):
+    /// a variable must have it to be read or written as this type.
+    const TYPE_NAME: &'static str;
     /// A count or an index, saturated where the type is too narrow.
     fn from_count(count: u64) -> Self;
     fn as_i128(self) -> i128;
 }
 
 impl IntegerValue for i32 {
-    const FMI3_TYPE: &'static str = "Int32";
+    const TYPE_NAME: &'static str = "Int32";
     fn from_count(count: u64) -> Self {
         count.min(i32::MAX as u64) as i32
     }
@@ -78,7 +79,7 @@ impl IntegerValue for i32 {
 }
 
 impl IntegerValue for u64 {
-    const FMI3_TYPE: &'static str = "UInt64";
+    const TYPE_NAME: &'static str = "UInt64";
     fn from_count(count: u64) -> Self {
         count
     }
@@ -402,7 +403,7 @@ impl<M: Model> Instance<M> {
     /// and FMI 3.0's Int32, u64 for FMI 3.0's UInt64 counters.
     pub fn get_integer<T: IntegerValue>(&self, vrs: &[u32], values: &mut [T]) -> Answer {
         for (vr, value) in vrs.iter().zip(values.iter_mut()) {
-            let var = self.lookup(VarType::Integer, Some(T::FMI3_TYPE), *vr)?;
+            let var = self.lookup(VarType::Integer, Some(T::TYPE_NAME), *vr)?;
             match self.now.model.integer(var.binding) {
                 Some(v) => *value = T::from_count(v),
                 None => return refuse(format!("{} is not an Integer", var.name)),
@@ -461,7 +462,7 @@ impl<M: Model> Instance<M> {
     pub fn set_integer<T: IntegerValue>(&mut self, vrs: &[u32], values: &[T]) -> Answer {
         let mut next = self.now.model;
         for (vr, value) in vrs.iter().zip(values) {
-            let var = self.lookup(VarType::Integer, Some(T::FMI3_TYPE), *vr)?;
+            let var = self.lookup(VarType::Integer, Some(T::TYPE_NAME), *vr)?;
             self.check_settable(var)?;
             next.set_integer(var, value.as_i128()).or_else(refuse)?;
         }
