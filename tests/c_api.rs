@@ -166,6 +166,45 @@ fn tolerance_parameter_is_used_when_the_master_gives_none() {
     assert!(s.messages().iter().any(|m| m.text.contains("1e-4") && m.text.contains("parameter tolerance")));
 }
 
+/// Issue 31, item 4: a `tolerance` parameter the user set wins over a master's tolerance that
+/// only repeats the DefaultExperiment's (1e-6: fmpy and PyFMI pass it when their user gives none);
+/// the run is then bit for bit the one whose master passes the parameter's value itself. A
+/// master's own tolerance wins over the parameter, with a warning that says so and how to pass
+/// one; the run is the master's.
+#[test]
+fn a_tolerance_the_user_set_is_honoured_or_its_override_logged() {
+    let _instances = common::shared();
+    let run = |start: &[(&str, f64)], master: f64| {
+        let s = Slave::instantiate(library(), "tol", guid(), true).unwrap();
+        for (name, value) in start {
+            assert_eq!(s.set_real(&[vr(name)], &[*value]), Fmi2Status::Ok);
+        }
+        assert_eq!(s.setup_experiment(Some(master), 0.0, None), Fmi2Status::Ok);
+        assert_eq!(s.enter_initialization_mode(), Fmi2Status::Ok);
+        assert_eq!(s.exit_initialization_mode(), Fmi2Status::Ok, "{}", s.last_message());
+        advance(&s, 0.0, 0.2, 1e-2);
+        (get(&s, &["y1", "phi2", "phi3"]), s.messages())
+    };
+    const WARNING: i32 = 1;
+    let (wanted, _) = run(&[], 1e-9);
+    let (default, _) = run(&[], 1e-6);
+    assert_ne!(default, wanted, "the two tolerances must give different runs for this test to tell them apart");
+    let (honoured, log) = run(&[("tolerance", 1e-9)], 1e-6);
+    assert_eq!(honoured, wanted);
+    assert!(
+        log.iter()
+            .any(|m| m.category == "logSolver" && m.text.contains("tolerance 1e-9") && m.text.contains("only repeats")),
+        "{log:#?}"
+    );
+    assert!(!log.iter().any(|m| m.status == WARNING), "{log:#?}");
+    let (master, _) = run(&[], 1e-7);
+    let (overridden, log) = run(&[("tolerance", 1e-9)], 1e-7);
+    assert_eq!(overridden, master);
+    let warning = log.iter().find(|m| m.status == WARNING).expect("a warning that the parameter is not used");
+    assert!(warning.text.contains("tolerance = 1e-9 is not used"), "{}", warning.text);
+    assert!(warning.text.contains("relative_tolerance"), "{}", warning.text);
+}
+
 #[test]
 fn reset_gives_the_same_run_bit_for_bit() {
     let s = initialized(&[], None);

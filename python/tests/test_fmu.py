@@ -168,3 +168,30 @@ def test_model_exchange_with_cvode_agrees_with_co_simulation(fmu_path, nominal):
     # Measured: 7.1e-4 and 6.0e-6 (scaled), phi3_dot and phi2 leading.
     assert fine < 1e-5, fine
     assert fine < coarse / 30, (coarse, fine)
+
+
+def test_a_tolerance_start_value_is_honoured_in_fmpy(fmu_path):
+    """Issue 31, item 4: fmpy passes the DefaultExperiment's tolerance to fmi2SetupExperiment when
+    its user gives none; a `tolerance` start value then wins, so the run is bit for bit the one with
+    fmpy's own relative_tolerance set to it, and not the default's. A relative_tolerance of fmpy's
+    own wins over the start value, and the FMU logs a warning that says so."""
+    def y1(**options):
+        return simulate_fmu(fmu_path, stop_time=0.2, output_interval=1e-2, output=["y1"], **options)["y1"]
+
+    by_parameter = y1(start_values={"tolerance": 1e-11})
+    by_master = y1(relative_tolerance=1e-11)
+    default = y1()
+    assert np.array_equal(by_parameter, by_master)
+    assert not np.array_equal(by_parameter, default)
+
+    messages = []
+
+    def logger(*args):
+        messages.append(args)
+
+    overridden = simulate_fmu(fmu_path, stop_time=0.2, output_interval=1e-2, output=["y1"],
+                              start_values={"tolerance": 1e-11}, relative_tolerance=1e-7,
+                              logger=logger)["y1"]
+    assert np.array_equal(overridden, y1(relative_tolerance=1e-7))
+    text = " ".join(str(m) for m in messages)
+    assert "is not used" in text and "relative_tolerance" in text, text

@@ -259,23 +259,58 @@ impl<M: Model> Instance<M> {
 
     /// Set the model's stepper up from the parameters, start values and experiment.
     pub fn exit_initialization_mode(&mut self) -> Answer {
+        let (tolerance, source, overridden) = self.tolerance_in_force();
         let s = &mut self.now;
-        let tolerance = s.experiment.tolerance.unwrap_or(s.tolerance_param);
         let (start, stop) = (s.experiment.start_time, s.experiment.stop_time);
         let stepper = s.model.initialize(tolerance, start, stop).or_else(refuse)?;
         s.state = if s.model_exchange { states::EVENT_MODE } else { states::STEP_COMPLETE };
-        if !s.model_exchange {
-            // In Model Exchange the importer integrates: the built-in stepper is not used.
-            let (s, dialect) = (&self.now, self.core.dialect);
-            self.core.debug(category::SOLVER, || {
-                format!(
-                    "{} initialized at t = {start} with {stepper} at tolerance {tolerance:e} (from {})",
-                    s.model.identifier(),
-                    if s.experiment.tolerance.is_none() { "parameter tolerance" } else { dialect.experiment_function }
-                )
-            });
+        if s.model_exchange {
+            // The importer integrates: the built-in stepper and its tolerance are not used.
+            return Ok(());
         }
+        let (s, dialect) = (&self.now, self.core.dialect);
+        if let Some(parameter) = overridden {
+            self.core.log_status(
+                &dialect.call("ExitInitializationMode"),
+                Status::Warning,
+                &format!(
+                    "the parameter tolerance = {parameter:e} is not used: {} set the tolerance {tolerance:e}, \
+                     which wins over the parameter; to have a tolerance of your own, pass it through the master \
+                     (fmpy: simulate_fmu(..., relative_tolerance=...)), or let the master pass the \
+                     DefaultExperiment's {:e} and the parameter wins",
+                    dialect.experiment_function,
+                    s.model.default_tolerance()
+                ),
+            );
+        }
+        self.core.debug(category::SOLVER, || {
+            format!(
+                "{} initialized at t = {start} with {stepper} at tolerance {tolerance:e} (from {source})",
+                s.model.identifier()
+            )
+        });
         Ok(())
+    }
+
+    /// The stepper's tolerance, where it comes from, and the parameter's value where the master's
+    /// tolerance overrides one the user set. The rule: the master's tolerance
+    /// (fmi2SetupExperiment, fmi3EnterInitializationMode) wins, except where it only repeats the
+    /// DefaultExperiment's, which fmpy and PyFMI pass when their user gives none: then a
+    /// `tolerance` parameter the user set (one other than its start value) wins.
+    fn tolerance_in_force(&self) -> (f64, String, Option<f64>) {
+        let s = &self.now;
+        let (parameter, default) = (s.tolerance_param, s.model.default_tolerance());
+        let function = self.core.dialect.experiment_function;
+        match s.experiment.tolerance {
+            None => (parameter, "parameter tolerance".into(), None),
+            Some(master) if parameter != default && master == default => (
+                parameter,
+                format!("parameter tolerance; {function}'s {master:e} only repeats the DefaultExperiment's"),
+                None,
+            ),
+            Some(master) if parameter != default && master != parameter => (master, function.into(), Some(parameter)),
+            Some(master) => (master, function.into(), None),
+        }
     }
 
     pub fn terminate(&mut self) -> Answer {
