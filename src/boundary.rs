@@ -188,7 +188,7 @@ pub fn free(c: Handle, function: &str) {
 }
 
 /// Run `body` on the instance behind `c` if the call is allowed in its state, under the rules
-/// of standard `S` (a [`Standard`]): `dispatch_with!(S, entry, c, function, mask, args, |inst|
+/// of standard `S` (a [`Standard`]): `dispatch_with!(S, checkpoint, c, function, mask, args, |inst|
 /// body)`. Each C boundary wraps it as its own `with_instance!` and `with_instance_checked_first!`.
 /// `args` describes the call's arguments for category logCalls: `format_args!` only records
 /// references, so a call costs nothing extra while the category is off. The answer converts into

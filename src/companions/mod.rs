@@ -480,6 +480,9 @@ impl Model for Companion {
     fn identifier(&self) -> &'static str {
         self.dynamics().identifier()
     }
+    fn fresh(&self) -> Self {
+        Companion::new(self.kind)
+    }
     fn variables(&self) -> &'static [Variable] {
         self.kind.variables()
     }

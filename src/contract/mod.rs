@@ -61,6 +61,8 @@ pub trait Model: Copy + PartialEq + std::fmt::Debug + 'static {
     // ---- what it is --------------------------------------------------------------------------
 
     fn identifier(&self) -> &'static str;
+    /// The same model at its start values, not initialized (what fmiXReset returns to).
+    fn fresh(&self) -> Self;
     /// Every variable, in value-reference order: value reference k is at position k - 1.
     fn variables(&self) -> &'static [Variable];
     /// The independent variable `time` of an interface that lists it (FMI 3.0): the value

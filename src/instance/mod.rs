@@ -194,8 +194,6 @@ pub struct Instance<M: Model> {
     /// Name, standard and logger.
     pub core: Core,
     pub now: Snapshot<M>,
-    /// The model as instantiated, for fmiXReset.
-    start: M,
     /// The derivatives Model Exchange last asked for, at the current states: a tool may ask
     /// again at the same point, and f is then not evaluated twice. Outside the snapshot, so FMU
     /// states never carry it. Dropped by fmiXSetContinuousStates and by every call that may
@@ -209,7 +207,7 @@ pub struct Instance<M: Model> {
 impl<M: Model> Instance<M> {
     pub fn new(core: Core, model: M, model_exchange: bool) -> Self {
         let now = Snapshot::fresh(model, model_exchange);
-        Instance { core, now, start: model, derivative_cache: [0.0; MAX_STATES], cached: false }
+        Instance { core, now, derivative_cache: [0.0; MAX_STATES], cached: false }
     }
 
     // ---- logging and the call sequence -----------------------------------------------------
@@ -319,7 +317,7 @@ impl<M: Model> Instance<M> {
     }
 
     pub fn reset(&mut self) -> Answer {
-        self.now = Snapshot::fresh(self.start, self.now.model_exchange);
+        self.now = Snapshot::fresh(self.now.model.fresh(), self.now.model_exchange);
         Ok(())
     }
 
@@ -462,7 +460,7 @@ impl<M: Model> Instance<M> {
     /// or computed value may become non-finite), before any is stored.
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Answer {
         let mut next = self.now;
-        let mut inputs_changed = false;
+        let (mut inputs_changed, mut model_changed) = (false, false);
         for (vr, &value) in vrs.iter().zip(values) {
             let var = self.lookup(VarType::Real, None, *vr)?;
             self.check_settable(var)?;
@@ -470,12 +468,18 @@ impl<M: Model> Instance<M> {
                 return refuse(format!("{} = {value} is not finite", var.name));
             }
             match var.binding {
-                Binding::State(i) => next.model.set_state(i, value),
+                Binding::State(i) => {
+                    model_changed |= next.model.states()[i] != value;
+                    next.model.set_state(i, value);
+                }
                 Binding::Tolerance => {
                     crate::simulation::check_tolerance(value).or_else(refuse)?;
                     next.tolerance_param = value;
                 }
-                _ => inputs_changed |= next.model.store(var, value).or_else(refuse)?,
+                binding => {
+                    model_changed |= next.model.stored(binding) != Some(value);
+                    inputs_changed |= next.model.store(var, value).or_else(refuse)?;
+                }
             }
         }
         if inputs_changed && !self.initializing() {
@@ -485,7 +489,9 @@ impl<M: Model> Instance<M> {
             // A jump of an input is a discontinuity: the stepper's history belongs to the old one.
             next.model.restart();
         }
-        if !vrs.is_empty() {
+        // Only a value that changed can make a computed value non-finite: a master that sets the
+        // same input at every step pays nothing for the check.
+        if model_changed {
             if let Some(problem) = Self::non_finite(&next.model) {
                 return refuse(format!("refused: with these values {problem} (not finite); nothing was set"));
             }
@@ -823,7 +829,7 @@ impl<M: Saves> Instance<M> {
 
     /// fmiXDeSerializeFMUState's parse, for this instance's model.
     pub fn deserialize(&self, bytes: &[u8]) -> Answer<Saved> {
-        M::read(bytes, &self.start).map(M::wrap).or_else(|e| refuse(format!("refused: {e}")))
+        M::read(bytes, &self.now.model).map(M::wrap).or_else(|e| refuse(format!("refused: {e}")))
     }
 }
 

@@ -38,6 +38,9 @@ impl Model for Table {
     fn identifier(&self) -> &'static str {
         variables::MODEL_IDENTIFIER
     }
+    fn fresh(&self) -> Self {
+        Table::default()
+    }
     fn variables(&self) -> &'static [Variable] {
         variables::variables()
     }

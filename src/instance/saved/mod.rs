@@ -47,8 +47,8 @@ impl Saved {
 pub trait Saves: Model {
     fn wrap(snapshot: Snapshot<Self>) -> Saved;
     fn unwrap(saved: &Saved) -> Option<&Snapshot<Self>>;
-    /// Parse serialized bytes for an instance whose model started as `start`.
-    fn read(bytes: &[u8], start: &Self) -> Result<Snapshot<Self>, String>;
+    /// Parse serialized bytes for an instance of the model `like` is.
+    fn read(bytes: &[u8], like: &Self) -> Result<Snapshot<Self>, String>;
 }
 
 impl Saves for crate::table::Table {
@@ -61,7 +61,7 @@ impl Saves for crate::table::Table {
             Saved::Companion(_) => None,
         }
     }
-    fn read(bytes: &[u8], _start: &Self) -> Result<Snapshot<Self>, String> {
+    fn read(bytes: &[u8], _like: &Self) -> Result<Snapshot<Self>, String> {
         table::deserialize(bytes)
     }
 }
@@ -76,8 +76,8 @@ impl Saves for Companion {
             Saved::Table(_) => None,
         }
     }
-    fn read(bytes: &[u8], start: &Self) -> Result<Snapshot<Self>, String> {
-        companion::deserialize(bytes, start.kind)
+    fn read(bytes: &[u8], like: &Self) -> Result<Snapshot<Self>, String> {
+        companion::deserialize(bytes, like.kind)
     }
 }
 
