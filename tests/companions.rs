@@ -588,3 +588,36 @@ fn output_derivatives_follow_the_equations() {
     let with_load = motor - m_load / t_rise;
     assert!((d[0] - with_load).abs() <= 1e-12 * with_load.abs(), "dM/dt {} against {with_load}", d[0]);
 }
+
+/// Issue 30's examples: the Foundation driven by M = 1e300 and the table given x_found = 1e300.
+/// No model answers OK with a non-finite value: the table refuses the set value itself (its
+/// isolators' energy and forces would overflow; nothing changes), the Foundation takes the
+/// moment, steps (its states stay finite) and then refuses to answer the energy that overflowed,
+/// naming it, while its finite outputs are still answered.
+#[test]
+fn no_model_answers_ok_with_a_non_finite_value() {
+    let _instances = common::shared();
+    let table = common::initialized(&[], None);
+    common::advance(&table, 0.0, 0.01, 1e-3);
+    let before = table.serialized_state().unwrap();
+    assert_eq!(table.set_real(&[common::vr("x_found")], &[1e300]), Fmi2Status::Error);
+    assert!(table.last_message().contains("not finite"), "{}", table.last_message());
+    assert_eq!(table.serialized_state().unwrap(), before);
+
+    let k = Kind::Foundation;
+    let s = started(k, &[], 1e-8);
+    assert_eq!(s.set_real(&[vr(k, "M")], &[1e300]), Fmi2Status::Ok, "{}", s.last_message());
+    steps(&s, 0.0, 1e-3, 100);
+    let mut phi = [0.0];
+    assert_eq!(s.get_real(&[vr(k, "phi")], &mut phi), Fmi2Status::Ok);
+    assert!(phi[0].is_finite() && phi[0] > 1e290, "{}", phi[0]);
+    for output in ["E", "P_soil"] {
+        let mut value = [0.0];
+        assert_eq!(s.get_real(&[vr(k, output)], &mut value), Fmi2Status::Error, "{output} = {}", value[0]);
+        assert!(
+            s.last_message().contains(output) && s.last_message().contains("cannot be evaluated"),
+            "{}",
+            s.last_message()
+        );
+    }
+}
