@@ -105,14 +105,6 @@ pub const FMI3_TIME_VR: u32 = 76;
 /// XML and GUID do not see it); the packager's FMI 3.0 renderer writes it last.
 pub static FMI3_TIME: Variable = time_variable(FMI3_TIME_VR);
 
-/// The variable behind a value reference of the FMI 3.0 interface: an FMI 2.0 variable or `time`.
-pub fn find_fmi3(vr: u32) -> Option<&'static Variable> {
-    if vr == FMI3_TIME_VR {
-        return Some(&FMI3_TIME);
-    }
-    find(vr)
-}
-
 fn value_reference(name: &str) -> u32 {
     match VALUE_REFERENCES.iter().find(|(n, _)| *n == name) {
         Some(&(_, vr)) => vr,
@@ -504,11 +496,10 @@ mod tests {
         assert_eq!(vrs.len(), before, "a value reference given twice");
         for v in variables() {
             assert_eq!(find(v.vr).unwrap().name, v.name);
-            assert_eq!(find_fmi3(v.vr).unwrap().name, v.name);
         }
         assert!(find(FMI3_TIME_VR).is_none(), "time is not an FMI 2.0 variable");
-        assert_eq!(find_fmi3(FMI3_TIME_VR).unwrap().name, "time");
-        assert!(find(0).is_none() && find_fmi3(0).is_none());
+        assert_eq!((FMI3_TIME.vr, FMI3_TIME.name), (FMI3_TIME_VR, "time"));
+        assert!(find(0).is_none());
     }
 
     #[test]
