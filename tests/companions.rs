@@ -534,17 +534,7 @@ fn every_companions_directional_derivatives_agree_with_central_differences() {
 }
 
 fn output_derivatives(s: &Slave, vrs: &[u32]) -> Vec<f64> {
-    let (orders, mut values) = (vec![1; vrs.len()], vec![0.0; vrs.len()]);
-    // SAFETY: a live instance; arrays of vrs.len() elements.
-    let status = unsafe {
-        (library().fns.get_real_output_derivatives)(
-            s.component,
-            vrs.as_ptr(),
-            vrs.len(),
-            orders.as_ptr(),
-            values.as_mut_ptr(),
-        )
-    };
+    let (status, values) = common::output_derivatives(s, vrs);
     assert_eq!(status, Fmi2Status::Ok, "{}", s.last_message());
     values
 }

@@ -250,20 +250,10 @@ fn build_variables(model: &dyn Dynamics) -> Vec<Variable> {
                     binding: Binding,
                     q: (&'static str, &'static str, Option<f64>, Option<f64>, Option<f64>)| {
         let (unit, description, start, min, max) = q;
-        vars.push(Variable {
-            name,
-            vr: vars.len() as u32 + 1,
-            ty: VarType::Real,
-            causality,
-            variability,
-            initial,
-            binding,
-            unit,
-            description,
-            start,
-            min,
-            max,
-        });
+        let vr = vars.len() as u32 + 1;
+        let real =
+            Variable::new(name, vr, VarType::Real, causality, variability, initial, binding, unit, description, start);
+        vars.push(Variable { min, max, ..real });
     };
     for (i, s) in model.states().iter().enumerate() {
         let q = s.quantity;

@@ -169,6 +169,37 @@ pub struct Variable {
 }
 
 impl Variable {
+    /// A variable of the interface, without bounds (a model sets `min` and `max` where it has
+    /// them): the one constructor every model's variable table uses.
+    #[allow(clippy::too_many_arguments)]
+    pub fn new(
+        name: &'static str,
+        vr: u32,
+        ty: VarType,
+        causality: Causality,
+        variability: Variability,
+        initial: Option<Initial>,
+        binding: Binding,
+        unit: &'static str,
+        description: &'static str,
+        start: Option<f64>,
+    ) -> Variable {
+        Variable {
+            name,
+            vr,
+            ty,
+            causality,
+            variability,
+            initial,
+            binding,
+            unit,
+            description,
+            start,
+            min: None,
+            max: None,
+        }
+    }
+
     /// Is it a count that needs 64 bits without sign (the stepper's counters), rather than an
     /// index or a small integer? A standard with typed integers gives it its unsigned 64-bit type.
     pub fn is_count(&self) -> bool {

@@ -130,20 +130,8 @@ impl Builder {
         description: &'static str,
         start: Option<f64>,
     ) -> &mut Variable {
-        self.vars.push(Variable {
-            name,
-            vr: value_reference(name),
-            ty,
-            causality,
-            variability,
-            initial,
-            binding,
-            unit,
-            description,
-            start,
-            min: None,
-            max: None,
-        });
+        let vr = value_reference(name);
+        self.vars.push(Variable::new(name, vr, ty, causality, variability, initial, binding, unit, description, start));
         self.vars.last_mut().unwrap()
     }
 
