@@ -587,7 +587,7 @@ impl Model for Companion {
         StepperWork { stats: integ.stats, h_next: integ.h_next, switches: 0, last_switch: None, explicit: false }
     }
 
-    fn directional(&self, seeds: &Seeds) -> Option<Evaluation> {
+    fn directional(&self, seeds: &Seeds) -> Evaluation {
         let (model, v, y, t) = (self.dynamics(), &self.values, &self.integrator.y, self.integrator.t);
         let (n, m) = (model.states().len(), model.inputs().len());
         let mut dy = CState::zeros();
@@ -604,15 +604,15 @@ impl Model for Companion {
                 e = e.plus(&self.parameter_derivative(k, seed));
             }
         }
-        Some(e)
+        e
     }
 
-    fn rates(&self) -> Option<Evaluation> {
+    fn rates(&self) -> Evaluation {
         // Inputs held over the step (canInterpolateInputs = false): d/dt g(t, y) = g_y f + g_t.
         let (model, v, y, t) = (self.dynamics(), &self.values, &self.integrator.y, self.integrator.t);
         let f = model.derivatives(v, y);
         let s = model.sensitivities(t, v, y);
-        Some(Evaluation { derivatives: model.jacobian(v, y) * f, outputs: (s.out_y * f + s.out_t).into() })
+        Evaluation { derivatives: model.jacobian(v, y) * f, outputs: (s.out_y * f + s.out_t).into() }
     }
 }
 

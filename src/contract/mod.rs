@@ -142,10 +142,9 @@ pub trait Model: Copy + PartialEq + std::fmt::Debug + 'static {
 
     // ---- derivatives -----------------------------------------------------------------------
 
-    /// The directional derivative of every computed value along `seeds`, exactly; None where
-    /// the model provides none (the instance refuses the call with the reason).
-    fn directional(&self, seeds: &Seeds) -> Option<Self::Evaluation>;
+    /// The directional derivative of every computed value along `seeds`, exactly.
+    fn directional(&self, seeds: &Seeds) -> Self::Evaluation;
     /// The time derivative of every computed value along the solution at the communication
-    /// point, inputs as the master set them (held or ramped); None where the model provides none.
-    fn rates(&self) -> Option<Self::Evaluation>;
+    /// point, inputs as the master set them (held or ramped).
+    fn rates(&self) -> Self::Evaluation;
 }

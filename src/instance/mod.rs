@@ -556,10 +556,9 @@ impl<M: Model> Instance<M> {
     /// computed output's along the solution ([`Model::rates`]).
     pub fn get_output_derivatives(&self, vrs: &[u32], orders: &[i32], values: &mut [f64]) -> Answer {
         let model = &self.now.model;
-        let Some(rates) = model.rates() else {
-            return refuse("this FMU provides no output derivatives (maxOutputDerivativeOrder = 0)");
-        };
-        let mut dx = None;
+        // Each computed only if a variable asks for it: a state's derivative from f, a computed
+        // output's along the solution.
+        let (mut dx, mut rates) = (None, None);
         for ((vr, &order), value) in vrs.iter().zip(orders).zip(values.iter_mut()) {
             let var = self.lookup(VarType::Real, None, *vr)?;
             if var.causality != Causality::Output {
@@ -573,7 +572,7 @@ impl<M: Model> Instance<M> {
             }
             *value = match var.binding {
                 Binding::State(i) => dx.get_or_insert_with(|| self.derivatives())[i],
-                binding => match model.computed(binding, &rates) {
+                binding => match model.computed(binding, rates.get_or_insert_with(|| model.rates())) {
                     Some(v) if v.is_finite() => v,
                     Some(v) => return refuse(format!("the derivative of {} = {v} is not finite", var.name)),
                     None => return refuse(format!("{} has no time derivative", var.name)),
@@ -769,9 +768,7 @@ impl<M: Model> Instance<M> {
             }
         }
         let model = &self.now.model;
-        let Some(derivative) = model.directional(&seeds) else {
-            return refuse("this FMU provides no directional derivatives (providesDirectionalDerivative = false)");
-        };
+        let derivative = model.directional(&seeds);
         for (vr, value) in unknowns.iter().zip(out.iter_mut()) {
             let var = self.lookup(VarType::Real, None, *vr)?;
             *value = match var.binding {

@@ -238,7 +238,7 @@ impl Model for Table {
         }
     }
 
-    fn directional(&self, seeds: &Seeds) -> Option<Outputs> {
+    fn directional(&self, seeds: &Seeds) -> Outputs {
         let dy = State::from_column_slice(&seeds.states[..N_STATES]);
         let du: [f64; N_INPUTS] = seeds.inputs;
         let (y, inputs, model) = (self.sim.state(), &self.sim.inputs, &self.sim.model);
@@ -248,10 +248,10 @@ impl Model for Table {
                 derivative = derivative.combine(1.0, &model.parameter_derivative(y, inputs, info, dv), 1.0);
             }
         }
-        Some(derivative)
+        derivative
     }
 
-    fn rates(&self) -> Option<Outputs> {
-        Some(self.sim.model.output_rates(self.sim.state(), &self.sim.inputs))
+    fn rates(&self) -> Outputs {
+        self.sim.model.output_rates(self.sim.state(), &self.sim.inputs)
     }
 }
