@@ -46,14 +46,15 @@ OPTIONS:
     --model-identifier <NAME>
                        modelIdentifier, modelName and binary name (default: VibrationTable)
     --platforms <LIST> binaries to include: `all` or a comma-separated subset of linux64, win64,
-                       darwin64 (default: linux64 and every platform whose cross toolchain is
-                       installed; `bash scripts/setup_cross.sh` installs them)
+                       darwin64, aarch64-linux (default: linux64 and every platform whose cross
+                       toolchain is installed; `bash scripts/setup_cross.sh` installs them;
+                       aarch64-linux goes into the FMI 3.0 archives only)
     -h, --help         print this help
 
 The FMI 2.0 FMU holds modelDescription.xml, binaries/<platform>/<NAME>.{so,dll,dylib}, documentation/index.html and the
 reference result of the default experiment in extra/org.fmi-standard.fmi-ls-ref/. The FMI 3.0
 FMU (<stem>-fmi3.fmu) holds the same with the FMI 3.0 description and binaries/<arch>-<sys>/
-(x86_64-linux, x86_64-windows, x86_64-darwin, aarch64-darwin). A cross-check style folder (out/crosscheck/...) is written beside it, and, when mdBook 0.5.4 is
+(x86_64-linux, aarch64-linux, x86_64-windows, x86_64-darwin, aarch64-darwin). A cross-check style folder (out/crosscheck/...) is written beside it, and, when mdBook 0.5.4 is
 installed (`bash scripts/setup_book.sh`; $MDBOOK names another binary), the manual (docs/book)
 rendered into book/ beside the FMU (out/book/index.html). SOURCE_DATE_EPOCH, when set, fixes
 generationDateAndTime (reproducible builds).
@@ -99,14 +100,15 @@ fn parse_args(root: &Path) -> Result<Options, String> {
             }
             "--skip-main-job" => opts.skip_main_job = true,
             "--platforms" => {
-                let list = args.next().ok_or("--platforms needs a list (all, or linux64,win64,darwin64)")?;
+                let list =
+                    args.next().ok_or("--platforms needs a list (all, or linux64,win64,darwin64,aarch64-linux)")?;
                 let mut chosen = vec![];
                 for name in list.split(',').map(str::trim) {
                     if name == "all" {
                         chosen.extend(platforms::ALL);
                     } else {
                         chosen.push(Platform::parse(name).ok_or_else(|| {
-                            format!("--platforms: unknown platform {name} (known: all, linux64, win64, darwin64)")
+                            format!("--platforms: unknown platform {name} (known: all, linux64, win64, darwin64, aarch64-linux)")
                         })?);
                     }
                 }
@@ -178,7 +180,7 @@ fn choose_platforms(tools: &CrossTools, asked: Option<&[Platform]>) -> Result<Ve
         for &p in asked {
             let missing = tools.missing(p);
             if !missing.is_empty() {
-                problems.push(format!("{} needs {}", p.folder(), missing.join("; ")));
+                problems.push(format!("{} needs {}", p.name(), missing.join("; ")));
             }
         }
         if !problems.is_empty() {
@@ -198,7 +200,7 @@ fn choose_platforms(tools: &CrossTools, asked: Option<&[Platform]>) -> Result<Ve
         } else {
             println!(
                 "leaving out {}: missing {} (install with `{}`, or ask for it with --platforms)",
-                p.folder(),
+                p.name(),
                 missing.join("; "),
                 platforms::SETUP
             );
@@ -322,7 +324,7 @@ fn run() -> Result<(), String> {
     let mut built = platforms::build_cross(&tools, &root, &target_dir(&root), &cross, id)?;
     if chosen.contains(&Platform::Linux64) {
         let fmi3 = vec![(Platform::Linux64.fmi3_folders()[0].1, library.clone())];
-        built.insert(0, platforms::Built { platform: Platform::Linux64, fmi2: library.clone(), fmi3 });
+        built.insert(0, platforms::Built { platform: Platform::Linux64, fmi2: Some(library.clone()), fmi3 });
     }
     let read = |path: &Path| std::fs::read(path).map_err(|e| format!("reading {}: {e}", path.display()));
     // One shared library exports both standards' functions: the same file for linux64 and
@@ -330,7 +332,9 @@ fn run() -> Result<(), String> {
     // (platform, folder, bytes) of every binary, FMI 2.0's and FMI 3.0's, named per archive below.
     let (mut library_files, mut library_files_fmi3) = (vec![], vec![]);
     for b in &built {
-        library_files.push((b.platform, b.platform.folder().to_string(), read(&b.fmi2)?));
+        if let (Some(folder), Some(path)) = (b.platform.fmi2_folder(), &b.fmi2) {
+            library_files.push((b.platform, folder.to_string(), read(path)?));
+        }
         for (folder, path) in &b.fmi3 {
             library_files_fmi3.push((b.platform, folder.to_string(), read(path)?));
         }

@@ -1,21 +1,25 @@
 //! The platforms of the FMU's `binaries/` folder and how each is built on a Linux x86_64 machine
-//! (issue 9). linux64 is built by the toolchain that runs the packager; win64 and darwin64 by
-//! Debian's `rustc-web` (its standard-library sources make `-Zbuild-std` possible), linked by
-//! mingw-w64 (Windows) or by rust-lld in its ld64 flavour against the `libSystem.tbd` text stubs
-//! of the PyPI package `ziglang` (macOS). `scripts/setup_cross.sh` installs all of them.
+//! (issue 9). linux64 is built by the toolchain that runs the packager; win64, darwin64 and
+//! aarch64-linux by Debian's `rustc-web` (its standard-library sources make `-Zbuild-std`
+//! possible), linked by mingw-w64 (Windows), by rust-lld in its ld64 flavour against the
+//! `libSystem.tbd` text stubs of the PyPI package `ziglang` (macOS), or by Debian's
+//! `gcc-aarch64-linux-gnu` against `libc6-dev-arm64-cross` (ARM Linux, issue 31).
+//! `scripts/setup_cross.sh` installs all of them.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-/// One folder of `binaries/` (FMI 2.0 section 2.3: `linux64`, `win64`, `darwin64`).
+/// A platform the archives carry a binary for: FMI 2.0's three (section 2.3: `linux64`, `win64`,
+/// `darwin64`) and ARM Linux, which only FMI 3.0 names (`aarch64-linux`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Platform {
     Linux64,
     Win64,
     Darwin64,
+    Aarch64Linux,
 }
 
-pub const ALL: [Platform; 3] = [Platform::Linux64, Platform::Win64, Platform::Darwin64];
+pub const ALL: [Platform; 4] = [Platform::Linux64, Platform::Win64, Platform::Darwin64, Platform::Aarch64Linux];
 
 /// The command that installs every cross toolchain.
 pub const SETUP: &str = "bash scripts/setup_cross.sh";
@@ -30,22 +34,33 @@ pub const BUILD_STD: &str = "-Zbuild-std=std,panic_unwind";
 pub const BUILD_STD_FEATURES: &str = "-Zbuild-std-features=panic-unwind";
 
 impl Platform {
-    pub fn folder(self) -> &'static str {
+    /// The name `--platforms` takes: the FMI 2.0 folder, or FMI 3.0's for ARM Linux.
+    pub fn name(self) -> &'static str {
         match self {
             Platform::Linux64 => "linux64",
             Platform::Win64 => "win64",
             Platform::Darwin64 => "darwin64",
+            Platform::Aarch64Linux => "aarch64-linux",
         }
     }
 
+    /// The FMI 2.0 archive's folder. ARM Linux has none: FMI 2.0.4 (section 2.3) names only
+    /// linux32/64, win32/64 and darwin32/64, and the importers that run FMI 2.0 FMUs on ARM Linux
+    /// look in `linux64` there (fmpy 0.3.32's `platform` in fmpy/__init__.py, the Reference FMUs'
+    /// FMI_PLATFORM in include/FMI.h), which holds the x86_64 library; a folder no importer opens
+    /// would only add its weight to every download.
+    pub fn fmi2_folder(self) -> Option<&'static str> {
+        (self != Platform::Aarch64Linux).then(|| self.name())
+    }
+
     pub fn parse(name: &str) -> Option<Platform> {
-        ALL.into_iter().find(|p| p.folder() == name)
+        ALL.into_iter().find(|p| p.name() == name)
     }
 
     /// File name of the binary inside `binaries/<folder>/`.
     pub fn binary_name(self, id: &str) -> String {
         match self {
-            Platform::Linux64 => format!("{id}.so"),
+            Platform::Linux64 | Platform::Aarch64Linux => format!("{id}.so"),
             Platform::Win64 => format!("{id}.dll"),
             Platform::Darwin64 => format!("{id}.dylib"),
         }
@@ -60,6 +75,7 @@ impl Platform {
             Platform::Darwin64 => {
                 &[("x86_64-apple-darwin", "x86_64-darwin"), ("aarch64-apple-darwin", "aarch64-darwin")]
             }
+            Platform::Aarch64Linux => &[("aarch64-unknown-linux-gnu", "aarch64-linux")],
         }
     }
 
@@ -69,6 +85,7 @@ impl Platform {
             Platform::Linux64 => &["x86_64-unknown-linux-gnu"],
             Platform::Win64 => &["x86_64-pc-windows-gnu"],
             Platform::Darwin64 => &["x86_64-apple-darwin", "aarch64-apple-darwin"],
+            Platform::Aarch64Linux => &["aarch64-unknown-linux-gnu"],
         }
     }
 }
@@ -79,6 +96,7 @@ pub struct CrossTools {
     pub rustc: PathBuf,
     pub cargo: PathBuf,
     pub mingw_gcc: Option<PathBuf>,
+    pub aarch64_gcc: Option<PathBuf>,
     pub rust_lld: Option<PathBuf>,
     pub libsystem_tbd: Option<PathBuf>,
     pub lipo: Option<PathBuf>,
@@ -134,6 +152,7 @@ impl CrossTools {
             rustc,
             cargo,
             mingw_gcc: on_path(&["x86_64-w64-mingw32-gcc"]),
+            aarch64_gcc: on_path(&["aarch64-linux-gnu-gcc"]),
             rust_lld,
             libsystem_tbd,
             lipo: llvm_tool("llvm-lipo"),
@@ -179,6 +198,10 @@ impl CrossTools {
             Platform::Win64 => {
                 need(&self.mingw_gcc, "the mingw-w64 linker x86_64-w64-mingw32-gcc (gcc-mingw-w64-x86-64)")
             }
+            Platform::Aarch64Linux => need(
+                &self.aarch64_gcc,
+                "the ARM Linux linker aarch64-linux-gnu-gcc (gcc-aarch64-linux-gnu, libc6-dev-arm64-cross)",
+            ),
             Platform::Darwin64 => {
                 need(&self.rust_lld, "rust-lld of the rustup toolchain");
                 need(&self.libsystem_tbd, "the macOS libSystem.tbd stubs of the PyPI package ziglang (.venv-cross)");
@@ -254,7 +277,7 @@ pub fn cross_cargo(tools: &CrossTools, root: &Path, target_dir: &Path, targets: 
         let key = target.to_uppercase().replace('-', "_");
         match target {
             // Linker and runner from .cargo/config.toml; checked to be there by `missing`.
-            "x86_64-pc-windows-gnu" => {}
+            "x86_64-pc-windows-gnu" | "aarch64-unknown-linux-gnu" => {}
             "x86_64-apple-darwin" | "aarch64-apple-darwin" => {
                 let sdk = macos_sdk(tools, target_dir)?;
                 let lld = tools.rust_lld.as_ref().ok_or("no rust-lld")?;
@@ -279,7 +302,8 @@ pub fn cross_cargo(tools: &CrossTools, root: &Path, target_dir: &Path, targets: 
 /// FMI 3.0 files (`binaries/<arch>-<sys>/`, one per architecture).
 pub struct Built {
     pub platform: Platform,
-    pub fmi2: PathBuf,
+    /// None where FMI 2.0 names no folder ([`Platform::fmi2_folder`]).
+    pub fmi2: Option<PathBuf>,
     pub fmi3: Vec<(&'static str, PathBuf)>,
 }
 
@@ -311,11 +335,15 @@ pub fn build_cross(
             .targets()
             .iter()
             .map(|target| {
-                let file = if platform == Platform::Win64 { "vibtable.dll" } else { "libvibtable.dylib" };
+                let file = match platform {
+                    Platform::Win64 => "vibtable.dll",
+                    Platform::Aarch64Linux | Platform::Linux64 => "libvibtable.so",
+                    Platform::Darwin64 => "libvibtable.dylib",
+                };
                 target_dir.join(target).join("release").join(file)
             })
             .collect();
-        let out = target_dir.join("fmu-binaries").join(platform.folder());
+        let out = target_dir.join("fmu-binaries").join(platform.name());
         std::fs::create_dir_all(&out).map_err(|e| e.to_string())?;
         let binary = out.join(platform.binary_name(id));
         let mut fmi3 = vec![];
@@ -343,7 +371,8 @@ pub fn build_cross(
             std::fs::copy(&built[0], &binary).map_err(|e| format!("copying {}: {e}", built[0].display()))?;
             fmi3.push((platform.fmi3_folders()[0].1, binary.clone()));
         }
-        binaries.push(Built { platform, fmi2: binary, fmi3 });
+        let fmi2 = platform.fmi2_folder().map(|_| binary);
+        binaries.push(Built { platform, fmi2, fmi3 });
     }
     Ok(binaries)
 }

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Runs every test: formatting and lints, the Rust unit and C-ABI tests, the three-platform FMU
-# (linux64, win64, darwin64) with the Windows tests under Wine, then the packaged FMU in fmpy.
+# Runs every test: formatting and lints, the Rust unit and C-ABI tests, the FMU for every platform
+# (linux64, win64, darwin64, aarch64-linux) with the Windows tests under Wine and the ARM Linux ones
+# under qemu-user, then the packaged FMU in fmpy.
 # Sets up the Python environment and the cross toolchains first (scripts/setup_python.sh,
 # scripts/setup_cross.sh), so it works on a fresh clone.
 set -euo pipefail
@@ -52,8 +53,8 @@ bash scripts/valgrind_c_abi.sh
 section "package the FMU for every platform and run its main job"
 cargo run --release --quiet --bin build_fmu -- --platforms all
 
-section "Windows tests under Wine"
-bash scripts/wine_tests.sh
+section "Windows and ARM Linux tests (Wine, qemu-user)"
+bash scripts/cross_tests.sh
 
 section "fuzzing, a short run of each target"
 bash scripts/fuzz.sh 15

@@ -6,7 +6,7 @@
 //! 0.1 s) to the exchange folder as `<os>-ssp-drive.txt` and compares it bit for bit with the
 //! peers' files named by `VIBTABLE_EXCHANGE_PEERS` (as `tests/exchange.rs` does). The package
 //! exists only after build_fmu, so the test is ignored by a plain `cargo test`;
-//! `scripts/wine_tests.sh` runs it on Linux, under Wine, and on Linux again with the peer.
+//! `scripts/cross_tests.sh` runs it on Linux, under Wine, and on Linux again with the peer.
 
 mod common;
 
@@ -123,7 +123,7 @@ fn exchange_dir() -> PathBuf {
 }
 
 #[test]
-#[ignore = "needs out/VibrationTablePlant-drive.ssp from build_fmu: scripts/wine_tests.sh runs it"]
+#[ignore = "needs out/VibrationTablePlant-drive.ssp from build_fmu: scripts/cross_tests.sh runs it"]
 fn the_drive_package_runs_on_this_platforms_binaries_as_on_the_others() {
     let path = std::env::var_os("VIBTABLE_SSP")
         .map(PathBuf::from)

@@ -51,6 +51,7 @@ EXPORTED = FMI2 | FMI3
 SYSTEM = {
     # glibc (libc, libm, the dynamic loader) and the GCC runtime every Linux distribution has.
     "linux64": re.compile(r"^(libc\.so\.6|libm\.so\.6|libgcc_s\.so\.1|ld-linux-x86-64\.so\.2|libpthread\.so\.0|libdl\.so\.2)$"),
+    "aarch64-linux": re.compile(r"^(libc\.so\.6|libm\.so\.6|libgcc_s\.so\.1|ld-linux-aarch64\.so\.1)$"),
     # Windows system DLLs (the Win32 API sets are part of Windows 10 and later).
     "win64": re.compile(r"^(kernel32|ntdll|msvcrt|bcryptprimitives|userenv|ws2_32|advapi32|api-ms-win-[a-z0-9-]+)\.dll$", re.I),
     # macOS: libSystem (which re-exports libc, libm, libpthread...) and libiconv.
@@ -87,7 +88,8 @@ def binaries_fmi3(fmu3_path, tmp_path_factory):
 
 
 def test_the_archive_carries_every_desktop_platform(binaries):
-    # scripts/test.sh packages with --platforms all.
+    # scripts/test.sh packages with --platforms all; FMI 2.0 names no ARM Linux folder
+    # (build_fmu/platforms.rs, Platform::fmi2_folder, says why it is left out).
     assert sorted(binaries) == ["darwin64", "linux64", "win64"]
 
 
@@ -97,10 +99,10 @@ def exports_and_dependencies(platform, path):
     if platform in ("x86_64-darwin", "aarch64-darwin"):
         arch = {"x86_64-darwin": "x86_64", "aarch64-darwin": "arm64"}[platform]
         return {arch: _macho_slice(path, arch)}
-    if platform == "linux64":
+    if platform in ("linux64", "aarch64-linux"):
         names = run(TOOLS["llvm-nm"], "-D", "--defined-only", "--format=just-symbols", path).split()
         needed = re.findall(r"NEEDED\s+Shared library: \[([^\]]+)\]", run(TOOLS["llvm-readobj"], "--dynamic-table", path))
-        return {"x86_64": (set(names), needed)}
+        return {"x86_64" if platform == "linux64" else "aarch64": (set(names), needed)}
     if platform == "win64":
         names = re.findall(r"^\s*Name: (\S+)$", run(TOOLS["llvm-readobj"], "--coff-exports", path), re.M)
         needed = re.findall(r"Import \{\s*Name: (\S+)", run(TOOLS["llvm-readobj"], "--coff-imports", path))
@@ -138,11 +140,11 @@ def test_exports_exactly_the_fmi_functions_and_needs_only_system_libraries(binar
 
 # FMI 3.0.2 section 2.5.1.4: binaries/<arch>-<sys>/, and which FMI 2.0 platform's system
 # libraries each may use.
-FMI3_FOLDERS = {"x86_64-linux": "linux64", "x86_64-windows": "win64", "x86_64-darwin": "darwin64",
-                "aarch64-darwin": "darwin64"}
+FMI3_FOLDERS = {"x86_64-linux": "linux64", "aarch64-linux": "aarch64-linux", "x86_64-windows": "win64",
+                "x86_64-darwin": "darwin64", "aarch64-darwin": "darwin64"}
 
 
-def test_the_fmi3_archive_carries_the_four_platform_tuples(binaries_fmi3, binaries):
+def test_the_fmi3_archive_carries_the_five_platform_tuples(binaries_fmi3, binaries):
     assert sorted(binaries_fmi3) == sorted(FMI3_FOLDERS)
     # One library for both standards: Linux and Windows carry the very same file in both archives.
     for folder in ("x86_64-linux", "x86_64-windows"):
@@ -154,6 +156,10 @@ def test_the_fmi3_archive_carries_the_four_platform_tuples(binaries_fmi3, binari
 @pytest.mark.parametrize("folder", sorted(FMI3_FOLDERS))
 def test_fmi3_binaries_export_the_fmi_functions_and_need_only_system_libraries(binaries_fmi3, folder):
     kind = folder if folder.endswith("darwin") else FMI3_FOLDERS[folder]  # the file format to read
+    if folder == "aarch64-linux":
+        # An ELF shared object for the ARM 64-bit architecture (e_machine EM_AARCH64).
+        header = run(TOOLS["llvm-readobj"], "--file-headers", binaries_fmi3[folder])
+        assert re.search(r"Machine: EM_AARCH64", header), header
     check_exports_and_dependencies(kind, binaries_fmi3[folder], FMI3_FOLDERS[folder])
     if folder.endswith("darwin"):
         # A thin binary of its own architecture, named by rpath like the universal one.
@@ -241,13 +247,16 @@ def test_arm64_slices_carry_a_valid_adhoc_signature(binaries, binaries_fmi3):
             check_adhoc_signature(arm64_slice(f.read()))
 
 
-def test_linux_binary_needs_glibc_2_34_at_most(binaries):
-    # README states glibc 2.34 as the oldest supported: built on Debian 12, the binary takes the
-    # symbol versions of glibc 2.34, where libpthread and libdl moved into libc.
-    text = run(TOOLS["llvm-objdump"], "-T", binaries["linux64"])
+@pytest.mark.parametrize("folder", ["linux64", "aarch64-linux"])
+def test_linux_binaries_need_glibc_2_34_at_most(binaries, binaries_fmi3, folder):
+    # README states glibc 2.34 as the oldest supported: built on Debian 12 (x86_64 against its
+    # glibc 2.36, aarch64 against libc6-dev-arm64-cross's), each binary takes the symbol versions
+    # of glibc 2.34 at most, where libpthread and libdl moved into libc.
+    path = binaries[folder] if folder in binaries else binaries_fmi3[folder]
+    text = run(TOOLS["llvm-objdump"], "-T", path)
     versions = {tuple(int(x) for x in v.split(".")) for v in re.findall(r"GLIBC_(\d+\.\d+(?:\.\d+)?)", text)}
     assert versions, "no GLIBC symbol versions read"
-    assert max(versions) <= (2, 34), f"needs glibc {max(versions)}"
+    assert max(versions) <= (2, 34), f"{folder} needs glibc {max(versions)}"
 
 
 # The C library's mathematical functions (C17 section 7.12, and Apple's __sincos_stret): none
@@ -261,9 +270,9 @@ LIBM = {"sin", "cos", "tan", "sincos", "__sincos_stret", "asin", "acos", "atan",
 
 def imported_symbols(platform, path):
     """{slice: names the binary takes from other libraries}."""
-    if platform == "linux64":
+    if platform in ("linux64", "aarch64-linux"):
         names = run(TOOLS["llvm-nm"], "-D", "--undefined-only", "--format=just-symbols", path).split()
-        return {"x86_64": {n.split("@")[0] for n in names}}
+        return {platform: {n.split("@")[0] for n in names}}
     if platform == "win64":
         return {"x86_64": set(re.findall(r"^\s*Symbol: (\S+)", run(TOOLS["llvm-readobj"], "--coff-imports", path), re.M))}
     arches = {"x86_64-darwin": ["x86_64"], "aarch64-darwin": ["arm64"]}.get(platform, ["x86_64", "arm64"])
@@ -272,7 +281,7 @@ def imported_symbols(platform, path):
             for arch in arches}
 
 
-@pytest.mark.parametrize("folder", ["linux64", "win64", "darwin64", "x86_64-darwin", "aarch64-darwin"])
+@pytest.mark.parametrize("folder", ["linux64", "aarch64-linux", "win64", "darwin64", "x86_64-darwin", "aarch64-darwin"])
 def test_no_binary_takes_the_platforms_mathematical_functions(binaries, binaries_fmi3, folder):
     path = binaries[folder] if folder in binaries else binaries_fmi3[folder]
     for arch, names in imported_symbols(folder, path).items():
