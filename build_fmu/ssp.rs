@@ -14,6 +14,8 @@ use vibtable::table::variables::{self, Causality, VarType, Variable};
 const SSD: &str = "http://ssp-standard.org/SSP1/SystemStructureDescription";
 const SSC: &str = "http://ssp-standard.org/SSP1/SystemStructureCommon";
 const SSV: &str = "http://ssp-standard.org/SSP1/SystemStructureParameterValues";
+/// OMSimulator's namespace for its annotations, as its Snapshot.cpp writes it (acb56d9d).
+const OMS: &str = "https://raw.githubusercontent.com/OpenModelica/OMSimulator/master/schema/oms.xsd";
 
 /// A parameter or start value a package sets.
 #[derive(Clone, Copy)]
@@ -37,6 +39,17 @@ pub struct Package {
     /// (from component, its output, to component, its input).
     pub connections: Vec<(&'static str, &'static str, &'static str, &'static str)>,
     pub stop_time: f64,
+    /// The communication step the package is meant for (the manual's coupling studies), which
+    /// OMSimulator takes from the system's annotation.
+    pub step_size: f64,
+}
+
+impl Package {
+    /// The SSD's name: the archive's stem as an identifier. OMSimulator names its model by it
+    /// and refuses one that is not an identifier (`[NewModel] "..." is not a valid ident`).
+    pub fn model_name(&self) -> String {
+        self.name.replace(|c: char| !c.is_ascii_alphanumeric(), "_")
+    }
 }
 
 /// The two packages of issue 22.
@@ -73,6 +86,7 @@ pub fn packages() -> Vec<Package> {
                 ("converter", "u_supply", "drive", "u_supply"),
             ],
             stop_time: 6.0,
+            step_size: 1e-3,
         },
         Package {
             name: "VibrationTablePlant-foundation",
@@ -95,6 +109,7 @@ pub fn packages() -> Vec<Package> {
                 ("foundation", "phi_dot", "table", "phi_found_dot"),
             ],
             stop_time: 2.0,
+            step_size: 1e-3,
         },
     ]
 }
@@ -173,8 +188,9 @@ pub fn ssd(package: &Package) -> Result<String, String> {
             ("xmlns:ssd", SSD.into()),
             ("xmlns:ssc", SSC.into()),
             ("xmlns:ssv", SSV.into()),
+            ("xmlns:oms", OMS.into()),
             ("version", "1.0".into()),
-            ("name", package.name.into()),
+            ("name", package.model_name()),
             ("generationTool", format!("vibtable-fmu {} build_fmu", env!("CARGO_PKG_VERSION"))),
         ],
     );
@@ -240,6 +256,23 @@ pub fn ssd(package: &Package) -> Result<String, String> {
         );
     }
     xml.close("ssd:Connections");
+    // OMSimulator takes a system's kind (here a weakly coupled co-simulation, its fixed-step
+    // master "oms-ma") only from its vendor annotation, in the form its own export writes
+    // (SystemWC::exportToSSD_SimulationInformation); without it the import fails with
+    // `[NewSystem] internal error`. Other tools skip an annotation of a type they do not know
+    // (SSP 1.0 section 4.3).
+    openmodelica_annotation(&mut xml, |xml| {
+        xml.open("oms:SimulationInformation", &[]);
+        xml.empty(
+            "oms:FixedStepMaster",
+            &[
+                ("description", "oms-ma".into()),
+                ("stepSize", format!("{:?}", package.step_size)),
+                ("relativeTolerance", "1e-6".into()),
+            ],
+        );
+        xml.close("oms:SimulationInformation");
+    });
     xml.close("ssd:System");
     units.sort();
     units.dedup();
@@ -251,9 +284,34 @@ pub fn ssd(package: &Package) -> Result<String, String> {
         xml.close("ssc:Unit");
     }
     xml.close("ssd:Units");
-    xml.empty("ssd:DefaultExperiment", &[("startTime", "0".into()), ("stopTime", format!("{:?}", package.stop_time))]);
+    // OMSimulator warns of "deprecated content" for a DefaultExperiment without its
+    // annotation (Model::importFromSnapshot); this one names its result file.
+    xml.open("ssd:DefaultExperiment", &[("startTime", "0".into()), ("stopTime", format!("{:?}", package.stop_time))]);
+    openmodelica_annotation(&mut xml, |xml| {
+        xml.empty(
+            "oms:SimulationInformation",
+            &[
+                ("resultFile", format!("{}_res.csv", package.model_name())),
+                ("loggingInterval", "0".into()),
+                ("bufferSize", "10".into()),
+            ],
+        );
+    });
+    xml.close("ssd:DefaultExperiment");
     xml.close("ssd:SystemStructureDescription");
     Ok(xml.finish())
+}
+
+/// An `ssd:Annotations` element holding OMSimulator's annotation (type `org.openmodelica`, its
+/// `oms:Annotations` root) with what `body` writes.
+fn openmodelica_annotation(xml: &mut Xml, body: impl FnOnce(&mut Xml)) {
+    xml.open("ssd:Annotations", &[]);
+    xml.open("ssc:Annotation", &[("type", "org.openmodelica".into())]);
+    xml.open("oms:Annotations", &[]);
+    body(xml);
+    xml.close("oms:Annotations");
+    xml.close("ssc:Annotation");
+    xml.close("ssd:Annotations");
 }
 
 fn model_of<'a>(package: &'a Package, component: &str) -> Result<&'a str, String> {

@@ -6,6 +6,7 @@ converter's law and the load step, scipy's LSODA at rtol 1e-9) within the coupli
 communication step, which halves with the step (the masters hold the signals over a step)."""
 
 import pathlib
+import re
 import zipfile
 
 import fmpy
@@ -40,6 +41,24 @@ def test_every_file_of_the_package_is_valid_against_the_ssp_1_0_schemas(fmu_path
         for inst, path in system.fmus.items():
             inside = z.read(f"resources/{pathlib.Path(path).name}")
             assert inside == (pathlib.Path(fmu_path).parent / pathlib.Path(path).name).read_bytes(), inst
+
+
+@pytest.mark.parametrize("package", sorted(PACKAGES))
+def test_the_package_carries_what_omsimulator_needs_to_import_it(fmu_path, package):
+    """OMSimulator 3.0 names its model by the SSD's name and refuses one that is not an
+    identifier, and takes a system's kind only from its own annotation: the form its oms_export
+    writes for a weakly coupled system (ssc:Annotation type org.openmodelica, oms:Annotations,
+    oms:SimulationInformation, oms:FixedStepMaster description "oms-ma" with its stepSize)."""
+    oms = "{https://raw.githubusercontent.com/OpenModelica/OMSimulator/master/schema/oms.xsd}"
+    with zipfile.ZipFile(PACKAGES[package]) as z:
+        root = etree.fromstring(z.read("SystemStructure.ssd"))
+    assert re.fullmatch(r"[A-Za-z_][A-Za-z0-9_]*", root.get("name")), root.get("name")
+    ssd, ssc = "{http://ssp-standard.org/SSP1/SystemStructureDescription}", "{http://ssp-standard.org/SSP1/SystemStructureCommon}"
+    system = root.find(f"{ssd}System")
+    annotation = system.find(f"{ssd}Annotations/{ssc}Annotation")
+    assert annotation.get("type") == "org.openmodelica"
+    master = annotation.find(f"{oms}Annotations/{oms}SimulationInformation/{oms}FixedStepMaster")
+    assert master.get("description") == "oms-ma" and float(master.get("stepSize")) == 1e-3
 
 
 def test_the_drive_package_connects_what_its_description_says(fmu_path):
@@ -126,3 +145,22 @@ def test_the_scenarios_are_built_from_the_packages(fmu_path):
     assert plant.connections == ssp.read(ssp.DRIVE_SSP).connections
     on = scenarios.on_foundation()
     assert set(on.connections) == set(ssp.read(ssp.FOUNDATION_SSP).connections)
+
+
+def test_omsimulators_command_line_runs_both_packages_as_ecos_does(fmu_path):
+    """Issue 31, item 2: `OMSimulator --stopTime=T package.ssp` (OMSimulator 3.0 at acb56d9d,
+    built by scripts/omsimulator_ssp.sh) imports each package, runs it to the end with exit
+    status 0 and no error or warning line (run_omsimulator raises otherwise), and agrees with
+    Ecos to less than the coupling error of the 1e-3 s step: each master's distance from the
+    monolithic plant."""
+    exe = ssp.omsimulator()
+    if exe is None:
+        pytest.skip("OMSimulator is not built here (bash scripts/omsimulator_ssp.sh builds it and writes "
+                    "benchmarks/omsimulator_ssp.txt, which the compatibility table quotes)")
+    rows = ssp.omsimulator_against_ecos(ssp.monolithic_references(), exe)
+    assert len(rows) == 7
+    for package, name, oms_ecos, ecos_mono, oms_mono in rows:
+        assert oms_ecos < ecos_mono, (package, name, oms_ecos, ecos_mono)
+        assert oms_mono < 1.1 * ecos_mono, (package, name, oms_mono, ecos_mono)
+    speed = next(r for r in rows if r[:2] == ("drive", "table.phi2_dot"))
+    assert speed[4] < 0.3, speed
