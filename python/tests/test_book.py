@@ -1,7 +1,7 @@
 """The manual (docs/book, mdBook) tested like code: it builds without a warning, every internal
 link and anchor of the rendered pages resolves, the code blocks marked to run do run, the
 generated pages are current, and two pages render in headless Chromium with their equations laid
-out as mathematics (MathML), not as a line of letters."""
+out as mathematics (KaTeX's HTML, pre-rendered by mdbook-katex), not as a line of letters."""
 
 import html.parser
 import json
@@ -38,8 +38,12 @@ def mdbook():
 @pytest.fixture(scope="module")
 def built(tmp_path_factory):
     out = tmp_path_factory.mktemp("book")
+    # mdBook runs the equations' preprocessor, mdbook-katex, by name: from cargo's bin directory
+    # too, where scripts/setup_book.sh installs it.
+    cargo_bin = pathlib.Path(os.environ.get("CARGO_HOME", pathlib.Path.home() / ".cargo")) / "bin"
+    env = dict(os.environ, PATH=f"{cargo_bin}{os.pathsep}{os.environ.get('PATH', '')}")
     run = subprocess.run([mdbook(), "build", str(BOOK), "--dest-dir", str(out)], capture_output=True, text=True,
-                         timeout=300)
+                         timeout=300, env=env)
     log = run.stdout + run.stderr
     assert run.returncode == 0, log
     complaints = [line for line in log.splitlines() if "WARN" in line or "ERROR" in line]
@@ -159,26 +163,71 @@ def test_generated_sources_are_the_commands_output():
     assert abs(float(row.split()[-4]) - speed) < 5e-5, (row, speed)
 
 
-MEASURE = """
+MEASURE = r"""
 <script>
-// Layout of the equations as the browser drew them (run by --dump-dom after load).
+// Layout of the equations as the browser drew them (run by --dump-dom after load), read from
+// KaTeX's HTML: a fraction is .mfrac, its rows (denominator, rule, numerator) the spans of its
+// .vlist; a script is .msupsub after its base; a matrix .mtable between its fences .mopen and
+// .mclose inside one .minner; an accent .accent, its base and its .accent-body.
 window.addEventListener('load', () => {
   const r = e => e.getBoundingClientRect();
-  const out = {math: 0, empty: 0, fractions: 0, stacked: 0, subscripts: 0, lowered: 0, display: 0};
-  for (const m of document.querySelectorAll('math')) {
+  const mid = e => (r(e).top + r(e).bottom) / 2;
+  const rows = v => [...v.querySelectorAll(':scope > .vlist-t > .vlist-r > .vlist > span')]
+    .map(s => s.lastElementChild).filter(x => x && !x.classList.contains('pstrut'));
+  const out = {math: 0, empty: 0, display: 0, raw: 0, fractions: 0, stacked: 0, scripts: 0, lowered: 0,
+               matrices: 0, fenced: 0, accents: 0, above: 0, fonts: [], failed: []};
+  for (const m of document.querySelectorAll('.katex')) {
     out.math++;
-    if (r(m).width < 1 || r(m).height < 1) out.empty++;
-    if (m.getAttribute('display') === 'block') out.display++;
+    const h = m.querySelector('.katex-html');
+    if (!h || r(h).width < 1 || r(h).height < 1) out.empty++;
+    if (m.parentElement.classList.contains('katex-display')) out.display++;
   }
-  for (const f of document.querySelectorAll('mfrac')) {
+  // TeX left as text: a backslash command or a dollar sign outside code.
+  const walker = document.createTreeWalker(document.querySelector('main'), NodeFilter.SHOW_TEXT);
+  for (let n = walker.nextNode(); n; n = walker.nextNode()) {
+    if (!n.parentElement.closest('code, pre, .katex-mathml') && /\\[a-zA-Z]+|\$/.test(n.textContent)) out.raw++;
+  }
+  for (const f of document.querySelectorAll('.katex-html .mfrac')) {
     out.fractions++;
-    const [num, den] = f.children;
-    if (r(num).bottom <= r(den).top + 0.5) out.stacked++;
+    const [den, line, num] = rows(f);
+    if (mid(num) < mid(line) && mid(line) < mid(den)) out.stacked++;
   }
-  for (const s of document.querySelectorAll('msub')) {
-    out.subscripts++;
-    const [base, sub] = s.children;
-    if (r(sub).bottom > r(base).bottom + 0.5) out.lowered++;
+  for (const s of document.querySelectorAll('.katex-html .msupsub')) {
+    out.scripts++;
+    if (rows(s).some(x => r(x).bottom > r(s.previousElementSibling).bottom + 0.5)) out.lowered++;
+  }
+  for (const t of document.querySelectorAll('.katex-html .minner .mtable')) {
+    out.matrices++;
+    const inner = t.closest('.minner');
+    const cells = [...t.querySelectorAll('.mord')].map(r);
+    const height = Math.max(...cells.map(c => c.bottom)) - Math.min(...cells.map(c => c.top));
+    const fences = [...inner.children].filter(c => c.matches('.mopen, .mclose'));
+    // A tall fence is an SVG of KaTeX's (its glyphs stop at a few rows).
+    if (fences.length === 2 && fences.every(f => r(f.querySelector('svg') || f).height >= 0.9 * height)) out.fenced++;
+  }
+  // A mark's ink, from its font's glyph metrics: above the base letter's ink, and large enough
+  // to see (its box is the base's line box, so the box alone cannot tell).
+  const ctx = document.createElement('canvas').getContext('2d');
+  const ink = e => { ctx.font = getComputedStyle(e).font; return ctx.measureText(e.textContent); };
+  for (const a of document.querySelectorAll('.katex-html .accent')) {
+    out.accents++;
+    const [base, body] = rows(a);
+    const mark = body && body.querySelector('.mord');
+    if (!base || !mark) continue;
+    const [b, m] = [ink(base), ink(mark)];
+    const size = parseFloat(getComputedStyle(mark).fontSize);
+    const width = m.actualBoundingBoxLeft + m.actualBoundingBoxRight;
+    const height = m.actualBoundingBoxAscent + m.actualBoundingBoxDescent;
+    // TeX's dot is about 0.15 em square (3 px at the 19 px of inline math).
+    // KaTeX raises the mark over a tall base: the two boxes' offset (same font, same line box).
+    const lift = r(base).top - r(mark).top;
+    if (lift - m.actualBoundingBoxDescent > b.actualBoundingBoxAscent && width >= 0.12 * size && height >= 0.12 * size) {
+      out.above++;
+    }
+  }
+  for (const face of document.fonts) {
+    if (face.status === 'loaded') out.fonts.push(face.family.replace(/"/g, ''));
+    if (face.status === 'error') out.failed.push(face.family);
   }
   const pre = document.createElement('pre');
   pre.id = 'layout';
@@ -187,7 +236,6 @@ window.addEventListener('load', () => {
 });
 </script>
 """
-
 
 
 @pytest.mark.parametrize("page", ["model.html", "performance.html"])
@@ -209,13 +257,18 @@ def test_page_renders_in_headless_chromium(built, page, chromium):
                          capture_output=True, text=True, timeout=120).stdout
     probe.unlink()
     layout = json.loads(html.unescape(re.search(r'<pre id="layout">(.*?)</pre>', dom, re.S).group(1)))
+    assert layout["raw"] == 0 and not layout["failed"], layout
     if page == "model.html":
-        assert layout["math"] >= 40 and layout["display"] >= 7, layout
-        assert layout["empty"] == 0, layout
-        # MathML laid out: every fraction's numerator above its denominator, every subscript
-        # below its base's baseline (as plain inline text they would sit on one line).
+        assert layout["math"] >= 40 and layout["display"] >= 7 and layout["empty"] == 0, layout
+        # Laid out as mathematics (as plain inline text they would sit on one line): every
+        # fraction's numerator above its rule above its denominator, subscripts below their
+        # base's baseline, the mass matrix's parentheses as tall as its five rows, the dots of
+        # q-dot over their letters; in KaTeX's own fonts, served with the book.
         assert layout["fractions"] >= 3 and layout["stacked"] == layout["fractions"], layout
-        assert layout["subscripts"] >= 50 and layout["lowered"] == layout["subscripts"], layout
+        assert layout["scripts"] >= 50 and layout["lowered"] >= 50, layout
+        assert layout["matrices"] >= 1 and layout["fenced"] == layout["matrices"], layout
+        assert layout["accents"] >= 20 and layout["above"] == layout["accents"], layout
+        assert {"KaTeX_Main", "KaTeX_Math"} <= set(layout["fonts"]), layout["fonts"]
     else:
         assert 'src="img/work_precision.png"' in (built / page).read_text(encoding="utf-8")
 
