@@ -45,7 +45,7 @@ use std::time::Instant;
 use vibtable::fmi2::types::Fmi2Status;
 use vibtable::model::{idx, Inputs, Jacobian, State, VibrationTable, N_STATES};
 use vibtable::simulation::{tolerances, Plant, SolverSettings, NOMINALS};
-use vibtable::solver::{Factorisation, FullLu, OdeSystem, Rosenbrock, SecondOrder};
+use vibtable::solver::{Factorisation, FullLu, OdeSystem, Rosenbrock, SecondOrder, Stepper};
 use vibtable::table::variables::{by_name, guid};
 
 /// The output grid every method answers on.
@@ -366,7 +366,7 @@ fn stepper_seconds(sys: &impl OdeSystem<N_STATES>, repeats: usize) -> (f64, u64)
         integ.advance(sys, 2.0, 2.0, false).unwrap();
         let t = start.elapsed().as_secs_f64();
         if t < best.0 {
-            best = (t, integ.stats.accepted_steps);
+            best = (t, integ.stepping.stats.accepted_steps);
         }
     }
     best
@@ -379,13 +379,13 @@ fn profile(model: &VibrationTable, repeats: usize) {
     // The states and step sizes of a run, one step per call (advance to just past the current
     // time, landing only on 2 s).
     let mut integ = Rosenbrock::new(settings.tableau, tolerances(settings.tolerance), 0.0, State::zeros());
-    integ.h_next = Some(1e-4);
+    integ.stepping.h_next = Some(1e-4);
     let (mut states, mut h) = (vec![], vec![]);
-    while integ.t < 2.0 {
-        let t = integ.t;
-        states.push(integ.y);
+    while integ.stepping.t < 2.0 {
+        let t = integ.stepping.t;
+        states.push(integ.stepping.y);
         integ.advance(&plant, t + 1e-12, 2.0, false).unwrap();
-        h.push(integ.t - t);
+        h.push(integ.stepping.t - t);
     }
     let steps = states.len();
     let stages = settings.tableau.stages;

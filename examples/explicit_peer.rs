@@ -25,7 +25,7 @@ use ode_solvers::{Dop853, System};
 use std::time::Instant;
 use vibtable::model::{idx, Inputs, State, VibrationTable, N_STATES};
 use vibtable::simulation::{absolute_tolerances, tolerances, Plant, NOMINALS};
-use vibtable::solver::{tableau, Rosenbrock};
+use vibtable::solver::{tableau, Auto, Integrator, Rosenbrock, Stepper};
 
 type OState = ode_solvers::SVector<f64, N_STATES>;
 
@@ -70,10 +70,8 @@ fn ours(model: &VibrationTable, tol: f64, span: f64, auto: bool, land: bool) -> 
     for _ in 0..REPEATS {
         // The weights the FMU gives each method (vibtable::simulation::Simulation::new).
         let weights = if auto { absolute_tolerances(tol) } else { tolerances(tol) };
-        let mut integ = Rosenbrock::new(&tableau::RODAS5P, weights, 0.0, State::zeros());
-        if auto {
-            integ = integ.with_auto_switching();
-        }
+        let rosenbrock = Rosenbrock::new(&tableau::RODAS5P, weights, 0.0, State::zeros());
+        let mut integ = if auto { Integrator::Auto(Auto::new(rosenbrock)) } else { Integrator::Rosenbrock(rosenbrock) };
         let mut y1 = Vec::with_capacity(n + 1);
         y1.push(0.0);
         let start = Instant::now();
@@ -81,9 +79,10 @@ fn ours(model: &VibrationTable, tol: f64, span: f64, auto: bool, land: bool) -> 
             let t = k as f64 * DT;
             let land_at = if land { t } else { f64::INFINITY };
             integ.advance(&plant, t, land_at, !land).expect("integrates");
-            let y = match (&integ.dense, integ.t > t) {
+            let st = integ.stepping();
+            let y = match (&st.dense, st.t > t) {
                 (Some(d), true) => d.value(t),
-                _ => integ.y,
+                _ => st.y,
             };
             y1.push(y[idx::Y1]);
         }
@@ -91,9 +90,9 @@ fn ours(model: &VibrationTable, tol: f64, span: f64, auto: bool, land: bool) -> 
         let run = Run {
             y1,
             seconds,
-            f_evals: integ.stats.rhs_evaluations,
-            steps: integ.stats.accepted_steps,
-            switches: integ.switches,
+            f_evals: integ.stepping().stats.rhs_evaluations,
+            steps: integ.stepping().stats.accepted_steps,
+            switches: integ.switch().map_or(0, |s| s.switches),
         };
         if best.as_ref().is_none_or(|b| run.seconds < b.seconds) {
             best = Some(run);

@@ -99,13 +99,21 @@ fn fmi3_rounds(states: &[[f64; N_STATES]], rounds: usize) -> f64 {
     sum
 }
 
+/// One evaluation of f, out of line as every caller makes it (a stepper's stage, an importer's
+/// GetDerivatives): inlined into the loop below, the compiler would hoist the parameters' part
+/// of f out of it and count less than one evaluation costs.
+#[inline(never)]
+fn f(model: &VibrationTable, y: &State, inputs: &Inputs) -> State {
+    model.derivatives(y, inputs)
+}
+
 fn f_rounds(states: &[[f64; N_STATES]], rounds: usize) -> f64 {
     let model = VibrationTable::new(Params::default());
     let inputs = Inputs::default();
     let mut sum = 0.0;
     for k in 0..rounds {
         let y = State::from_column_slice(&states[k % states.len()]);
-        let dx = model.derivatives(std::hint::black_box(&y), &inputs);
+        let dx = f(&model, std::hint::black_box(&y), &inputs);
         sum += dx[7];
     }
     sum

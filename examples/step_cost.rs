@@ -78,7 +78,7 @@ fn main() {
         last = Some(result);
     }
     let (sim, fingerprint, states) = last.expect("at least one run");
-    let stats = sim.integrator.stats;
+    let stats = vibtable::solver::Stepper::stepping(&sim.integrator).stats;
     if with_replay {
         // Fewer f evaluations than states in a replay would leave Jacobians without their f.
         assert!(stats.rhs_evaluations as usize >= states.len() || stats.jacobian_evaluations == 0);
@@ -92,7 +92,7 @@ fn main() {
         stats.rejected_steps,
         stats.rhs_evaluations,
         stats.jacobian_evaluations,
-        sim.integrator.switches,
+        sim.integrator.switch().map_or(0, |s| s.switches),
         best * 1e3,
     );
 }

@@ -18,8 +18,9 @@
 //!   table steps through [`simulation`], a companion through its own held-input system.
 //! - [`contract`]: the model contract and the variable types.
 //! - [`model`]: the table's physics (parameters, 5-DOF mechanics with its exact Jacobian, the
-//!   induction motor, derived outputs); [`solver`]: the Rosenbrock methods (tableaus as data),
-//!   DOP853 and the stiffness switch; neither knows FMI or the other's problem.
+//!   induction motor, derived outputs); [`solver`]: the steppers behind one trait, Rosenbrock
+//!   (tableaus as data), DOP853 and `auto` with the stiffness switch; neither knows FMI or the
+//!   other's problem.
 //! - [`math`]: sin, cos, pow, exp, hypot from the pure-Rust `libm` crate on every target, so
 //!   that every platform computes the same bits; [`analysis`]: the figures of a run.
 //!

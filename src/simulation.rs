@@ -5,7 +5,9 @@
 //! integrator, and is all that the FMI layer drives.
 
 use crate::model::{idx, Inputs, State, VibrationTable, N_INPUTS, N_STATES};
-use crate::solver::{tableau, OdeSystem, Rosenbrock, SecondOrder, StepError, Tableau, Tolerances};
+use crate::solver::{
+    tableau, Auto, Integrator, OdeSystem, Rosenbrock, SecondOrder, StepError, Stepper, Tableau, Tolerances,
+};
 use nalgebra::{SMatrix, SVector};
 
 /// Typical magnitude of each state in operation: the absolute tolerance is `tol * nominal`.
@@ -142,7 +144,7 @@ pub struct Simulation {
     pub model: VibrationTable,
     pub inputs: Inputs,
     pub rates: [f64; N_INPUTS],
-    pub integrator: Rosenbrock<N_STATES>,
+    pub integrator: Integrator<N_STATES>,
     pub t_comm: f64,
     pub y_comm: State,
     pub interpolate: bool,
@@ -153,11 +155,10 @@ pub struct Simulation {
 impl Simulation {
     pub fn new(model: VibrationTable, inputs: Inputs, settings: &SolverSettings, t0: f64, y0: State) -> Self {
         let tol = if settings.auto { absolute_tolerances(settings.tolerance) } else { tolerances(settings.tolerance) };
-        let mut integrator = Rosenbrock::new(settings.tableau, tol, t0, y0);
-        if settings.auto {
-            integrator = integrator.with_auto_switching();
-        }
-        integrator.h_max = settings.max_step;
+        let mut rosenbrock = Rosenbrock::new(settings.tableau, tol, t0, y0);
+        rosenbrock.stepping.h_max = settings.max_step;
+        let integrator =
+            if settings.auto { Integrator::Auto(Auto::new(rosenbrock)) } else { Integrator::Rosenbrock(rosenbrock) };
         Simulation {
             model,
             inputs,
@@ -183,18 +184,18 @@ impl Simulation {
     /// Set the state at the communication time (start values before initialization).
     pub fn set_state(&mut self, i: usize, value: f64) {
         self.y_comm[i] = value;
-        self.integrator.y[i] = value;
+        self.integrator.stepping_mut().y[i] = value;
     }
 
     /// All states at once (Model Exchange's fmiXSetContinuousStates).
     pub fn set_states(&mut self, values: &[f64; N_STATES]) {
         self.y_comm = State::from(*values);
-        self.integrator.y = self.y_comm;
+        self.integrator.stepping_mut().y = self.y_comm;
     }
 
     /// Go on from the communication point after a jump of an input or a tunable parameter:
     /// steps past it are dropped, the error history restarts, the step size carries over
-    /// ([`Rosenbrock::restart_after_jump`]).
+    /// ([`Stepper::restart_after_jump`]).
     pub fn restart(&mut self) {
         self.integrator.restart_after_jump(self.t_comm, self.y_comm);
     }
@@ -208,7 +209,7 @@ impl Simulation {
     pub fn advance_to(&mut self, t_end: f64) -> Result<(), StepError> {
         let plant = Plant { model: &self.model, inputs: self.inputs, rates: self.rates, t_ref: self.t_comm };
         let ramped = plant.ramped();
-        if self.integrator.t > self.t_comm && ramped {
+        if self.integrator.stepping().t > self.t_comm && ramped {
             // The steps past t_comm assumed held inputs: drop them.
             self.integrator.rewind(self.t_comm, self.y_comm);
         }
@@ -217,15 +218,17 @@ impl Simulation {
         let result = self.integrator.advance(&plant, t_end, land_at, self.interpolate);
         match result {
             Ok(()) => {
-                self.y_comm = match (&self.integrator.dense, self.integrator.t > t_end) {
+                let st = self.integrator.stepping();
+                self.y_comm = match (&st.dense, st.t > t_end) {
                     (Some(dense), true) => dense.value(t_end),
-                    _ => self.integrator.y,
+                    _ => st.y,
                 };
                 self.t_comm = t_end;
             }
             Err(_) => {
-                self.t_comm = self.integrator.t;
-                self.y_comm = self.integrator.y;
+                let st = self.integrator.stepping();
+                self.t_comm = st.t;
+                self.y_comm = st.y;
             }
         }
         // Inputs move on with their rates to the communication time reached.

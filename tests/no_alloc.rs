@@ -55,8 +55,13 @@ fn stepping_allocates_nothing() {
             sim.advance_to(k as f64 * 1e-3).unwrap();
         }
     });
-    assert!(sim.integrator.stats.accepted_steps > 900);
-    assert_eq!(n, 0, "{n} allocations in {} steps", sim.integrator.stats.accepted_steps);
+    assert!(vibtable::solver::Stepper::stepping(&sim.integrator).stats.accepted_steps > 900);
+    assert_eq!(
+        n,
+        0,
+        "{n} allocations in {} steps",
+        vibtable::solver::Stepper::stepping(&sim.integrator).stats.accepted_steps
+    );
 }
 
 fn vr(name: &str) -> u32 {

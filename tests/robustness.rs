@@ -67,7 +67,7 @@ fn after_a_discard_the_master_restores_an_earlier_state_and_goes_on() {
             0.1,
             vibtable::model::State::zeros(),
         );
-        sim.integrator.y[vibtable::model::idx::PHI2_DOT] = 1e160;
+        vibtable::solver::Stepper::stepping_mut(&mut sim.integrator).y[vibtable::model::idx::PHI2_DOT] = 1e160;
         let snap = vibtable::instance::Snapshot {
             state: vibtable::instance::states::STEP_COMPLETE,
             tolerance_param: 1e-6,

@@ -16,7 +16,7 @@ pub mod foundation;
 
 use crate::contract::variables::{guid_of, time_variable, Binding, Causality, Initial, VarType, Variability, Variable};
 use crate::contract::{Model, Seeds, StepFailure, StepperWork};
-use crate::solver::{tableau, FullLu, OdeSystem, Rosenbrock, Tolerances};
+use crate::solver::{tableau, FullLu, OdeSystem, Rosenbrock, Stepper, Tolerances};
 use nalgebra::{SMatrix, SVector};
 use std::sync::OnceLock;
 
@@ -487,19 +487,19 @@ impl Model for Companion {
         self.dynamics().states().len()
     }
     fn time(&self) -> f64 {
-        self.integrator.t
+        self.integrator.stepping.t
     }
     fn set_time(&mut self, t: f64) {
-        self.integrator.t = t;
+        self.integrator.stepping.t = t;
     }
     fn states(&self) -> &[f64] {
-        &self.integrator.y.as_slice()[..self.n_states()]
+        &self.integrator.stepping.y.as_slice()[..self.n_states()]
     }
     fn set_states(&mut self, x: &[f64]) {
-        self.integrator.y.as_mut_slice()[..x.len()].copy_from_slice(x);
+        self.integrator.stepping.y.as_mut_slice()[..x.len()].copy_from_slice(x);
     }
     fn set_state(&mut self, i: usize, value: f64) {
-        self.integrator.y[i] = value;
+        self.integrator.stepping.y[i] = value;
     }
     fn state_name(&self, i: usize) -> &'static str {
         self.dynamics().states()[i].quantity.name
@@ -508,16 +508,16 @@ impl Model for Companion {
         &table(self.kind).nominals
     }
     fn derivatives(&self, dx: &mut [f64; crate::contract::MAX_STATES]) {
-        let d = self.dynamics().derivatives(&self.values, &self.integrator.y);
+        let d = self.dynamics().derivatives(&self.values, &self.integrator.stepping.y);
         *dx = [0.0; crate::contract::MAX_STATES];
         dx[..MAX_STATES].copy_from_slice(d.as_slice());
     }
 
     fn evaluate(&self) -> Evaluation {
-        let (model, y) = (self.dynamics(), &self.integrator.y);
+        let (model, y) = (self.dynamics(), &self.integrator.stepping.y);
         Evaluation {
             derivatives: model.derivatives(&self.values, y),
-            outputs: model.output_values(self.integrator.t, &self.values, y),
+            outputs: model.output_values(self.integrator.stepping.t, &self.values, y),
         }
     }
     fn computed(&self, binding: Binding, e: &Evaluation) -> Option<f64> {
@@ -555,14 +555,14 @@ impl Model for Companion {
     // checked where it is used, by the step: a master that sets connected inputs one at a time
     // (fmpy's loop, libcosim) passes through combinations no step will see.
     fn restart(&mut self) {
-        let (t, y) = (self.integrator.t, self.integrator.y);
+        let (t, y) = (self.integrator.stepping.t, self.integrator.stepping.y);
         self.integrator.restart_after_jump(t, y);
     }
 
     fn initialize(&mut self, tolerance: f64, start: f64, _stop: Option<f64>) -> Result<String, String> {
         let model = self.dynamics();
         model.check(&self.values)?;
-        let y0 = self.integrator.y;
+        let y0 = self.integrator.stepping.y;
         self.integrator = Rosenbrock::new(&tableau::RODAS5P, tolerances(model, tolerance), start, y0);
         Ok("Rodas5P".into())
     }
@@ -578,17 +578,23 @@ impl Model for Companion {
         self.integrator.advance(&sys, target, target, false).map_err(|e| StepFailure::Failed(e.to_string()))?;
         // The last step lands on the target up to rounding: the communication time is the
         // master's.
-        self.integrator.t = target;
+        self.integrator.stepping.t = target;
         Ok(())
     }
 
     fn stepper_work(&self) -> StepperWork {
         let integ = &self.integrator;
-        StepperWork { stats: integ.stats, h_next: integ.h_next, switches: 0, last_switch: None, explicit: false }
+        StepperWork {
+            stats: integ.stepping.stats,
+            h_next: integ.stepping.h_next,
+            switches: 0,
+            last_switch: None,
+            explicit: false,
+        }
     }
 
     fn directional(&self, seeds: &Seeds) -> Evaluation {
-        let (model, v, y, t) = (self.dynamics(), &self.values, &self.integrator.y, self.integrator.t);
+        let (model, v, y, t) = (self.dynamics(), &self.values, &self.integrator.stepping.y, self.integrator.stepping.t);
         let (n, m) = (model.states().len(), model.inputs().len());
         let mut dy = CState::zeros();
         dy.as_mut_slice()[..n].copy_from_slice(&seeds.states[..n]);
@@ -609,7 +615,7 @@ impl Model for Companion {
 
     fn rates(&self) -> Evaluation {
         // Inputs held over the step (canInterpolateInputs = false): d/dt g(t, y) = g_y f + g_t.
-        let (model, v, y, t) = (self.dynamics(), &self.values, &self.integrator.y, self.integrator.t);
+        let (model, v, y, t) = (self.dynamics(), &self.values, &self.integrator.stepping.y, self.integrator.stepping.t);
         let f = model.derivatives(v, y);
         let s = model.sensitivities(t, v, y);
         Evaluation { derivatives: model.jacobian(v, y) * f, outputs: (s.out_y * f + s.out_t).into() }

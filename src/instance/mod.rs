@@ -902,16 +902,16 @@ mod tests {
     fn a_changed_input_restarts_the_error_history_an_unchanged_one_does_not() {
         let omega0 = by_name("omega0").unwrap().vr;
         let mut inst = running();
-        let integrator = |inst: &Instance<Table>| inst.now.model.sim.integrator;
-        assert!(integrator(&inst).h_next.is_some());
+        let integrator = |inst: &Instance<Table>| *inst.now.model.sim.integrator.rosenbrock();
+        assert!(integrator(&inst).stepping.h_next.is_some());
         assert!(integrator(&inst).last_accepted.is_some());
         assert!(inst.set_real(&[omega0], &[314.0]).is_ok());
         assert!(integrator(&inst).last_accepted.is_some(), "same value: nothing changed, no restart");
-        let h = integrator(&inst).h_next;
+        let h = integrator(&inst).stepping.h_next;
         assert!(inst.set_real(&[omega0], &[300.0]).is_ok());
         assert!(integrator(&inst).last_accepted.is_none(), "a jump forgets the error history");
-        assert!(integrator(&inst).dense.is_none());
-        assert_eq!(integrator(&inst).h_next, h, "and keeps the step size to try");
+        assert!(integrator(&inst).stepping.dense.is_none());
+        assert_eq!(integrator(&inst).stepping.h_next, h, "and keeps the step size to try");
         assert!(inst.do_step(0.05, 0.05).is_ok());
     }
 
@@ -922,7 +922,7 @@ mod tests {
         let mut inst = running();
         assert!(inst.set_real(&[m_load], &[100.0]).is_ok());
         assert_eq!(inst.now.model.sim.model.params().m_load, 100.0);
-        assert!(inst.now.model.sim.integrator.last_accepted.is_none());
+        assert!(inst.now.model.sim.integrator.rosenbrock().last_accepted.is_none());
         assert!(inst.set_real(&[m1], &[300.0]).is_err());
     }
 }

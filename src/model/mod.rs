@@ -216,7 +216,8 @@ impl VibrationTable {
         (qdd, qd)
     }
 
-    /// dy/dt.
+    /// dy/dt. Inlined into the Rosenbrock stages (scripts/step_instructions.sh measures it).
+    #[inline]
     pub fn derivatives(&self, y: &State, inputs: &Inputs) -> State {
         let torque = self.shaft_torque(y, inputs);
         let (qdd, qd) = self.accelerations(y, torque, &inputs.base);

@@ -53,7 +53,7 @@ fn fixed_step_error<const N: usize, S: OdeSystem<N>>(
     for _ in 0..steps {
         integ.fixed_step(sys, h).unwrap();
     }
-    (integ.y - exact).amax()
+    (integ.stepping().y - exact).amax()
 }
 
 /// Observed orders from halving the step, log2(e(h) / e(h/2)), for step counts from `base`
@@ -106,8 +106,8 @@ fn adaptive_error_follows_the_tolerance() {
         for tol in [1e-4, 1e-6, 1e-8] {
             let mut integ = Rosenbrock::new(tab, Tolerances::uniform(tol, tol), 0.0, Vector2::new(1.0, 0.0));
             integ.advance_to(&NonlinearRotation, 10.0).unwrap();
-            assert_eq!(integ.t, 10.0, "lands exactly on the end time");
-            let err = (integ.y - Vector2::new(10.0f64.cos(), 10.0f64.sin())).amax();
+            assert_eq!(integ.stepping().t, 10.0, "lands exactly on the end time");
+            let err = (integ.stepping().y - Vector2::new(10.0f64.cos(), 10.0f64.sin())).amax();
             errors.push(err);
             // Global error within two orders of the local tolerance over 1.6 revolutions.
             assert!(err < 100.0 * tol, "{} tol {tol:e}: error {err:e}", tab.name);
@@ -121,9 +121,9 @@ fn stiff_adaptive_run_needs_few_steps() {
     let sys = ProtheroRobinson { lambda: -1e6 };
     let mut integ = Rosenbrock::new(&tableau::RODAS5P, Tolerances::uniform(1e-6, 1e-8), 0.0, Vector1::new(0.0));
     integ.advance_to(&sys, 10.0).unwrap();
-    assert!((integ.y[0] - 10.0f64.sin()).abs() < 1e-5);
+    assert!((integ.stepping().y[0] - 10.0f64.sin()).abs() < 1e-5);
     // Stability does not limit the step: the count is that of the smooth solution.
-    assert!(integ.stats.accepted_steps < 200, "{:?}", integ.stats);
+    assert!(integ.stepping().stats.accepted_steps < 200, "{:?}", integ.stepping().stats);
 }
 
 #[test]
@@ -135,7 +135,7 @@ fn dense_output_is_accurate_inside_the_step() {
         let mid_error = |h: f64| {
             let mut integ = Rosenbrock::new(tab, Tolerances::uniform(1e-6, 1e-6), 0.0, Vector2::new(1.0, 0.0));
             integ.fixed_step(&NonlinearRotation, h).unwrap();
-            let d = integ.dense.unwrap();
+            let d = integ.stepping().dense.unwrap();
             let t = 0.37 * h;
             let value_err = (d.value(t) - Vector2::new(t.cos(), t.sin())).amax();
             let deriv_err = (d.derivative(t) - Vector2::new(-t.sin(), t.cos())).amax();
@@ -150,7 +150,7 @@ fn dense_output_is_accurate_inside_the_step() {
         // The ends of the segment are the step's own points.
         let mut integ = Rosenbrock::new(tab, Tolerances::uniform(1e-6, 1e-6), 0.0, Vector2::new(1.0, 0.0));
         integ.fixed_step(&NonlinearRotation, 0.1).unwrap();
-        let d = integ.dense.unwrap();
+        let d = integ.stepping().dense.unwrap();
         assert!((d.value(0.0) - d.y0).amax() < 1e-15 && (d.value(0.1) - d.y1).amax() < 1e-15);
     }
 }
@@ -164,8 +164,8 @@ fn step_size_carries_over_between_calls() {
         many.advance_to(&NonlinearRotation, 0.1 * k as f64).unwrap();
     }
     // Landing on 20 intermediate points costs at most those 20 extra steps, not a restart each.
-    let extra = many.stats.accepted_steps as i64 - one.stats.accepted_steps as i64;
-    assert!(extra <= 20, "one call {:?}, twenty calls {:?}", one.stats, many.stats);
+    let extra = many.stepping().stats.accepted_steps as i64 - one.stepping().stats.accepted_steps as i64;
+    assert!(extra <= 20, "one call {:?}, twenty calls {:?}", one.stepping().stats, many.stepping().stats);
 }
 
 #[test]
@@ -184,17 +184,17 @@ fn a_blow_up_ends_in_an_error_not_a_hang() {
     let mut integ = Rosenbrock::new(&tableau::RODAS5P, Tolerances::uniform(1e-6, 1e-6), 0.0, Vector1::new(1.0));
     let err = integ.advance_to(&BlowUp, 2.0).unwrap_err();
     // The numerical solution runs into its own singularity within a hair of t = 1.
-    assert!((integ.t - 1.0).abs() < 1e-2, "stopped at {}: {err}", integ.t);
+    assert!((integ.stepping().t - 1.0).abs() < 1e-2, "stopped at {}: {err}", integ.stepping().t);
     assert!(matches!(err, StepError::StepSizeUnderflow { .. } | StepError::NonFinite { .. }), "{err}");
 }
 
 #[test]
 fn the_step_limit_per_call_is_enforced() {
     let mut integ = Rosenbrock::new(&tableau::RODAS5P, Tolerances::uniform(1e-8, 1e-8), 0.0, Vector2::new(1.0, 0.0));
-    integ.max_steps_per_call = 10;
+    integ.stepping.max_steps_per_call = 10;
     let err = integ.advance_to(&NonlinearRotation, 100.0).unwrap_err();
     assert!(matches!(err, StepError::TooManySteps { steps: 10, .. }), "{err}");
-    assert_eq!(integ.stats.accepted_steps, 10);
+    assert_eq!(integ.stepping().stats.accepted_steps, 10);
 }
 
 // ---- DOP853 and the stiffness switch ---------------------------------------------------------
@@ -302,9 +302,9 @@ impl OdeSystem<2> for TwoModes {
     }
 }
 
-fn auto_run(sys: &TwoModes, t_end: f64, tol: f64) -> (Rosenbrock<2>, Vector2<f64>) {
+fn auto_run(sys: &TwoModes, t_end: f64, tol: f64) -> (Auto<2>, Vector2<f64>) {
     let y0 = Vector2::new(1.0, 0.5);
-    let mut integ = Rosenbrock::new(&tableau::RODAS5P, Tolerances::uniform(tol, tol), 0.0, y0).with_auto_switching();
+    let mut integ = Auto::new(Rosenbrock::new(&tableau::RODAS5P, Tolerances::uniform(tol, tol), 0.0, y0));
     for k in 1..=20 {
         integ.advance_to(sys, t_end * k as f64 / 20.0).unwrap();
     }
@@ -316,27 +316,41 @@ fn auto_run(sys: &TwoModes, t_end: f64, tol: f64) -> (Rosenbrock<2>, Vector2<f64
 fn auto_stays_explicit_where_the_problem_is_not_stiff() {
     let sys = TwoModes { fast: -3.0 };
     let (integ, exact) = auto_run(&sys, 5.0, 1e-8);
-    assert!(integ.explicit && integ.switches == 0, "switches {}", integ.switches);
-    assert_eq!(integ.stats.jacobian_evaluations, 0, "no Jacobian while explicit");
-    assert!((integ.y - exact).amax() < 1e-7, "{:?} vs {exact:?}", integ.y);
+    assert!(integ.switch.explicit && integ.switch.switches == 0, "switches {}", integ.switch.switches);
+    assert_eq!(integ.stepping().stats.jacobian_evaluations, 0, "no Jacobian while explicit");
+    assert!((integ.stepping().y - exact).amax() < 1e-7, "{:?} vs {exact:?}", integ.stepping().y);
 }
 
 #[test]
 fn auto_hands_a_stiff_problem_to_rodas5p_and_matches_it() {
     let sys = TwoModes { fast: -1e5 };
     let (integ, exact) = auto_run(&sys, 5.0, 1e-6);
-    assert!(!integ.explicit && integ.switches == 1, "explicit {}, switches {}", integ.explicit, integ.switches);
+    assert!(
+        !integ.switch.explicit && integ.switch.switches == 1,
+        "explicit {}, switches {}",
+        integ.switch.explicit,
+        integ.switch.switches
+    );
     // The switch came early: DOP853 took at most a few dozen steps at its stability limit.
-    let (t_switch, h_lambda) = integ.last_switch.unwrap();
+    let (t_switch, h_lambda) = integ.switch.last_switch.unwrap();
     assert!(t_switch < 0.01 && h_lambda > 6.1, "switched at t = {t_switch} with |h lambda| = {h_lambda}");
-    assert!((integ.y - exact).amax() < 1e-5 * exact.amax().max(1e-3), "{:?} vs {exact:?}", integ.y);
+    assert!(
+        (integ.stepping().y - exact).amax() < 1e-5 * exact.amax().max(1e-3),
+        "{:?} vs {exact:?}",
+        integ.stepping().y
+    );
     // Rodas5P alone on the same problem: the same solution to the tolerance, about as many steps.
     let mut rodas = Rosenbrock::new(&tableau::RODAS5P, Tolerances::uniform(1e-6, 1e-6), 0.0, Vector2::new(1.0, 0.5));
     for k in 1..=20 {
         rodas.advance_to(&sys, 5.0 * k as f64 / 20.0).unwrap();
     }
-    assert!((integ.y - rodas.y).amax() < 1e-5 * exact.amax().max(1e-3));
-    assert!(integ.stats.accepted_steps < rodas.stats.accepted_steps + 60, "{:?} vs {:?}", integ.stats, rodas.stats);
+    assert!((integ.stepping().y - rodas.stepping().y).amax() < 1e-5 * exact.amax().max(1e-3));
+    assert!(
+        integ.stepping().stats.accepted_steps < rodas.stepping().stats.accepted_steps + 60,
+        "{:?} vs {:?}",
+        integ.stepping().stats,
+        rodas.stepping().stats
+    );
 }
 
 #[test]
@@ -344,15 +358,21 @@ fn auto_goes_back_to_dop853_when_the_stiffness_is_gone() {
     // Stiff up to t = 1 (the fast mode decays at once), then a problem whose stiff mode is gone:
     // modelled by switching the system between calls, as a master's input jump would.
     let y0 = Vector2::new(1.0, 0.5);
-    let mut integ = Rosenbrock::new(&tableau::RODAS5P, Tolerances::uniform(1e-6, 1e-6), 0.0, y0).with_auto_switching();
+    let mut integ = Auto::new(Rosenbrock::new(&tableau::RODAS5P, Tolerances::uniform(1e-6, 1e-6), 0.0, y0));
     integ.advance_to(&TwoModes { fast: -1e5 }, 1.0).unwrap();
-    assert!(!integ.explicit);
-    integ.restart_after_jump(integ.t, integ.y);
+    assert!(!integ.switch.explicit);
+    let (t, y) = (integ.stepping().t, integ.stepping().y);
+    integ.restart_after_jump(t, y);
     let mild = TwoModes { fast: -2.0 };
     for k in 1..=40 {
         integ.advance_to(&mild, 1.0 + k as f64 * 0.25).unwrap();
     }
-    assert!(integ.explicit && integ.switches == 2, "explicit {}, switches {}", integ.explicit, integ.switches);
+    assert!(
+        integ.switch.explicit && integ.switch.switches == 2,
+        "explicit {}, switches {}",
+        integ.switch.explicit,
+        integ.switch.switches
+    );
 }
 
 #[test]
@@ -389,20 +409,20 @@ impl OdeSystem<2> for Oscillator {
 fn auto_divides_a_communication_interval_into_about_equal_steps() {
     let sys = Oscillator { w: 2.0 * std::f64::consts::PI * 50.0 };
     let tol = 1e-8;
-    let mut integ = Rosenbrock::new(&tableau::RODAS5P, Tolerances::uniform(tol, tol), 0.0, Vector2::new(1.0, 0.0))
-        .with_auto_switching();
+    let mut integ =
+        Auto::new(Rosenbrock::new(&tableau::RODAS5P, Tolerances::uniform(tol, tol), 0.0, Vector2::new(1.0, 0.0)));
     let interval = 0.01;
     let mut max_error: f64 = 0.0;
     let mut split_intervals = 0;
     for k in 1..=200 {
         let point = k as f64 * interval;
         let mut sizes = vec![];
-        while integ.t < point {
-            let t = integ.t;
+        while integ.stepping().t < point {
+            let t = integ.stepping().t;
             integ.advance(&sys, t + 1e-12, point, false).unwrap();
-            sizes.push(integ.t - t);
+            sizes.push(integ.stepping().t - t);
         }
-        assert_eq!(integ.t, point, "lands exactly on {point}");
+        assert_eq!(integ.stepping().t, point, "lands exactly on {point}");
         if sizes.len() > 1 {
             split_intervals += 1;
         }
@@ -416,15 +436,15 @@ fn auto_divides_a_communication_interval_into_about_equal_steps() {
         }
         let wt = sys.w * point;
         let exact = Vector2::new(wt.cos(), -sys.w * wt.sin());
-        max_error = max_error.max((integ.y[0] - exact[0]).abs());
+        max_error = max_error.max((integ.stepping().y[0] - exact[0]).abs());
     }
-    assert!(integ.explicit && integ.switches == 0);
+    assert!(integ.switch.explicit && integ.switch.switches == 0);
     assert!(
         split_intervals > 100,
         "the tolerance needs several steps per interval ({split_intervals} intervals split)"
     );
     assert!(max_error < 100.0 * tol, "largest deviation from cos(w t): {max_error:e}");
-    let stats = integ.stats;
+    let stats = integ.stepping().stats;
     assert!(stats.rejected_steps * 50 <= stats.accepted_steps, "{stats:?}");
 }
 
@@ -444,4 +464,20 @@ fn the_trace_bound_is_below_the_spectral_radius() {
     // -1 +- 300 i: modulus 300.0017, trace -2: the bound 1 says nothing, as it should.
     let rotation = Matrix2::new(-1.0, 300.0, -300.0, -1.0);
     assert!((trace_bound(&rotation) - 1.0).abs() < 1e-12);
+}
+
+/// DOP853 as a stepper of its own follows the closed form of the nonlinear rotation to its
+/// tolerance, never evaluating a Jacobian, and lands on every requested point.
+#[test]
+fn dop853_alone_follows_the_closed_form() {
+    let mut integ = Dop853::new(Tolerances::uniform(1e-10, 1e-10), 0.0, Vector2::new(1.0, 0.0));
+    for k in 1..=40 {
+        let t = 0.25 * k as f64;
+        integ.advance_to(&NonlinearRotation, t).unwrap();
+        assert_eq!(integ.stepping().t, t);
+        let exact = Vector2::new(t.cos(), t.sin());
+        assert!((integ.stepping().y - exact).amax() < 1e-8, "t = {t}: {:?} vs {exact:?}", integ.stepping().y);
+    }
+    assert_eq!(integ.stepping().stats.jacobian_evaluations, 0);
+    assert!(integ.stepping().stats.accepted_steps > 40);
 }

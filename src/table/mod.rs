@@ -7,6 +7,7 @@ use crate::contract::variables::{Binding, Variable};
 use crate::contract::{Model, Seeds, StepFailure, StepperWork, MAX_STATES};
 use crate::model::{Inputs, Outputs, State, VibrationTable, N_INPUTS, N_STATES, STATE_NAMES};
 use crate::simulation::{Simulation, SolverSettings, DEFAULT_TOLERANCE, NOMINALS};
+use crate::solver::Stepper;
 use variables::derived_value;
 
 /// The table where it is: the running simulation (parameters, inputs and their rates, states,
@@ -60,7 +61,7 @@ impl Model for Table {
     }
     fn set_time(&mut self, t: f64) {
         self.sim.t_comm = t;
-        self.sim.integrator.t = t;
+        self.sim.integrator.stepping_mut().t = t;
     }
     #[inline]
     fn states(&self) -> &[f64] {
@@ -142,7 +143,7 @@ impl Model for Table {
     }
 
     fn integer(&self, binding: Binding) -> Option<u64> {
-        let stats = &self.sim.integrator.stats;
+        let stats = &self.sim.integrator.stepping().stats;
         Some(match binding {
             Binding::SolverMethod => self.method as u64,
             Binding::SolverStat(0) => stats.accepted_steps,
@@ -228,13 +229,14 @@ impl Model for Table {
     }
 
     fn stepper_work(&self) -> StepperWork {
-        let integ = &self.sim.integrator;
+        let st = self.sim.integrator.stepping();
+        let sw = self.sim.integrator.switch().copied().unwrap_or_default();
         StepperWork {
-            stats: integ.stats,
-            h_next: integ.h_next,
-            switches: integ.switches,
-            last_switch: integ.last_switch,
-            explicit: integ.explicit,
+            stats: st.stats,
+            h_next: st.h_next,
+            switches: sw.switches,
+            last_switch: sw.last_switch,
+            explicit: sw.explicit,
         }
     }
 

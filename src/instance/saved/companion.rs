@@ -33,9 +33,9 @@ pub fn serialize(s: &Snapshot<Companion>) -> Vec<u8> {
     w.u32(nu as u32);
     s.model.values.u[..nu].iter().for_each(|&v| w.f64(v));
     let integ = &s.model.integrator;
-    w.f64(integ.t);
+    w.f64(integ.stepping.t);
     w.u32(nx as u32);
-    integ.y.as_slice()[..nx].iter().for_each(|&v| w.f64(v));
+    integ.stepping.y.as_slice()[..nx].iter().for_each(|&v| w.f64(v));
     w.history(integ);
     frame_with(MAGIC, &w.0, FORMAT_VERSION)
 }
@@ -129,10 +129,10 @@ pub fn deserialize(bytes: &[u8], kind: Kind) -> Result<Snapshot<Companion>, Stri
         s.experiment.tolerance.unwrap_or(s.tolerance_param)
     };
     let mut integrator = Rosenbrock::new(&tableau::RODAS5P, tolerances(model, tolerance), t, y);
-    integrator.h_next = h_next;
-    integrator.h_max = h_max;
+    integrator.stepping.h_next = h_next;
+    integrator.stepping.h_max = h_max;
     integrator.last_accepted = last_h.map(|h| (h, last_err));
-    integrator.stats = stats;
+    integrator.stepping.stats = stats;
     s.model.integrator = integrator;
     Ok(s)
 }

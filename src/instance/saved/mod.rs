@@ -122,11 +122,11 @@ impl Writer {
     /// (h, error; 0 for the error of an absent one) and the five counters. Every model's state
     /// has them in this order.
     pub(crate) fn history<const N: usize>(&mut self, integ: &Rosenbrock<N>) {
-        self.opt(integ.h_next);
-        self.f64(integ.h_max);
+        self.opt(integ.stepping.h_next);
+        self.f64(integ.stepping.h_max);
         self.opt(integ.last_accepted.map(|(h, _)| h));
         self.f64(integ.last_accepted.map(|(_, e)| e).unwrap_or(0.0));
-        let st = &integ.stats;
+        let st = &integ.stepping.stats;
         for c in
             [st.accepted_steps, st.rejected_steps, st.rhs_evaluations, st.jacobian_evaluations, st.lu_decompositions]
         {

@@ -10,7 +10,7 @@ use super::{frame_with, restorable_state, unframe, Parse, Reader, Writer};
 use crate::instance::{states, Experiment, Snapshot};
 use crate::model::{Inputs, Params, State, VibrationTable, N_INPUTS, N_STATES, PARAMETERS};
 use crate::simulation::Simulation;
-use crate::solver::{tableau, DenseSegment, Rosenbrock, Tolerances, DENSE_ROWS};
+use crate::solver::{tableau, Auto, DenseSegment, Integrator, Rosenbrock, Stepper, Switch, Tolerances, DENSE_ROWS};
 use crate::table::Table;
 use nalgebra::SVector;
 
@@ -43,20 +43,21 @@ fn write_snapshot(w: &mut Writer, s: &Snapshot<Table>) {
     let sim = &s.model.sim;
     (0..N_INPUTS).for_each(|k| w.f64(sim.inputs.get(k)));
     sim.rates.iter().for_each(|&r| w.f64(r));
-    let integ = &sim.integrator;
-    let tab = tableau::ALL.iter().position(|t| t.name == integ.tableau.name).expect("a known tableau");
+    let rosenbrock = sim.integrator.rosenbrock();
+    let st = sim.integrator.stepping();
+    let tab = tableau::ALL.iter().position(|t| t.name == rosenbrock.tableau.name).expect("a known tableau");
     w.u32(tab as u32);
-    w.vec(&integ.tol.rtol);
-    w.vec(&integ.tol.atol);
-    w.f64(integ.t);
-    w.vec(&integ.y);
-    w.history(integ);
+    w.vec(&st.tol.rtol);
+    w.vec(&st.tol.atol);
+    w.f64(st.t);
+    w.vec(&st.y);
+    w.history(rosenbrock);
     w.f64(sim.t_comm);
     w.vec(&sim.y_comm);
     w.bool(sim.interpolate);
     w.f64(sim.stop_time);
-    w.bool(integ.dense.is_some());
-    let dense = integ.dense.unwrap_or(DenseSegment {
+    w.bool(st.dense.is_some());
+    let dense = st.dense.unwrap_or(DenseSegment {
         t0: 0.0,
         h: 0.0,
         y0: SVector::zeros(),
@@ -71,13 +72,16 @@ fn write_snapshot(w: &mut Writer, s: &Snapshot<Table>) {
     // v4's three rows, then v5's.
     dense.k.iter().for_each(|k| w.vec(k));
     w.bool(dense.explicit);
-    w.bool(integ.auto);
-    w.bool(integ.explicit);
-    w.u32(integ.stiff_count);
-    w.u32(integ.nonstiff_count);
-    w.u64(integ.switches);
-    w.opt(integ.last_switch.map(|(t, _)| t));
-    w.f64(integ.last_switch.map(|(_, hl)| hl).unwrap_or(0.0));
+    // A stepper without switching writes a switch at rest (as format 5 did).
+    let switch = sim.integrator.switch();
+    let sw = switch.copied().unwrap_or_default();
+    w.bool(switch.is_some());
+    w.bool(sw.explicit);
+    w.u32(sw.stiff_count);
+    w.u32(sw.nonstiff_count);
+    w.u64(sw.switches);
+    w.opt(sw.last_switch.map(|(t, _)| t));
+    w.f64(sw.last_switch.map(|(_, hl)| hl).unwrap_or(0.0));
 }
 
 fn read_snapshot(r: &mut Reader, version: u32) -> Parse<Snapshot<Table>> {
@@ -153,7 +157,10 @@ fn read_snapshot(r: &mut Reader, version: u32) -> Parse<Snapshot<Table>> {
         (false, false, 0, 0, 0, None, 0.0)
     };
     let switch_checks = [
-        (auto || !explicit, "DOP853 is active without stiffness switching"),
+        (
+            auto || (!explicit && stiff_count == 0 && nonstiff_count == 0 && switches == 0),
+            "a stepper without stiffness switching carries the switch's state",
+        ),
         (
             stiff_count < crate::solver::STIFF_TESTS && nonstiff_count <= crate::solver::NONSTIFF_RUN,
             "the stiffness switch's counters are out of range",
@@ -209,18 +216,19 @@ fn read_snapshot(r: &mut Reader, version: u32) -> Parse<Snapshot<Table>> {
     if let Some((_, why)) = checks.iter().find(|(ok, _)| !ok) {
         return Err(why.to_string());
     }
-    let mut integrator = Rosenbrock::new(integ_tab, tol, t, y);
-    integrator.h_next = h_next;
-    integrator.h_max = h_max;
-    integrator.last_accepted = last_h.map(|h| (h, last_err));
-    integrator.stats = stats;
-    integrator.dense = has_dense.then_some(dense);
-    integrator.auto = auto;
-    integrator.explicit = explicit;
-    integrator.stiff_count = stiff_count;
-    integrator.nonstiff_count = nonstiff_count;
-    integrator.switches = switches;
-    integrator.last_switch = switch_t.map(|t| (t, switch_hl));
+    let mut rosenbrock = Rosenbrock::new(integ_tab, tol, t, y);
+    rosenbrock.stepping.h_next = h_next;
+    rosenbrock.stepping.h_max = h_max;
+    rosenbrock.last_accepted = last_h.map(|h| (h, last_err));
+    rosenbrock.stepping.stats = stats;
+    rosenbrock.stepping.dense = has_dense.then_some(dense);
+    let integrator = if auto {
+        let last_switch = switch_t.map(|t| (t, switch_hl));
+        let switch = Switch { explicit, stiff_count, nonstiff_count, switches, last_switch };
+        Integrator::Auto(Auto { rosenbrock, switch })
+    } else {
+        Integrator::Rosenbrock(rosenbrock)
+    };
     let sim = Simulation {
         model: VibrationTable::new(params),
         inputs,
@@ -331,16 +339,19 @@ mod tests {
             ("start time", |s| s.experiment.start_time = f64::NAN),
             ("stop time", |s| s.experiment.stop_time = Some(-5.0)),
             ("input derivative", |s| s.model.sim.rates[1] = f64::INFINITY),
-            ("tolerance of the stepper", |s| s.model.sim.integrator.tol.atol[3] = 0.0),
-            ("next step", |s| s.model.sim.integrator.h_next = Some(-1e-3)),
-            ("largest step", |s| s.model.sim.integrator.h_max = f64::NAN),
-            ("last step", |s| s.model.sim.integrator.last_accepted = Some((1e-3, f64::NAN))),
+            ("tolerance of the stepper", |s| s.model.sim.integrator.stepping_mut().tol.atol[3] = 0.0),
+            ("next step", |s| s.model.sim.integrator.stepping_mut().h_next = Some(-1e-3)),
+            ("largest step", |s| s.model.sim.integrator.stepping_mut().h_max = f64::NAN),
+            ("last step", |s| match &mut s.model.sim.integrator {
+                Integrator::Rosenbrock(r) => r.last_accepted = Some((1e-3, f64::NAN)),
+                Integrator::Auto(a) => a.rosenbrock.last_accepted = Some((1e-3, f64::NAN)),
+            }),
             ("stop time lies", |s| s.model.sim.stop_time = -1.0),
-            ("dense-output", |s| s.model.sim.integrator.dense.as_mut().unwrap().k[1][4] = f64::NAN),
+            ("dense-output", |s| s.model.sim.integrator.stepping_mut().dense.as_mut().unwrap().k[1][4] = f64::NAN),
         ];
         for (what, change) in poison {
             let mut snap = running();
-            assert!(snap.model.sim.integrator.dense.is_some());
+            assert!(snap.model.sim.integrator.stepping().dense.is_some());
             change(&mut snap);
             let err = deserialize(&serialize(&snap)).expect_err(what);
             assert!(err.contains(what), "{what}: {err}");
@@ -383,7 +394,7 @@ mod tests {
         let old = include_bytes!("../../../fuzz/seeds/deserialize/state-raw-v4");
         assert_eq!(u32::from_le_bytes(old[9..13].try_into().unwrap()), 4);
         let snap = deserialize(&old[1..]).expect("a v4 state");
-        assert!(!snap.model.sim.integrator.auto && !snap.model.sim.integrator.explicit);
+        assert!(snap.model.sim.integrator.switch().is_none());
         let again = serialize(&snap);
         assert_eq!(u32::from_le_bytes(again[8..12].try_into().unwrap()), FORMAT_VERSION);
         assert_eq!(deserialize(&again).unwrap(), snap);
