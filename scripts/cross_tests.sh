@@ -6,7 +6,8 @@
 #      (.cargo/config.toml's runners);
 #   2. the cross-platform exchange (tests/exchange.rs): x86_64 Linux writes its start-up figures
 #      and a serialized FMU state; Windows and ARM Linux each restore it, check, and step it on;
-#      x86_64 Linux then restores theirs, checks, and brings its own state back from each;
+#      x86_64 Linux then restores theirs, checks, and brings its own state back from each; last,
+#      the FMI 3.0 archive's packaged aarch64-linux binary runs the same checks under qemu;
 #   3. the drive package (out/VibrationTablePlant-drive.ssp, tests/ssp_plant.rs) run by a small
 #      SSP master on the package's own linux64 binaries, then on its win64 binaries under Wine,
 #      each comparing its trajectory with the other's bit for bit (needs build_fmu's output; the
@@ -52,6 +53,17 @@ VIBTABLE_EXCHANGE_PEERS=x86_64-linux cross "$windows" --quiet --test exchange --
 VIBTABLE_EXCHANGE_PEERS=x86_64-linux cross "$arm" --quiet --test exchange -- --nocapture
 VIBTABLE_EXCHANGE_PEERS=x86_64-windows,aarch64-linux VIBTABLE_EXCHANGE_RETURNS=x86_64-windows,aarch64-linux \
   cargo test --release --quiet --test exchange -- --nocapture
+
+echo "== ARM Linux: the FMI 3.0 archive's own aarch64-linux binary against x86_64 Linux"
+# The shipped file itself (release profile, as build_fmu packaged it), not the test build:
+# the same figures, state bytes and continuation as x86_64. Every FMI 3.0 archive carries this
+# very file (python/tests/test_companions.py compares their binaries).
+packaged="$root/target/exchange/aarch64-linux-packaged"
+mkdir -p "$packaged"
+python3 -c 'import sys, zipfile; zipfile.ZipFile(sys.argv[1]).extract(sys.argv[2], sys.argv[3])' \
+  out/VibrationTable-fmi3.fmu binaries/aarch64-linux/VibrationTable.so "$packaged"
+VIBTABLE_LIBRARY="$packaged/binaries/aarch64-linux/VibrationTable.so" VIBTABLE_EXCHANGE_PEERS=x86_64-linux \
+  cross "$arm" --quiet --test exchange -- --nocapture
 
 echo "== Linux <-> Windows: the drive package on each platform's binaries"
 cargo test --release --quiet --test ssp_plant -- --ignored --nocapture

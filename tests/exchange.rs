@@ -80,6 +80,9 @@ fn names(variable: &str) -> Vec<String> {
 fn figures_and_serialized_states_agree_across_platforms() {
     let dir = exchange_dir();
     let os = platform();
+    if let Some(path) = std::env::var_os("VIBTABLE_LIBRARY") {
+        println!("{os}: the library under test is {}", std::path::Path::new(&path).display());
+    }
 
     let run = main_job::simulate(library(), 1e-4, 2.0, &[], 0.0).unwrap();
     let figures: Vec<f64> = Figures::of(&run.series, 9.81).table().iter().map(|row| row.3).collect();

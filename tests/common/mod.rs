@@ -13,13 +13,17 @@ pub mod main_job;
 
 use importer::{built_library_near, library_file_name, Library, Slave};
 
+/// The FMU library the tests load: the one cargo built next to the test executable, or the file
+/// `VIBTABLE_LIBRARY` names (a packaged archive's binary, as scripts/cross_tests.sh runs it).
 pub fn library() -> &'static Library {
     static LIB: OnceLock<Library> = OnceLock::new();
     LIB.get_or_init(|| {
-        let exe = std::env::current_exe().unwrap();
-        let path = built_library_near(&exe)
-            .unwrap_or_else(|| panic!("{} next to the test executable (cargo builds it)", library_file_name()));
-        Library::load(&path).expect("load the FMU library")
+        let path = match std::env::var_os("VIBTABLE_LIBRARY") {
+            Some(path) => std::path::PathBuf::from(path),
+            None => built_library_near(&std::env::current_exe().unwrap())
+                .unwrap_or_else(|| panic!("{} next to the test executable (cargo builds it)", library_file_name())),
+        };
+        Library::load(&path).unwrap_or_else(|e| panic!("load the FMU library {}: {e}", path.display()))
     })
 }
 
