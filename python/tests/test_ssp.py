@@ -13,9 +13,8 @@ import fmpy
 import numpy as np
 import pytest
 from lxml import etree
-from scipy.integrate import solve_ivp
 
-from vibtable import reference, scenarios, ssp
+from vibtable import scenarios, ssp
 
 SCHEMAS = pathlib.Path(fmpy.__file__).parent / "ssp" / "schema"
 PACKAGES = {"drive": ssp.DRIVE_SSP, "foundation": ssp.FOUNDATION_SSP}
@@ -75,14 +74,10 @@ FOUNDATION_RECORD = [("table", "phi2_dot"), ("table", "y1"), ("foundation", "y")
 
 
 @pytest.fixture(scope="module")
-def drive_reference():
-    rhs = reference.rhs_with_drive(converter=dict(speed_setpoint=290.0),
-                                   load=dict(M_load=1.5, t_load=4.0, t_rise=0.01))
-    y0 = np.zeros(14)
-    y0[12] = reference.CONVERTER["omega0_start"]
-    sol = solve_ivp(rhs, (0.0, 6.0), y0, method="LSODA", rtol=1e-9, atol=1e-11, max_step=1e-3, dense_output=True)
-    assert sol.status == 0
-    return sol.sol
+def monolithic():
+    """Both packages' plants as one system of equations (vibtable.reference), integrated by
+    scipy (LSODA at rtol 1e-9 for the drive, DOP853 at rtol 1e-10 for the foundation)."""
+    return ssp.monolithic_references()
 
 
 @pytest.fixture(scope="module")
@@ -103,14 +98,14 @@ def test_ecos_and_libcosim_run_the_drive_package_alike(drive_runs):
         assert np.max(np.abs(e["drive.M"] - c["drive.M"])) < 30 * step, step
 
 
-def test_the_drive_package_follows_the_monolithic_plant_within_the_coupling_error(drive_runs, drive_reference):
+def test_the_drive_package_follows_the_monolithic_plant_within_the_coupling_error(drive_runs, monolithic):
     errors = {}
     for step in (1e-3, 2e-3):
         r = drive_runs[("libcosim", step)]
-        z = drive_reference(r["time"])
-        errors[step] = {"speed": np.max(np.abs(r["table.phi2_dot"] - z[8])),
-                        "omega0": np.max(np.abs(r["converter.omega0"] - z[12])),
-                        "y1": np.max(np.abs(r["table.y1"] - z[1]))}
+        z = monolithic["drive"][3](r["time"])
+        errors[step] = {"speed": np.max(np.abs(r["table.phi2_dot"] - z["table.phi2_dot"])),
+                        "omega0": np.max(np.abs(r["converter.omega0"] - z["converter.omega0"])),
+                        "y1": np.max(np.abs(r["table.y1"] - z["table.y1"]))}
     print(errors)
     fine, coarse = errors[1e-3], errors[2e-3]
     # At 1e-3 s: the speed within 0.1 % of 290 rad/s over the whole run, y1 within 5 % of its
@@ -127,16 +122,14 @@ def test_the_drive_package_follows_the_monolithic_plant_within_the_coupling_erro
     assert abs(speed[t > 5.8].mean() - 290.0) < 1.0
 
 
-def test_both_masters_run_the_foundation_package_and_agree_with_the_monolithic_reference(fmu_path):
-    rhs = reference.rhs_on_foundation()
-    sol = solve_ivp(rhs, (0.0, 2.0), np.zeros(18), method="DOP853", rtol=1e-10, atol=1e-13, dense_output=True)
+def test_both_masters_run_the_foundation_package_and_agree_with_the_monolithic_reference(fmu_path, monolithic):
     runs = {m: run(ssp.FOUNDATION_SSP, 1e-4, 2.0, FOUNDATION_RECORD) for m, run in MASTERS.items()}
     for name in ("table.phi2_dot", "table.y1", "foundation.y"):
         assert np.max(np.abs(runs["ecos"][name] - runs["libcosim"][name])) < 1e-9 * np.max(np.abs(runs["ecos"][name]))
     r = runs["libcosim"]
-    z = sol.sol(r["time"])
-    for name, row in [("table.y1", 1), ("table.phi2_dot", 8), ("foundation.y", 13), ("foundation.x", 12)]:
-        err = np.max(np.abs(r[name] - z[row])) / np.max(np.abs(z[row]))
+    z = monolithic["foundation"][3](r["time"])
+    for name in ("table.y1", "table.phi2_dot", "foundation.y", "foundation.x"):
+        err = np.max(np.abs(r[name] - z[name])) / np.max(np.abs(z[name]))
         assert err < 5e-3, (name, err)
 
 
@@ -147,7 +140,7 @@ def test_the_scenarios_are_built_from_the_packages(fmu_path):
     assert set(on.connections) == set(ssp.read(ssp.FOUNDATION_SSP).connections)
 
 
-def test_omsimulators_command_line_runs_both_packages_as_ecos_does(fmu_path):
+def test_omsimulators_command_line_runs_both_packages_as_ecos_does(fmu_path, monolithic):
     """Issue 31, item 2: `OMSimulator --stopTime=T package.ssp` (OMSimulator 3.0 at acb56d9d,
     built by scripts/omsimulator_ssp.sh) imports each package, runs it to the end with exit
     status 0 and no error or warning line (run_omsimulator raises otherwise), and agrees with
@@ -157,7 +150,7 @@ def test_omsimulators_command_line_runs_both_packages_as_ecos_does(fmu_path):
     if exe is None:
         pytest.skip("OMSimulator is not built here (bash scripts/omsimulator_ssp.sh builds it and writes "
                     "benchmarks/omsimulator_ssp.txt, which the compatibility table quotes)")
-    rows = ssp.omsimulator_against_ecos(ssp.monolithic_references(), exe)
+    rows = ssp.omsimulator_against_ecos(monolithic, exe)
     assert len(rows) == 7
     for package, name, oms_ecos, ecos_mono, oms_mono in rows:
         assert oms_ecos < ecos_mono, (package, name, oms_ecos, ecos_mono)

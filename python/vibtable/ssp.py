@@ -184,9 +184,16 @@ def monolithic_references():
                            atol=1e-13, dense_output=True)
     out = {}
     for package, path, stop, sol in (("drive", DRIVE_SSP, 6.0, drive), ("foundation", FOUNDATION_SSP, 2.0, foundation)):
+        if sol.status != 0:
+            raise RuntimeError(f"the monolithic {package} plant did not integrate: {sol.message}")
         rows = COMPARED[package]
         record = [tuple(name.split(".")) for name in rows]
-        out[package] = (path, record, stop, lambda t, sol=sol, rows=rows: {n: sol.sol(t)[r] for n, r in rows.items()})
+
+        def signals(t, sol=sol, rows=rows):
+            z = sol.sol(t)
+            return {name: z[row] for name, row in rows.items()}
+
+        out[package] = (path, record, stop, signals)
     return out
 
 
