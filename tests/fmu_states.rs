@@ -1,8 +1,8 @@
 //! FMU states written by release 0.2.0 are still read (issue 30). The files in
 //! tests/fmu_states-0.2.0/ were serialized by 0.2.0's code (the table's format 5, the
-//! companions' format 1) after the runs below; the same runs today must serialize to the same
-//! bytes (the same format and the same arithmetic), and each file, deserialized into a fresh
-//! instance, must step on exactly as the instance that made it.
+//! companions' format 1) after the runs below. Today the same runs serialize in format 6, the
+//! one format of every model; each file, deserialized into a fresh instance, must be exactly
+//! today's state of the same run (it serializes to today's bytes) and step on as that does.
 
 mod common;
 
@@ -31,11 +31,14 @@ fn table_run(method: i32) -> Slave<'static> {
     s
 }
 
-/// `bytes` restored into a fresh instance of the same model and interface steps on as `from`
-/// does, to the bit.
+/// `bytes` restored into a fresh instance of the same model and interface is the state `from`
+/// is in (the same bytes in today's format) and steps on as `from` does, to the bit.
 fn steps_on_alike(from: &Slave, bytes: &[u8], guid: &str, t: f64) {
     let fresh = Slave::instantiate(library(), "restored", guid, false).unwrap();
     ok(&fresh, fresh.restore_serialized(bytes));
+    let today = from.serialized_state().unwrap();
+    assert_ne!(today, bytes, "today's format is 6");
+    assert_eq!(fresh.serialized_state().unwrap(), today);
     for k in 0..5 {
         let t = t + k as f64 * 0.01;
         ok(from, from.do_step(t, 0.01));
@@ -50,7 +53,6 @@ fn the_tables_co_simulation_states_of_0_2_0_are_read_and_step_on() {
     for (method, file) in [(0, "table-rodas5p-cs-0.1s.bin"), (3, "table-auto-cs-0.1s.bin")] {
         let old = seed(file);
         let s = table_run(method);
-        assert_eq!(s.serialized_state().unwrap(), old, "{file}: today's run serializes otherwise");
         steps_on_alike(&s, &old, guid(), 0.1);
     }
 }
@@ -70,9 +72,9 @@ fn the_tables_model_exchange_state_of_0_2_0_is_read() {
         (x[3], x[8], x[10], x[11]) = (1.5, 200.0, 0.3, -0.2);
         ok(&s, (library().fns.set_continuous_states)(s.component, x.as_ptr(), 12));
     }
-    assert_eq!(s.serialized_state().unwrap(), old);
     let fresh = Slave::instantiate_as(library(), "restored", guid(), false, FMI2_MODEL_EXCHANGE).unwrap();
     ok(&fresh, fresh.restore_serialized(&old));
+    assert_eq!(fresh.serialized_state().unwrap(), s.serialized_state().unwrap());
     let names = ["phi2", "phi2_dot", "flux_X", "flux_Y", "phi2_ddot"];
     assert_eq!(common::get(&fresh, &names), common::get(&s, &names));
 }
@@ -89,7 +91,6 @@ fn the_companions_states_of_0_2_0_are_read_and_step_on() {
         for k in 0..3 {
             ok(&s, s.do_step(k as f64 * 0.01, 0.01));
         }
-        assert_eq!(s.serialized_state().unwrap(), old, "{file}: today's run serializes otherwise");
         steps_on_alike(&s, &old, kind.guid(), 0.03);
     }
 }

@@ -76,7 +76,7 @@ fn after_a_discard_the_master_restores_an_earlier_state_and_goes_on() {
             model_exchange: false,
             model: vibtable::table::Table { sim, method: 0 },
         };
-        vibtable::instance::saved::table::serialize(&snap)
+        vibtable::instance::saved::serialize(&snap)
     };
     let mut st = null_mut();
     // SAFETY: bytes and slot valid; states freed once each.

@@ -1,22 +1,24 @@
-//! The FMU-state deserializer on arbitrary bytes: it answers Ok or an error, never panics, and
-//! what it accepts serializes back to the same bytes (a state of an older format version, still
-//! read, serializes in the current one: those bytes must read back as the same state). The first
-//! byte chooses raw input (all of the framing checks) or a framed payload (past the checksum,
-//! into the field parser and the range checks).
+//! The FMU-state deserializer on arbitrary bytes, for the table's instance: it answers Ok or an
+//! error, never panics, and what it accepts serializes back to the same bytes (a state of an
+//! older format, still read, serializes in the current one: those bytes must read back as the
+//! same state). The first byte chooses raw input (all of the framing checks) or a framed payload
+//! (past the checksum, into the field parser and the range checks).
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
-use vibtable::instance::saved::table::{deserialize, frame, serialize, FORMAT_VERSION};
+use vibtable::instance::saved::{deserialize, frame, serialize, FORMAT_VERSION};
+use vibtable::table::Table;
 
 fuzz_target!(|data: &[u8]| {
     let Some((&mode, rest)) = data.split_first() else { return };
     let bytes = if mode & 1 == 0 { rest.to_vec() } else { frame(rest) };
-    if let Ok(snapshot) = deserialize(&bytes) {
+    let like = Table::default();
+    if let Ok(snapshot) = deserialize(&bytes, &like) {
         let again = serialize(&snapshot);
-        if bytes[8..12] == FORMAT_VERSION.to_le_bytes() {
+        if bytes[..12] == frame(&[])[..12] && bytes[8..12] == FORMAT_VERSION.to_le_bytes() {
             assert_eq!(again, bytes, "an accepted state does not round-trip");
         } else {
-            assert_eq!(deserialize(&again).ok(), Some(snapshot), "an older state does not read back the same");
+            assert_eq!(deserialize(&again, &like).ok(), Some(snapshot), "an older state does not read back the same");
         }
     }
 });

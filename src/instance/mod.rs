@@ -826,7 +826,7 @@ impl<M: Saves> Instance<M> {
 
     /// fmiXDeSerializeFMUState's parse, for this instance's model.
     pub fn deserialize(&self, bytes: &[u8]) -> Answer<Saved> {
-        M::read(bytes, &self.now.model).map(M::wrap).or_else(|e| refuse(format!("refused: {e}")))
+        saved::deserialize(bytes, &self.now.model).map(M::wrap).or_else(|e| refuse(format!("refused: {e}")))
     }
 }
 

@@ -1,146 +1,101 @@
-//! A companion's serialized FMU state: the frame of [`super`] with the companions' own magic, and a payload that names the model first, so that a state restores
-//! only into an instance of the model that made it.
+//! A companion's part of a serialized FMU state (see [`super`]), and the companions' format 1
+//! (release 0.2.0), which had a magic of its own and named the model by a number.
 //!
 //! ```text
-//! payload: model u8 | call-sequence state u32 | terminate, model exchange (bool) | experiment |
-//!          tolerance | parameters (count u32, values) | inputs (count u32, values) |
-//!          integrator: t, states (count u32, values), next h, largest h, last step (h, error),
-//!          counters (5 x u64)
+//! parameters (count u32, values) | inputs (count u32, values) | integrator
+//! format 1: model u8 | the instance's part | parameters | inputs | integrator: t, states
+//!           (count u32, values), next h, largest h, last step (h, error), counters (5 x u64)
 //! ```
 
-use super::{frame_with, restorable_state, unframe, Parse, Reader, Writer};
-use crate::companions::{check_range, tolerances, CState, Companion, Kind, DEFAULT_TOLERANCE, KINDS};
-use crate::instance::{states, Experiment, Snapshot};
-use crate::solver::{tableau, Rosenbrock};
+use super::{first_failed, unknown_format, Parse, Reader, Writer, COMPANION_MAGIC};
+use crate::companions::{check_range, tolerances, CState, Companion, Kind, Quantity, DEFAULT_TOLERANCE, KINDS};
+use crate::instance::Snapshot;
+use crate::solver::{tableau, Rosenbrock, Stats};
 
-const MAGIC: &[u8; 8] = b"VTCOMPST";
-pub const FORMAT_VERSION: u32 = 1;
-
-pub fn serialize(s: &Snapshot<Companion>) -> Vec<u8> {
-    let model = s.model.kind.model();
-    let mut w = Writer(Vec::with_capacity(512));
-    w.u8(s.model.kind as u8);
-    w.u32(s.state);
-    w.bool(s.terminate_requested);
-    w.bool(s.model_exchange);
-    w.opt(s.experiment.tolerance);
-    w.f64(s.experiment.start_time);
-    w.opt(s.experiment.stop_time);
-    w.f64(s.tolerance_param);
-    let (np, nu, nx) = (model.parameters().len(), model.inputs().len(), model.states().len());
-    w.u32(np as u32);
-    s.model.values.p[..np].iter().for_each(|&v| w.f64(v));
-    w.u32(nu as u32);
-    s.model.values.u[..nu].iter().for_each(|&v| w.f64(v));
-    let integ = &s.model.integrator;
-    w.f64(integ.stepping.t);
-    w.u32(nx as u32);
-    integ.stepping.y.as_slice()[..nx].iter().for_each(|&v| w.f64(v));
-    w.history(integ);
-    frame_with(MAGIC, &w.0, FORMAT_VERSION)
+pub(super) fn write(c: &Companion, w: &mut Writer) {
+    let model = c.kind.model();
+    w.counted(&c.values.p[..model.parameters().len()]);
+    w.counted(&c.values.u[..model.inputs().len()]);
+    w.integrator(&c.integrator, None);
 }
 
-/// A count in the state that must be the model's.
-fn count(r: &mut Reader, what: &str, expected: usize) -> Parse<()> {
-    let n = r.u32()? as usize;
-    if n == expected {
-        Ok(())
-    } else {
-        Err(format!("the state has {n} {what}, this model {expected}"))
+/// Parameters and inputs, each checked against its range, and the whole when initialized.
+fn read_values(r: &mut Reader, kind: Kind, head: &Snapshot<()>) -> Parse<Companion> {
+    let model = kind.model();
+    let mut c = Companion::new(kind);
+    let (np, nu) = (model.parameters().len(), model.inputs().len());
+    r.counted("parameters", &mut c.values.p[..np])?;
+    r.counted("inputs", &mut c.values.u[..nu])?;
+    let ranges = |qs: &[Quantity], vs: &[f64]| qs.iter().zip(vs).try_for_each(|(q, &v)| check_range(q, v));
+    ranges(model.parameters(), &c.values.p)?;
+    ranges(model.inputs(), &c.values.u)?;
+    if head.initialized() {
+        model.check(&c.values)?;
     }
+    Ok(c)
 }
 
-/// A payload framed as [`deserialize`] reads it (for the fuzzer, past the checksum).
-pub fn frame(payload: &[u8]) -> Vec<u8> {
-    frame_with(MAGIC, payload, FORMAT_VERSION)
+pub(super) fn read(r: &mut Reader, kind: Kind, head: &Snapshot<()>) -> Parse<Companion> {
+    let mut c = read_values(r, kind, head)?;
+    let (integrator, switch) = r.integrator::<{ crate::companions::MAX_STATES }>()?;
+    let n = kind.model().states().len();
+    first_failed(&[
+        (switch.is_none(), "a companion's stepper has no stiffness switch"),
+        (integrator.stepping.y.iter().skip(n).all(|v| v.to_bits() == 0), "a state beyond the model's carries a value"),
+    ])?;
+    c.integrator = integrator;
+    Ok(c)
 }
 
-/// Parse and check bytes from [`serialize`] for an instance of model `kind`.
-pub fn deserialize(bytes: &[u8], kind: Kind) -> Result<Snapshot<Companion>, String> {
-    let (_, payload) = unframe(bytes, MAGIC, FORMAT_VERSION..=FORMAT_VERSION)?;
-    let mut r = Reader { bytes: payload, pos: 0 };
+/// A state of format 1.
+pub(super) fn read_legacy(magic: &[u8], version: u32, payload: &[u8], kind: Kind) -> Parse<Snapshot<Companion>> {
+    if magic != COMPANION_MAGIC || version != 1 {
+        return Err(unknown_format(magic, version, (COMPANION_MAGIC, 1..=1)));
+    }
+    let r = &mut Reader { bytes: payload, pos: 0 };
     let saved_kind = r.u8()? as usize;
     let saved_kind = *KINDS.get(saved_kind).ok_or(format!("model {saved_kind} is unknown"))?;
     if saved_kind != kind {
-        return Err(format!(
-            "the state is one of {}, this instance is {}",
-            saved_kind.model().identifier(),
-            kind.model().identifier()
-        ));
+        let (saved, this) = (saved_kind.model().identifier(), kind.model().identifier());
+        return Err(format!("the state is one of {saved}, this instance is {this}"));
     }
-    let model = kind.model();
-    let mut s = Snapshot::fresh(Companion::new(kind), false);
-    s.state = restorable_state(r.u32()?)?;
-    s.terminate_requested = r.bool()?;
-    s.model_exchange = r.bool()?;
-    s.experiment = Experiment { tolerance: r.opt()?, start_time: r.f64()?, stop_time: r.opt()? };
-    s.tolerance_param = r.f64()?;
-    crate::simulation::check_tolerance(s.tolerance_param)?;
-    if let Some(tol) = s.experiment.tolerance {
-        crate::simulation::check_tolerance(tol)?;
-    }
-    let experiment_ok = s.experiment.start_time.is_finite()
-        && s.experiment.stop_time.is_none_or(|t| t.is_finite() && t >= s.experiment.start_time);
-    if !experiment_ok {
-        return Err("the experiment's times are not finite or out of order".into());
-    }
-    count(&mut r, "parameters", model.parameters().len())?;
-    for (k, q) in model.parameters().iter().enumerate() {
-        s.model.values.p[k] = r.f64()?;
-        check_range(q, s.model.values.p[k])?;
-    }
-    count(&mut r, "inputs", model.inputs().len())?;
-    for (k, q) in model.inputs().iter().enumerate() {
-        s.model.values.u[k] = r.f64()?;
-        check_range(q, s.model.values.u[k])?;
-    }
-    if s.state & (states::INSTANTIATED | states::INITIALIZATION_MODE) == 0 {
-        model.check(&s.model.values)?;
-    }
+    let head = r.head()?;
+    let mut c = read_values(r, kind, &head)?;
     let t = r.f64()?;
-    count(&mut r, "states", model.states().len())?;
     let mut y = CState::zeros();
-    for v in y.iter_mut().take(model.states().len()) {
-        *v = r.f64()?;
+    r.counted("states", &mut y.as_mut_slice()[..kind.model().states().len()])?;
+    let (h_next, h_max, last_h, last_err) = (r.opt()?, r.f64()?, r.opt()?, r.f64()?);
+    let mut counters = [0; 5];
+    for c in counters.iter_mut() {
+        *c = r.u64()?;
     }
-    let (h_next, h_max, last_h, last_err, stats) = r.history()?;
-    if r.pos != payload.len() {
-        return Err(format!("{} bytes left over after the state", payload.len() - r.pos));
-    }
-    let positive = |v: f64| v.is_finite() && v > 0.0;
-    let checks = [
-        (t.is_finite() && y.iter().all(|v| v.is_finite()), "the saved time or state is not finite"),
-        (h_next.is_none_or(positive), "the next step size is not positive and finite"),
-        (h_max > 0.0 && !h_max.is_nan(), "the largest step size is not positive"),
-        (
-            last_h.is_none_or(positive) && last_err.is_finite() && last_err >= 0.0,
-            "the last step's size or error is out of range",
-        ),
-        (last_h.is_some() || last_err.to_bits() == 0, "an absent last step carries an error value"),
-    ];
-    if let Some((_, why)) = checks.iter().find(|(ok, _)| !ok) {
-        return Err(why.to_string());
-    }
-    // The stepper's weights as the instance had them: the default until initialization ends
-    // (fresh), then from the experiment's tolerance or the parameter (exit_initialization_mode).
-    let tolerance = if s.state & (states::INSTANTIATED | states::INITIALIZATION_MODE) != 0 {
-        DEFAULT_TOLERANCE
-    } else {
-        s.experiment.tolerance.unwrap_or(s.tolerance_param)
-    };
-    let mut integrator = Rosenbrock::new(&tableau::RODAS5P, tolerances(model, tolerance), t, y);
-    integrator.stepping.h_next = h_next;
-    integrator.stepping.h_max = h_max;
+    r.end()?;
+    first_failed(&[(last_h.is_some() || last_err.to_bits() == 0, "an absent last step carries an error value")])?;
+    // Format 1 kept no weights: the default until initialization ends (fresh), then from the
+    // experiment's tolerance or the parameter (exit_initialization_mode).
+    let tolerance =
+        if head.initialized() { head.experiment.tolerance.unwrap_or(head.tolerance_param) } else { DEFAULT_TOLERANCE };
+    // Written in format 6 and read back, so that the checks are the same.
+    let [accepted_steps, rejected_steps, rhs_evaluations, jacobian_evaluations, lu_decompositions] = counters;
+    let stats = Stats { accepted_steps, rejected_steps, rhs_evaluations, jacobian_evaluations, lu_decompositions };
+    let mut integrator = Rosenbrock::new(&tableau::RODAS5P, tolerances(kind.model(), tolerance), t, y);
+    (integrator.stepping.h_next, integrator.stepping.h_max, integrator.stepping.stats) = (h_next, h_max, stats);
     integrator.last_accepted = last_h.map(|h| (h, last_err));
-    integrator.stepping.stats = stats;
-    s.model.integrator = integrator;
-    Ok(s)
+    let mut w = Writer(Vec::new());
+    w.rosenbrock(&integrator);
+    c.integrator = Reader { bytes: &w.0, pos: 0 }.rosenbrock()?;
+    Ok(head.with(c))
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::instance::saved::serialize;
     use crate::instance::{Core, Instance};
+
+    fn deserialize(bytes: &[u8], kind: Kind) -> Parse<Snapshot<Companion>> {
+        crate::instance::saved::deserialize(bytes, &Companion::new(kind))
+    }
 
     /// A companion of `kind` initialized and stepped: a state with a history.
     fn running(kind: Kind) -> Snapshot<Companion> {
@@ -178,7 +133,11 @@ mod tests {
         for kind in KINDS {
             let raw = std::fs::read(dir.join(format!("{}-raw", kind.model().identifier()))).unwrap();
             assert_eq!(raw[0] >> 1, kind as u8);
-            assert!(deserialize(&raw[1..], kind).is_ok());
+            assert_eq!(deserialize(&raw[1..], kind).unwrap(), running(kind));
+            // A state in format 1 (release 0.2.0's) reads, and reads back the same in format 6.
+            let v1 = std::fs::read(dir.join(format!("{}-raw-v1", kind.model().identifier()))).unwrap();
+            let v1 = deserialize(&v1[1..], kind).unwrap();
+            assert_eq!(deserialize(&serialize(&v1), kind).unwrap(), v1);
         }
     }
 }
