@@ -4,17 +4,19 @@
 - `vibtable.scenarios`: the coupling scenarios of the examples and tests;
 - `vibtable.analysis`: the steady-state figures (one first-harmonic fit);
 - `vibtable.sweeps`: parameter sweeps on Dask (`vibtable.sweep(...)`);
+- `vibtable.calibrate`: parameters fitted to measured runs, with their uncertainty
+  (`vibtable.calibrate.fit(...)`, `python -m vibtable.calibrate`);
 - `vibtable.reference`: independent equations of the model, for tests and benchmarks;
 - `vibtable.paths`: where the project's FMU and outputs are.
 """
 
-from . import analysis, cosim, paths, scenarios, sweeps
+from . import analysis, calibrate, cosim, paths, scenarios, sweeps
 from .analysis import harmonic_amplitude, steady_figures
 from .cosim import System, build_companion, run_cosim, run_fmpy, write_csv
 from .paths import OUT, ROOT, TABLE_FMU, TABLE_FMU3
 from .sweeps import SweepError, run_locally, sweep
 
 __version__ = "0.2.0"
-__all__ = ["analysis", "cosim", "paths", "scenarios", "sweeps", "harmonic_amplitude", "steady_figures", "System",
+__all__ = ["analysis", "calibrate", "cosim", "paths", "scenarios", "sweeps", "harmonic_amplitude", "steady_figures", "System",
            "build_companion", "run_cosim", "run_fmpy", "write_csv", "OUT", "ROOT", "TABLE_FMU", "TABLE_FMU3", "SweepError",
            "run_locally", "sweep"]
