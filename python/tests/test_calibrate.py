@@ -75,6 +75,15 @@ def test_the_runner_simulates_what_fmpy_does(fmu_path, runup):
     assert np.max(np.abs(ours - clean) / np.max(np.abs(clean), axis=0)) < 1e-8
 
 
+def test_the_fmi3_archive_gives_the_same_runs(fmu_path, fmu3_path, runup):
+    times, _ = runup
+    plan = {"times": times[:500], "columns": COLUMNS, "conditions": {}, "schedule": [(0.2, {"u_supply": 0.5})],
+            "steady": False}
+    two = calibrate.simulate(open(fmu_path, "rb").read(), plan, TRUTH)
+    three = calibrate.simulate(open(fmu3_path, "rb").read(), plan, TRUTH)
+    assert np.array_equal(two, three)
+
+
 def gauss_newton_std_errors(fmu_path, names, sigma, h=1e-4):
     """Standard errors at the truth: (J^T W J)^-1 with J from central differences of simulate_fmu
     runs (relative step h), W from the known sigmas."""

@@ -24,6 +24,7 @@ parameter (its interval wider than +-10 % of the estimate) or cannot separate tw
 above 0.95, or a near-singular direction, named), and says which record would.
 """
 
+import ctypes
 import difflib
 import json
 import math
@@ -204,15 +205,26 @@ def simulate(fmu_bytes, plan, values):
     (samples x columns), sampled at the plan's times."""
     from .cosim import FmpySlave
 
-    d, md, variables = sweeps._extract(fmu_bytes)
+    d, md, variables = _extracted(fmu_bytes)
     s = FmpySlave(md, variables, d, "calibration")
     try:
         for name, value in {**RUN_SETTINGS, **plan["conditions"], **values}.items():
             s.set(name, value)
         times = plan["times"]
         s.initialize(stop_time=float(times[-1]))
-        vrs = [variables[c].valueReference for c in plan["columns"]]
-        out = np.empty((len(times), len(vrs)))
+        # The outputs read into one buffer through fmpy's bound C function (its getReal builds
+        # two ctypes arrays and a list per call: a fifth of a run's time).
+        n = len(plan["columns"])
+        vrs = (ctypes.c_uint32 * n)(*[variables[c].valueReference for c in plan["columns"]])
+        buffer = (ctypes.c_double * n)()
+        view = np.frombuffer(buffer, dtype=float)
+        if s.fmi3:
+            def read():
+                s.fmu.fmi3GetFloat64(s.fmu.component, vrs, n, buffer, n)
+        else:
+            def read():
+                s.fmu.fmi2GetReal(s.fmu.component, vrs, n, buffer)
+        out = np.empty((len(times), n))
         changes = list(plan["schedule"])
         t = 0.0
         for k, target in enumerate(times):
@@ -227,15 +239,51 @@ def simulate(fmu_bytes, plan, values):
             if target > t:
                 s.do_step(t, target - t)
                 t = target
-            out[k] = s.get_reals(vrs)
+            read()
+            out[k] = view
         s.terminate()
     finally:
         s.free()
     return out
 
 
+_LAST = [None, None]
+
+
+def _extracted(fmu_bytes):
+    """sweeps._extract, without hashing the archive again for the same bytes object (a worker
+    gets the scattered FMU as one object for all its tasks)."""
+    if _LAST[0] is not fmu_bytes:
+        _LAST[:] = [fmu_bytes, sweeps._extract(fmu_bytes)]
+    return _LAST[1]
+
+
 def simulate_all(fmu_bytes, plans, values):
     return [simulate(fmu_bytes, plan, values) for plan in plans]
+
+
+def _simulate_sets(fmu_bytes, plans, value_sets):
+    return [simulate_all(fmu_bytes, plans, values) for values in value_sets]
+
+
+def synthetic_record(fmu_path, values, columns, stop=2.0, *, step=1e-3, start=None, noise=0.02, seed=0, schedule=(),
+                     conditions=None):
+    """A record as an accelerometer and a tachometer would give it, from the FMU at parameter
+    `values`: `columns` every `step` s from `step` to `stop` (from `start` on, if given), plus
+    Gaussian noise of `noise` times each column's RMS (seeded). Returns (DataFrame, sigma by
+    column): for trying which record determines which parameter before measuring."""
+    import pandas as pd
+
+    times = step * np.arange(1, int(round(stop / step)) + 1)
+    plan = {"times": times, "columns": list(columns), "conditions": dict(conditions or {}),
+            "schedule": sorted(schedule, key=lambda s: s[0]), "steady": False}
+    clean = simulate(pathlib.Path(fmu_path).read_bytes(), plan, values)
+    sigma = noise * np.sqrt(np.mean(clean ** 2, axis=0))
+    data = clean + np.random.default_rng(seed).normal(size=clean.shape) * sigma
+    keep = times >= (start or 0.0) - 1e-12
+    frame = pd.DataFrame(data[keep], columns=list(columns))
+    frame.insert(0, "time", times[keep])
+    return frame, {c: float(v) for c, v in zip(columns, sigma)}
 
 
 # ---- residuals -------------------------------------------------------------------------------
@@ -403,12 +451,21 @@ class _Runner:
             with tempfile.TemporaryDirectory() as d:
                 client.upload_file(str(sweeps.package_zip(d)))
         self.data = client.scatter(self.fmu_bytes, broadcast=True)
+        self.plan_data = client.scatter(plans, broadcast=True)
+        self.workers = max(1, len(client.scheduler_info()["workers"]))
         client.run(sweeps._extract, self.fmu_bytes)
         self.cluster_seconds = time.perf_counter() - t0
 
     def many(self, value_sets):
-        futures = [self.client.submit(simulate_all, self.data, self.plans, v, pure=False) for v in value_sets]
-        out = self.client.gather(futures)
+        # One task per worker, each running its share of the value sets: Dask's cost is per task
+        # (about 10 ms here, against about 20 ms for a 2 s run-up).
+        shares = [value_sets[k::self.workers] for k in range(min(self.workers, len(value_sets)))]
+        futures = [self.client.submit(_simulate_sets, self.data, self.plan_data, share, pure=False)
+                   for share in shares]
+        done = self.client.gather(futures)
+        out = [None] * len(value_sets)
+        for k, results in enumerate(done):
+            out[k::self.workers] = results
         self.runs += len(value_sets) * len(self.plans)
         if self.progress:
             self.progress(self.runs)
