@@ -66,6 +66,30 @@ def estim8(method, max_iter, jobs, d):
     return json.loads(out.read_text())
 
 
+def difference_check(result):
+    """Forward differences (the fit's, relative step FD_STEP) against central ones (twice the runs)
+    at the fit's optimum: how far apart the standard errors they give are."""
+    record, sigma = calibrate.synthetic_record(FMU, TRUTH, COLUMNS, seed=0)
+    experiment = Experiment(record, sigma=sigma)
+    plan, problem = calibrate._plan(experiment), calibrate._Problem([experiment])
+    fmu = FMU.read_bytes()
+    names = list(TRUTH)
+
+    def residuals(values):
+        return problem.residuals([calibrate.simulate(fmu, plan, values)])
+
+    base = dict(result.estimate)
+    r0 = residuals(base)
+    forward, central = [], []
+    for p in names:
+        h = calibrate.FD_STEP * base[p]
+        up, down = residuals({**base, p: base[p] + h}), residuals({**base, p: base[p] - h})
+        forward.append((up - r0) / h)
+        central.append((up - down) / (2 * h))
+    se = [np.sqrt(np.diag(np.linalg.inv(np.column_stack(J).T @ np.column_stack(J)))) for J in (forward, central)]
+    return max(abs(se[0] / se[1] - 1))
+
+
 def relative_errors(estimates):
     return {p: estimates[p] / TRUTH[p] - 1 for p in TRUTH}
 
@@ -143,6 +167,8 @@ def main():
         lines.append(f"  {p:<4} error median {100 * np.median(err):.3f} %, largest {100 * err.max():.3f} %; "
                      f"std error {100 * np.median(se):.3f} %; 95 % interval holds the truth in {inside}/{len(results)}; "
                      f"flagged as undetermined in {flagged}/{len(results)}")
+    lines.append(f"  sensitivities: forward differences ({len(TRUTH)} runs per Jacobian) give standard errors within "
+                 f"{100 * difference_check(results[0]):.2f} % of central ones ({2 * len(TRUTH)} runs)")
     lines.append("")
     lines.append("the record of seed 0, both tools (bounds 0.5-1.5 x start for both):")
     lines.append(f"  {'tool':<36} {'wall s':>7} {'runs':>6} {'cy err %':>9} {'muy err %':>10} {'eps err %':>10}  interval")

@@ -218,6 +218,39 @@ def test_bad_conditions_are_refused(fmu_path, short_record):
         assert message in str(err.value)
 
 
+def test_intervals_hold_the_truth_over_a_few_seeds(fmu_path, client):
+    """The benchmark (python/benchmarks/calibration.py) counts over 20 seeds; here three, each by
+    vibtable's own synthetic records: at most one miss per parameter (for honest 95 % intervals
+    two misses in three have a probability of 0.7 %)."""
+    misses = dict.fromkeys(TRUTH, 0)
+    for seed in (11, 12, 13):
+        record, sigma = calibrate.synthetic_record(fmu_path, TRUTH, COLUMNS, seed=seed)
+        result = calibrate.fit(fmu_path, [Experiment(record, sigma=sigma)], list(TRUTH), client=client)
+        for p in TRUTH:
+            lo, hi = result.interval[p]
+            misses[p] += not lo <= TRUTH[p] <= hi
+    assert max(misses.values()) <= 1, misses
+
+
+def test_a_scheduler_address_is_used(fmu_path, short_record):
+    from dask.distributed import LocalCluster
+
+    with LocalCluster(n_workers=1, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
+        result = calibrate.fit(fmu_path, [Experiment(short_record)], ["eps"], client=cluster.scheduler_address,
+                               max_runs=12)
+    assert result.runs > 0
+
+
+def test_a_run_the_fmu_refuses_is_an_error_and_leaves_nothing_running(fmu_path, short_record):
+    import multiprocessing
+
+    before = set(multiprocessing.active_children())
+    with pytest.raises(CalibrationError) as err:
+        calibrate.fit(fmu_path, [Experiment(short_record, conditions={"m1": -5.0})], ["eps"])
+    assert "an FMU run failed" in str(err.value) and "m1" in str(err.value), err.value
+    assert set(multiprocessing.active_children()) <= before
+
+
 def test_a_fit_out_of_budget_says_so_and_returns_the_best_point(fmu_path, runup, client):
     times, clean = runup
     record, sigma = noisy(times, clean, seed=8)

@@ -209,7 +209,7 @@ def simulate(fmu_bytes, plan, values):
     s = FmpySlave(md, variables, d, "calibration")
     try:
         for name, value in {**RUN_SETTINGS, **plan["conditions"], **values}.items():
-            s.set(name, value)
+            _set(s, name, value)
         times = plan["times"]
         s.initialize(stop_time=float(times[-1]))
         # The outputs read into one buffer through fmpy's bound C function (its getReal builds
@@ -235,7 +235,7 @@ def simulate(fmu_bytes, plan, values):
                     s.do_step(t, when - t)
                     t = when
                 for name, value in change.items():
-                    s.set(name, value)
+                    _set(s, name, value)
             if target > t:
                 s.do_step(t, target - t)
                 t = target
@@ -245,6 +245,14 @@ def simulate(fmu_bytes, plan, values):
     finally:
         s.free()
     return out
+
+
+def _set(slave, name, value):
+    """A start value or input, with its name in the error where the FMU refuses it."""
+    try:
+        slave.set(name, value)
+    except Exception as e:
+        raise ValueError(f"the FMU refused {name} = {value} ({e})") from None
 
 
 _LAST = [None, None]
@@ -462,7 +470,10 @@ class _Runner:
         shares = [value_sets[k::self.workers] for k in range(min(self.workers, len(value_sets)))]
         futures = [self.client.submit(_simulate_sets, self.data, self.plan_data, share, pure=False)
                    for share in shares]
-        done = self.client.gather(futures)
+        try:
+            done = self.client.gather(futures)
+        except Exception as e:  # a run the FMU refused or could not finish, said with its reason
+            raise CalibrationError(f"calibration: an FMU run failed near {value_sets[0]}: {e}") from e
         out = [None] * len(value_sets)
         for k, results in enumerate(done):
             out[k::self.workers] = results
