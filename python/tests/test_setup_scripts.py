@@ -24,12 +24,13 @@ pytestmark = pytest.mark.skipif(
 )
 
 
-def hold_lock(seconds, held):
+def hold_lock(seconds, held, release=None):
+    """Hold the lock for `seconds`, or until `release` is set."""
     fd = os.open(LOCK, os.O_RDWR | os.O_CREAT, 0o640)
     try:
         fcntl.lockf(fd, fcntl.LOCK_EX)
         held.set()
-        time.sleep(seconds)
+        (release or threading.Event()).wait(seconds)
     finally:
         os.close(fd)
 
@@ -43,22 +44,24 @@ def install_hostname(timeout):
 
 def test_apt_waits_for_a_busy_package_manager_and_says_so():
     held = threading.Event()
-    holder = threading.Thread(target=hold_lock, args=(12, held))
+    holder = threading.Thread(target=hold_lock, args=(7, held))
     holder.start()
     held.wait(10)
     done, elapsed = install_hostname(timeout=120)
     holder.join()
     assert done.returncode == 0, done.stdout + done.stderr
     assert f"another package manager holds {LOCK}; waiting" in done.stdout, done.stdout + done.stderr
-    assert elapsed >= 10, f"returned after {elapsed:.1f} s while the lock was held 12 s"
+    assert elapsed >= 6, f"returned after {elapsed:.1f} s while the lock was held 7 s"
 
 
 def test_apt_gives_up_after_the_timeout_with_a_sentence():
     held = threading.Event()
-    holder = threading.Thread(target=hold_lock, args=(25, held))
+    release = threading.Event()
+    holder = threading.Thread(target=hold_lock, args=(25, held, release))
     holder.start()
     held.wait(10)
     done, elapsed = install_hostname(timeout=6)
+    release.set()
     holder.join()
     assert done.returncode != 0
     assert f"{LOCK} still held by another package manager after 6 s" in done.stderr, done.stdout + done.stderr
