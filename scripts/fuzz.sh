@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Coverage-guided fuzzing (libFuzzer through cargo-fuzz, nightly toolchain, AddressSanitizer) of
-# the FMU-state deserializers (the table's and the companions') and of random call sequences through the exported functions
+# the FMU-state deserializer (every model's) and of random call sequences through the exported functions
 # (fuzz/fuzz_targets/). Usage: scripts/fuzz.sh [SECONDS per target, default 60] [TARGET...]
 # Installs cargo-fuzz from crates.io when it is missing. Each target starts from its committed
 # seeds (fuzz/seeds/<target>) and keeps what it finds in target/fuzz-corpus/<target>; a crash
@@ -11,7 +11,7 @@ cd "$root"
 seconds="${1:-60}"
 shift || true
 targets=("$@")
-[ ${#targets[@]} -gt 0 ] || targets=(deserialize deserialize_companion call_sequence call_sequence_fmi3)
+[ ${#targets[@]} -gt 0 ] || targets=(deserialize call_sequence call_sequence_fmi3)
 
 if ! cargo fuzz --version >/dev/null 2>&1; then
   echo "installing cargo-fuzz (crates.io)"

@@ -125,14 +125,15 @@ mod tests {
         }
     }
 
-    /// fuzz/seeds/deserialize_companion: a mode byte (bit 0: framed payload; bits 1-2: the model
-    /// kind, taken modulo the number of models), then a state of each model serialized by a running instance.
+    /// fuzz/seeds/deserialize: a mode byte (bit 0: framed payload; bits 1-7: the model, 0 the
+    /// table, then the companions by kind + 1, modulo 5), then a state of each companion
+    /// serialized by a running instance.
     #[test]
     fn the_fuzzing_seeds_are_states_of_this_format() {
-        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("fuzz/seeds/deserialize_companion");
+        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("fuzz/seeds/deserialize");
         for kind in KINDS {
             let raw = std::fs::read(dir.join(format!("{}-raw", kind.model().identifier()))).unwrap();
-            assert_eq!(raw[0] >> 1, kind as u8);
+            assert_eq!(raw[0] >> 1, kind as u8 + 1);
             assert_eq!(deserialize(&raw[1..], kind).unwrap(), running(kind));
             // A state in format 1 (release 0.2.0's) reads, and reads back the same in format 6.
             let v1 = std::fs::read(dir.join(format!("{}-raw-v1", kind.model().identifier()))).unwrap();
