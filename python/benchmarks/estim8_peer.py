@@ -66,6 +66,8 @@ def main():
     ap.add_argument("--jobs", type=int, default=1)
     ap.add_argument("--parameters", default="cy,muy,eps")
     ap.add_argument("--bounds", default="0.5,1.5", help="bounds as factors of the FMU's start values")
+    ap.add_argument("--profile", action="store_true",
+                    help="then estim8's 95 %% intervals by its profile likelihood (local re-optimization)")
     args = ap.parse_args()
     record = pd.read_csv(args.record).set_index("time")
     sigma = json.loads(open(args.sigma).read())
@@ -83,8 +85,28 @@ def main():
                                          optimizer_kwargs=kwargs)
     seconds = time.perf_counter() - t0
     runs = os.path.getsize(COUNTER)
-    json.dump({"method": args.method, "max_iter": args.max_iter, "jobs": args.jobs, "seconds": seconds, "runs": runs,
-               "estimates": {p: float(estimates[p]) for p in names}}, open(args.out, "w"), indent=2)
+    out = {"method": args.method, "max_iter": args.max_iter, "jobs": args.jobs, "seconds": seconds, "runs": runs,
+           "estimates": {p: float(estimates[p]) for p in names}}
+    if args.profile:
+        # estim8's intervals: its profile likelihood from the estimate (each step re-optimizes the
+        # other parameters by its local method), the 95 % threshold as it computes it.
+        from estim8.profile import approximate_confidence_interval, calculate_negll_thresshold
+
+        p_opt = {p: float(estimates[p]) for p in names}
+        t1 = time.perf_counter()
+        profiles = estimator.profile_likelihood(p_opt=p_opt, method="local", max_iter=args.max_iter,
+                                                n_jobs=args.jobs, p_at_once=args.jobs)
+        threshold = calculate_negll_thresshold(alpha=0.05, df=len(p_opt), mle_negll=estimator.objective(list(p_opt.values())))
+        intervals = {}
+        for p in names:
+            samples = np.asarray(profiles[p])
+            try:
+                intervals[p] = list(map(float, approximate_confidence_interval(samples[:, 0], samples[:, 1], threshold)))
+            except ValueError as e:  # estim8's own refusal: a profile too flat or too short
+                intervals[p] = str(e)
+        out.update(profile_seconds=time.perf_counter() - t1, profile_runs=os.path.getsize(COUNTER) - runs,
+                   intervals=intervals)
+    json.dump(out, open(args.out, "w"), indent=2)
 
 
 if __name__ == "__main__":

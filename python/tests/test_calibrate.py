@@ -121,6 +121,20 @@ def test_a_runup_determines_damping_and_unbalance_and_flags_the_stiffness(fmu_pa
     assert set(result.residual_rms) == set(COLUMNS)
 
 
+def test_a_loaded_table_of_other_parameters(fmu_path, client):
+    """A second parameter set: 50 kg on the table (a condition), other stiffness, damping and
+    unbalance. The horizontal stiffness is flagged, the rest lies within 3 standard errors."""
+    truth = {"cx": 16000.0, "muy": 16500.0, "eps": 0.95e-3}
+    times, clean = simulate_fmpy(fmu_path, {**truth, "m_load": 50.0})
+    record, sigma = noisy(times, clean, seed=21)
+    result = calibrate.fit(fmu_path, [Experiment(record, sigma=sigma, conditions={"m_load": 50.0})], list(truth),
+                           client=client)
+    for p in truth:
+        assert abs(result.estimate[p] - truth[p]) < 3 * result.std_error[p], (p, result.estimate[p])
+    assert any(w.startswith("cx is not determined") for w in result.warnings), result.warnings
+    assert result.std_error["muy"] / truth["muy"] < 2e-3 and result.std_error["eps"] / truth["eps"] < 2e-3
+
+
 def test_estimated_noise_gives_the_same_intervals(fmu_path, runup, client):
     """Without sigmas the fit weighs each column by its residuals' RMS, which is the noise."""
     times, clean = runup
