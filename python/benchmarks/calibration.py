@@ -12,7 +12,7 @@ timed apart): the wall time and FMU runs of each fit, the largest error of each 
 often its 95 % interval holds the truth, how often cy is flagged. estim8 (in .venv-estim8, made
 by scripts/setup_estim8.sh; python/benchmarks/estim8_peer.py is its adapter) fits the record of
 seed 0 by its global method (differential evolution, 2 jobs) and its default local one
-(L-BFGS-B): wall time, runs, errors. Then the run-up with a 4 s coast-down after switch-off,
+(L-BFGS-B): wall time, runs, errors; then its 95 % intervals by its profile likelihood. Then the run-up with a 4 s coast-down after switch-off,
 fitted together (`--together` pairs of records): what determines cy. Writes benchmarks/calibration.txt and
 docs/book/src/img/calibration.png.
 """
@@ -52,7 +52,7 @@ def ours(seeds, client):
     return rows
 
 
-def estim8(method, max_iter, jobs, d):
+def estim8(method, max_iter, jobs, d, profile=False):
     record, sigma = calibrate.synthetic_record(FMU, TRUTH, COLUMNS, seed=0)
     record.to_csv(d / "record.csv", index=False)
     (d / "sigma.json").write_text(json.dumps(sigma))
@@ -60,7 +60,8 @@ def estim8(method, max_iter, jobs, d):
     out = d / f"{method}.json"
     subprocess.run([str(python), str(ROOT / "python" / "benchmarks" / "estim8_peer.py"), str(d / "record.csv"),
                     str(d / "sigma.json"), str(out), "--fmu", str(FMU), "--method", method, "--max-iter",
-                    str(max_iter), "--jobs", str(jobs), "--bounds", "0.5,1.5"], check=True, cwd=ROOT,
+                    str(max_iter), "--jobs", str(jobs), "--bounds", "0.5,1.5"] + (["--profile"] if profile else []),
+                   check=True, cwd=ROOT,
                    env={"ESTIM8_PEER_COUNTER": str(d / f"{method}.runs"), "PATH": "/usr/bin:/bin"},
                    stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     return json.loads(out.read_text())
@@ -149,7 +150,7 @@ def main():
     peers = []
     if not args.no_estim8:
         with tempfile.TemporaryDirectory() as d:
-            peers = [estim8("de", 30, 2, pathlib.Path(d)), estim8("local", 100, 1, pathlib.Path(d))]
+            peers = [estim8("de", 30, 2, pathlib.Path(d), profile=True), estim8("local", 100, 1, pathlib.Path(d))]
 
     lines = [f"vibtable.calibrate against estim8 0.1.6: cy, muy, eps from a 2 s run-up at 1 kHz, 2 % noise "
              f"({time.strftime('%Y-%m-%d')}, 2 cores)", ""]
@@ -181,6 +182,12 @@ def main():
         name = {"de": "estim8 differential evolution, 2 jobs", "local": "estim8 local (L-BFGS-B)"}[peer["method"]]
         lines.append(f"  {name:<36} {peer['seconds']:>7.2f} {peer['runs']:>6} {100 * e['cy']:>9.3f} "
                      f"{100 * e['muy']:>10.4f} {100 * e['eps']:>10.4f}  none (profile likelihood or MC: more runs)")
+    for peer in peers:
+        if "intervals" in peer:
+            shown = "; ".join(f"{p} {'[%.6g, %.6g] %s' % (*v, 'holds the truth' if v[0] <= TRUTH[p] <= v[1] else 'misses the truth') if isinstance(v, list) else 'none (its interval routine: ' + v + ')'}"
+                              for p, v in peer["intervals"].items())
+            lines.append(f"  estim8's 95 % intervals, its profile likelihood from the DE estimate (its defaults: steps of 2 %, "
+                         f"local re-optimization): {peer['profile_runs']} more runs, {peer['profile_seconds']:.1f} s; {shown}")
     for peer in peers:
         if peer["method"] == "de":
             lines.append(f"  speed-up against estim8's global method: {peer['seconds'] / r0.seconds:.1f} x wall time, "
