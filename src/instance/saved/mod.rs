@@ -82,7 +82,7 @@ impl Saves for crate::table::Table {
         table::write(self, w)
     }
     fn read(r: &mut Reader, _like: &Self, head: &Snapshot<()>) -> Parse<Self> {
-        table::read(r, head, FORMAT_VERSION)
+        table::read(r, head)
     }
     fn read_legacy(magic: &[u8], version: u32, payload: &[u8], _like: &Self) -> Parse<Snapshot<Self>> {
         table::read_legacy(magic, version, payload)

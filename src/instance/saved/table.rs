@@ -48,7 +48,7 @@ fn write_communication(w: &mut Writer, sim: &Simulation) {
 }
 
 /// The table's part of format 6, for an instance whose part `head` has been read.
-pub(super) fn read(r: &mut Reader, head: &Snapshot<()>, _version: u32) -> Parse<Table> {
+pub(super) fn read(r: &mut Reader, head: &Snapshot<()>) -> Parse<Table> {
     let params = read_parameters(r)?;
     let method = read_method(r)?;
     let (inputs, rates) = read_inputs(r, head, &params)?;
