@@ -213,11 +213,19 @@ def test_bad_records_are_refused_with_the_reason(fmu_path, short_record, change,
     (["cy"], {"bounds": {"cy": (30000.0, 40000.0)}}, "the start value of cy, 22500.0, lies outside its bounds"),
     (["cy"], {"bounds": {"cy": (3.0, 1.0)}}, "bounds of cy: 3.0 is not below 1.0"),
     (["cy"], {"start": {"cy": -5.0}}, "the start value of cy, -5.0, lies outside its bounds [0.0, inf]"),
+    (["cy"], {"start": {"eps": 1e-3}}, "start values given for eps, which is not fitted"),
 ])
 def test_bad_parameters_are_refused_with_the_reason(fmu_path, short_record, parameters, kwargs, message):
     with pytest.raises(CalibrationError) as err:
         calibrate.fit(fmu_path, [Experiment(short_record)], parameters, client="tcp://0.0.0.0:1", **kwargs)
     assert message in str(err.value)
+
+
+def test_a_start_inside_bounds_that_exclude_the_fmus_start_is_taken(fmu_path, short_record):
+    """The bounds are checked against the start the fit begins from, not the FMU's own."""
+    _, starts, bounds = calibrate._check(fmu_path, [Experiment(short_record)], ["cy"], {"cy": (30000.0, 40000.0)},
+                                         {"cy": 35000.0})
+    assert starts == {"cy": 35000.0} and bounds == {"cy": (30000.0, 40000.0)}
 
 
 def test_bad_conditions_are_refused(fmu_path, short_record):

@@ -17,12 +17,18 @@ def time_mean(t, x):
     return float(np.trapezoid(x, t) / (t[-1] - t[0]))
 
 
-def harmonic_amplitude(t, x, omega):
-    """First-harmonic amplitude at omega of x(t), mean and linear drift removed (least squares on
-    1, t, cos(omega t), sin(omega t)); the linear term absorbs slow drift (the pendulum's swing)."""
+def harmonic_fit(t, x, omega):
+    """Least squares of x(t) on 1, t, cos(omega t), sin(omega t): (coefficients, fitted values).
+    The linear term absorbs slow drift (the pendulum's swing)."""
     tau = np.asarray(t, float) - t[0]
     basis = np.column_stack([np.ones_like(tau), tau, np.cos(omega * tau), np.sin(omega * tau)])
     coef, *_ = np.linalg.lstsq(basis, np.asarray(x, float), rcond=None)
+    return coef, basis @ coef
+
+
+def harmonic_amplitude(t, x, omega):
+    """First-harmonic amplitude at omega of x(t), mean and linear drift removed (`harmonic_fit`)."""
+    coef, _ = harmonic_fit(t, x, omega)
     return float(np.hypot(coef[2], coef[3]))
 
 

@@ -28,10 +28,8 @@ import ctypes
 import difflib
 import json
 import math
-import os
 import pathlib
 import sys
-import tempfile
 import time
 from dataclasses import dataclass, field
 
@@ -109,8 +107,9 @@ def _close(name, names):
     return f" (did you mean {near[0]}?)" if near else ""
 
 
-def _check(fmu_path, experiments, parameters, bounds):
-    """Every bad input named before anything runs; returns (variables by name, start values)."""
+def _check(fmu_path, experiments, parameters, bounds, start):
+    """Every bad input named before anything runs; returns (variables by name, start values,
+    bounds), the FMU's start values and default bounds where none are given."""
     from fmpy import read_model_description
 
     variables = {v.name: v for v in read_model_description(str(fmu_path)).modelVariables}
@@ -173,20 +172,22 @@ def _check(fmu_path, experiments, parameters, bounds):
                 problems.append(where + f"sigma given for {c!r}, which is not a measured column")
             elif not (np.isfinite(e.sigma[c]) and e.sigma[c] > 0):
                 problems.append(where + f"sigma of {c} must be positive and finite, not {e.sigma[c]}")
-    starts = {}
-    for p in parameters:
-        if p in variables:
-            starts[p] = float(variables[p].start)
-    for p, (lo, hi) in (bounds or {}).items():
-        if p not in parameters:
-            problems.append(f"bounds given for {p}, which is not fitted")
-        elif not lo < hi:
+    for name, what in [(p, "start values") for p in start or {}] + [(p, "bounds") for p in bounds or {}]:
+        if name not in parameters:
+            problems.append(f"{what} given for {name}, which is not fitted")
+    fmu_starts = {p: float(variables[p].start) for p in parameters if p in real_parameters}
+    # Physical parameters with a positive start value (all of the table's) stay positive.
+    bounds = {p: (0.0, math.inf) if v > 0 else (-math.inf, math.inf) for p, v in fmu_starts.items()} | dict(bounds or {})
+    starts = fmu_starts | {p: float(v) for p, v in (start or {}).items() if p in fmu_starts}
+    for p, v in starts.items():
+        lo, hi = bounds[p]
+        if not lo < hi:
             problems.append(f"bounds of {p}: {lo} is not below {hi}")
-        elif p in starts and not lo <= starts[p] <= hi:
-            problems.append(f"the start value of {p}, {starts[p]}, lies outside its bounds [{lo}, {hi}]")
+        elif not lo <= v <= hi:
+            problems.append(f"the start value of {p}, {v}, lies outside its bounds [{lo}, {hi}]")
     if problems:
         raise CalibrationError("calibration: " + "; ".join(problems))
-    return variables, starts
+    return variables, starts, bounds
 
 
 # ---- one run (on a worker) -------------------------------------------------------------------
@@ -307,10 +308,7 @@ def _features(t, block, columns):
 def _harmonic_noise(t, x, speed):
     """The spread of x about its fitted mean, drift and first harmonic: the noise (and the higher
     harmonics) a steady segment's figures are read through."""
-    tau = t - t[0]
-    basis = np.column_stack([np.ones_like(tau), tau, np.cos(speed * tau), np.sin(speed * tau)])
-    coef, *_ = np.linalg.lstsq(basis, x, rcond=None)
-    return float(np.std(x - basis @ coef))
+    return float(np.std(x - analysis.harmonic_fit(t, x, speed)[1]))
 
 
 class _Problem:
@@ -441,27 +439,17 @@ class _Runner:
         self.plans, self.runs, self.progress = plans, 0, progress
         self.cluster = None
         t0 = time.perf_counter()
-        if client is None or isinstance(client, str):
-            from dask.distributed import Client, LocalCluster
+        self.owned = client is None or isinstance(client, str)
+        if client is None:
+            self.cluster, client = sweeps.local_cluster()
+        elif isinstance(client, str):
+            from dask.distributed import Client
 
-            if client is None:
-                self.cluster = LocalCluster(n_workers=os.cpu_count(), threads_per_worker=1, processes=True,
-                                            dashboard_address=None)
-                client = Client(self.cluster)
-            else:
-                client = Client(client)
-            self.owned = True
-        else:
-            self.owned = False
+            client = Client(client)
         self.client = client
-        probe = sweeps._package_hash_probe()
-        if any(h != probe() for h in client.run(probe).values()):
-            with tempfile.TemporaryDirectory() as d:
-                client.upload_file(str(sweeps.package_zip(d)))
-        self.data = client.scatter(self.fmu_bytes, broadcast=True)
+        self.data = sweeps.prepare_workers(client, self.fmu_bytes)
         self.plan_data = client.scatter(plans, broadcast=True)
         self.workers = max(1, len(client.scheduler_info()["workers"]))
-        client.run(sweeps._extract, self.fmu_bytes)
         self.cluster_seconds = time.perf_counter() - t0
 
     def many(self, value_sets):
@@ -523,20 +511,7 @@ def fit(fmu_path, experiments, parameters, *, start=None, bounds=None, client=No
 
     experiments = list(experiments)
     parameters = list(parameters)
-    variables, starts = _check(fmu_path, experiments, parameters, bounds)
-    bounds = dict(bounds or {})
-    for p in parameters:
-        # Physical parameters with a positive start value (all of the table's) stay positive.
-        bounds.setdefault(p, (0.0, math.inf) if starts[p] > 0 else (-math.inf, math.inf))
-    unknown = set(start or {}) - set(parameters)
-    if unknown:
-        raise CalibrationError(f"calibration: start values given for {', '.join(sorted(unknown))}, which are not fitted")
-    starts.update(start or {})
-    for p in parameters:
-        lo, hi = bounds[p]
-        if not lo <= starts[p] <= hi:
-            raise CalibrationError(f"calibration: the start value of {p}, {starts[p]}, lies outside its bounds "
-                                   f"[{lo}, {hi}]")
+    variables, starts, bounds = _check(fmu_path, experiments, parameters, bounds, start)
     scale = np.array([abs(starts[p]) if starts[p] != 0 else 1.0 for p in parameters])
     x0 = np.array([starts[p] for p in parameters]) / scale
     lower = np.array([bounds[p][0] for p in parameters]) / scale

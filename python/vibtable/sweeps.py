@@ -233,6 +233,29 @@ class _Progress:
                   flush=True)
 
 
+def local_cluster():
+    """An embedded local cluster, one single-threaded worker process per core: (cluster, client)."""
+    from dask.distributed import Client, LocalCluster
+
+    cluster = LocalCluster(n_workers=os.cpu_count(), threads_per_worker=1, processes=True, dashboard_address=None)
+    return cluster, Client(cluster)
+
+
+def prepare_workers(client, fmu_bytes, upload=True):
+    """Give every worker what its runs need: this package where a worker lacks its code (unless
+    `upload` is False), the FMU as bytes, unpacked once per worker. Returns the scattered FMU."""
+    package_hash = _package_hash_probe() if upload else None
+    if upload and any(h != package_hash() for h in client.run(package_hash).values()):
+        # Only where a worker lacks this package's code: each upload registers a plugin
+        # that stays on the scheduler (for workers that join later).
+        with tempfile.TemporaryDirectory() as d:
+            client.upload_file(str(package_zip(d)))
+    data = client.scatter(fmu_bytes, broadcast=True)
+    # Every worker imports fmpy and unpacks the FMU once, outside the timing.
+    client.run(_extract, fmu_bytes)
+    return data
+
+
 def sweep(fmu_path, parameters, outputs, client=None, *, stop_time=2.0, window=analysis.STEADY_WINDOW,
           sample_step=5e-4, upload=True, progress=None, batch=None):
     """Run the FMU once per point of `parameters` and return a pandas DataFrame, one row per point
@@ -259,25 +282,15 @@ def sweep(fmu_path, parameters, outputs, client=None, *, stop_time=2.0, window=a
     the FMU's raise ValueError before anything runs.
     """
     import pandas as pd
-    from dask.distributed import Client, LocalCluster, as_completed
+    from dask.distributed import as_completed
 
     points, plan, fmu_bytes = _prepare(fmu_path, parameters, outputs, stop_time, window, sample_step)
     cluster = None
     if client is None:
-        cluster = LocalCluster(n_workers=os.cpu_count(), threads_per_worker=1, processes=True,
-                               dashboard_address=None)
-        client = Client(cluster)
+        cluster, client = local_cluster()
     try:
-        package_hash = _package_hash_probe() if upload else None
-        if upload and any(h != package_hash() for h in client.run(package_hash).values()):
-            # Only where a worker lacks this package's code: each upload registers a plugin
-            # that stays on the scheduler (for workers that join later).
-            with tempfile.TemporaryDirectory() as d:
-                client.upload_file(str(package_zip(d)))
+        data = prepare_workers(client, fmu_bytes, upload)
         workers = len(client.scheduler_info()["workers"])
-        data = client.scatter(fmu_bytes, broadcast=True)
-        # Every worker imports fmpy and unpacks the FMU once, outside the timing.
-        client.run(_extract, fmu_bytes)
         bar = _Progress(len(points), progress)
         t0 = time.perf_counter()
         if batch is None:
