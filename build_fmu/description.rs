@@ -2,10 +2,14 @@
 
 use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, Event};
 use quick_xml::Writer;
-use vibtable::companions::{self, Kind};
+use vibtable::companions::{Companion, Kind};
+use vibtable::contract::variables::same_binding;
+use vibtable::contract::Model;
 use vibtable::instance::LOG_CATEGORIES;
-use vibtable::model::{idx, Inputs, Params, State, VibrationTable, N_INPUTS, N_STATES};
-use vibtable::table::variables::{self, Binding, Causality, Derived, Initial, InputId, VarType, Variable};
+use vibtable::model::{Inputs, Params, State, VibrationTable};
+use vibtable::simulation::{Simulation, SolverSettings};
+use vibtable::table::variables::{self, Binding, Causality, Initial, VarType, Variable};
+use vibtable::table::Table;
 
 /// Where the committed copy lives, relative to the crate root.
 pub const COMMITTED_PATH: &str = "modelDescription/modelDescription.xml";
@@ -54,205 +58,121 @@ pub fn base_unit_attributes(unit: &str) -> Option<Vec<(&'static str, String)>> {
     )
 }
 
-/// Which states and inputs each derived quantity depends on, found numerically at a generic
-/// state (every coordinate away from zero and symmetry) for every structural variant of the
-/// model (gravity as printed or not, built-in motor or external torque, small-angle or exact
-/// kinematics): the union is what any
+/// The vibration table at the points where its <ModelStructure> is probed: a generic state
+/// (every coordinate away from zero and symmetry), inputs away from zero (a moving foundation, a
+/// torque on the shaft), in every structural variant of the model (gravity as printed or not,
+/// built-in motor or external torque, small-angle or exact kinematics): the union is what any
 /// parameter set may use.
-struct Sparsity {
-    /// For each state derivative i: (states, inputs).
-    derivative: Vec<(Vec<usize>, Vec<InputId>)>,
-    /// Probe results for the derived outputs, per state: (perturbed outputs - base) != 0.
-    outputs: Vec<Vec<(vibtable::model::Outputs, vibtable::model::Outputs)>>,
-    /// The same per input (direct feedthrough).
-    input_probes: Vec<Vec<(vibtable::model::Outputs, vibtable::model::Outputs)>>,
-    /// The same per model parameter (a Real one moved by 1e-3 of its size, a Boolean flipped).
-    parameters: Vec<(&'static Variable, Vec<(vibtable::model::Outputs, vibtable::model::Outputs)>)>,
-}
-
-const INPUTS: [InputId; N_INPUTS] = [
-    InputId::Omega0,
-    InputId::USupply,
-    InputId::MExt,
-    InputId::XFound,
-    InputId::YFound,
-    InputId::PhiFound,
-    InputId::XFoundDot,
-    InputId::YFoundDot,
-    InputId::PhiFoundDot,
-];
-
-/// Inputs away from zero and symmetry (a moving foundation, a torque on the shaft).
-fn generic_inputs() -> Inputs {
+fn table_points() -> Vec<Table> {
+    let y = State::from_column_slice(&[
+        1.1e-4, -2.3e-4, 1.7e-4, 0.83, 0.011, 0.027, 0.079, 0.063, 301.3, -0.019, 0.61, -0.43,
+    ]);
     let base = vibtable::model::Base { q: [2.1e-5, -3.2e-5, 1.3e-5], qd: [1.1e-3, -2.3e-3, 4.7e-4] };
-    Inputs { m_ext: 2.5, base, ..Inputs::default() }
+    let inputs = Inputs { m_ext: 2.5, base, ..Inputs::default() };
+    let p = Params { m_load: 10.0, ..Params::default() };
+    let variants = [
+        p,
+        Params { gravity_as_printed: true, ..p },
+        Params { external_torque: true, ..p },
+        Params { exact_kinematics: true, ..p },
+    ];
+    let settings = SolverSettings::default();
+    variants
+        .map(|p| Table { sim: Simulation::new(VibrationTable::new(p), inputs, &settings, 0.5, y), method: 0 })
+        .into()
 }
 
-fn generic_state() -> State {
-    State::from_column_slice(&[1.1e-4, -2.3e-4, 1.7e-4, 0.83, 0.011, 0.027, 0.079, 0.063, 301.3, -0.019, 0.61, -0.43])
-}
-
-fn variants() -> [Params; 4] {
-    let base = Params { m_load: 10.0, ..Params::default() };
-    [
-        base,
-        Params { gravity_as_printed: true, ..base },
-        Params { external_torque: true, ..base },
-        Params { exact_kinematics: true, ..base },
-    ]
-}
-
-impl Sparsity {
-    fn compute() -> Sparsity {
-        let y = generic_state();
-        let inputs = generic_inputs();
-        let mut derivative = vec![(vec![], vec![]); N_STATES];
-        let mut outputs = vec![vec![]; N_STATES];
-        let mut input_probes = vec![vec![]; N_INPUTS];
-        let mut parameters: Vec<_> =
-            variables::variables().iter().filter(|v| is_model_parameter(v)).map(|v| (v, vec![])).collect();
-        for p in variants() {
-            let model = VibrationTable::new(p);
-            let jac = model.jacobian(&y, &inputs);
-            let sens = model.input_sensitivity(&y, &inputs);
-            for (i, (states, ins)) in derivative.iter_mut().enumerate() {
-                states.extend((0..N_STATES).filter(|&j| jac[(i, j)] != 0.0));
-                ins.extend((0..N_INPUTS).filter(|&k| sens[(i, k)] != 0.0).map(|k| INPUTS[k]));
-            }
-            let base = model.outputs(&y, &inputs);
-            for (j, probes) in outputs.iter_mut().enumerate() {
-                let mut shifted = y;
-                shifted[j] += 1e-3 * (y[j].abs() + vibtable::simulation::NOMINALS[j]);
-                probes.push((base, model.outputs(&shifted, &inputs)));
-            }
-            for (k, probes) in input_probes.iter_mut().enumerate() {
-                let mut moved = inputs;
-                moved.set(k, inputs.get(k) + 1e-3 * (inputs.get(k).abs() + 1e-3));
-                probes.push((base, model.outputs(&y, &moved)));
-            }
-            for (v, probes) in parameters.iter_mut() {
-                let mut moved = p;
-                match v.binding {
-                    Binding::Param(info) => {
-                        let value = (info.get)(&p);
-                        (info.set)(&mut moved, value + 1e-3 * (value.abs() + 1.0));
-                    }
-                    Binding::GravityAsPrinted => moved.gravity_as_printed = !p.gravity_as_printed,
-                    Binding::ExternalTorque => moved.external_torque = !p.external_torque,
-                    Binding::ExactKinematics => moved.exact_kinematics = !p.exact_kinematics,
-                    _ => unreachable!("not a model parameter"),
-                }
-                probes.push((base, VibrationTable::new(moved).outputs(&y, &inputs)));
-            }
-        }
-        Sparsity { derivative, outputs, input_probes, parameters }
-    }
-
-    /// The model parameters a derived quantity depends on (for <InitialUnknowns>).
-    fn parameters_of(&self, d: Derived) -> Vec<&'static Variable> {
-        let value = |o: &vibtable::model::Outputs| variables::derived_value(d, o, 9.81);
-        self.parameters
-            .iter()
-            .filter(|(_, probes)| probes.iter().any(|(base, moved)| value(base) != value(moved)))
-            .map(|(v, _)| *v)
-            .collect()
-    }
-
-    /// (states, inputs) of a derived quantity: the inputs are its direct feedthrough.
-    fn row(&self, d: Derived) -> (Vec<usize>, Vec<InputId>) {
-        match d {
-            Derived::Accel(k) => self.derivative[idx::X1_DOT + k].clone(),
-            Derived::FluxRate(k) => self.derivative[idx::FLUX_X + k].clone(),
-            _ => {
-                let value = |o: &vibtable::model::Outputs| variables::derived_value(d, o, 9.81);
-                let moves = |probes: &Vec<(vibtable::model::Outputs, vibtable::model::Outputs)>| {
-                    probes.iter().any(|(base, probe)| value(base) != value(probe))
-                };
-                let states = (0..N_STATES).filter(|&j| moves(&self.outputs[j])).collect();
-                let inputs = (0..N_INPUTS).filter(|&k| moves(&self.input_probes[k])).map(|k| INPUTS[k]).collect();
-                (states, inputs)
-            }
-        }
-    }
-}
-
-/// The dependency structure of the variable table, for either version's <ModelStructure>.
-struct Structure<'a> {
-    vars: &'a [Variable],
-    sparsity: Sparsity,
-    /// The derivative variable of each state, in state order.
-    derivatives: Vec<&'a Variable>,
-}
-
-impl<'a> Structure<'a> {
-    fn new(vars: &'a [Variable]) -> Structure<'a> {
-        let derivatives = (0..vibtable::model::N_STATES)
-            .map(|i| {
-                let b = variables::derivative_of_state(i);
-                vars.iter().find(|w| variables::same_binding(&w.binding, &b)).expect("derivative in table")
-            })
-            .collect();
-        Structure { vars, sparsity: Sparsity::compute(), derivatives }
-    }
-
-    fn find(&self, wanted: impl Fn(&Binding) -> bool) -> &'a Variable {
-        self.vars.iter().find(|w| wanted(&w.binding)).expect("variable in table")
-    }
-
-    /// The states and inputs a variable depends on (Model Exchange reads the states,
-    /// Co-Simulation only the inputs of the same lists), without duplicates, in table order.
-    fn knowns(&self, v: &Variable) -> Vec<&'a Variable> {
-        let (states, inputs): (Vec<usize>, Vec<InputId>) = match v.binding {
-            Binding::State(i) => (vec![i], vec![]),
-            Binding::Derived(d) => self.sparsity.row(d),
-            _ => (vec![], vec![]),
-        };
-        let mut out: Vec<&Variable> = states
-            .into_iter()
-            .map(|i| self.find(|b| matches!(b, Binding::State(j) if *j == i)))
-            .chain(inputs.into_iter().map(|id| self.find(|b| matches!(b, Binding::Input(i) if *i == id))))
-            .collect();
-        self.sort(&mut out);
-        out
-    }
-
-    /// Calculated outputs and state derivatives: the unknowns of Initialization Mode.
-    fn initial_unknowns(&self) -> impl Iterator<Item = &'a Variable> + '_ {
-        self.vars.iter().filter(|v| {
-            v.initial == Some(Initial::Calculated)
-                && (v.causality == Causality::Output || self.derivatives.iter().any(|d| std::ptr::eq(*d, *v)))
+/// A companion at each of its model's generic points (`Dynamics::generic_points`), at t = 0.5.
+fn companion_points(kind: Kind) -> Vec<Companion> {
+    let points = kind.model().generic_points().into_iter();
+    points
+        .map(|(values, y)| {
+            let mut c = Companion { values, ..Companion::new(kind) };
+            c.set_states(&y.as_slice()[..c.n_states()]);
+            c.set_time(0.5);
+            c
         })
-    }
+        .collect()
+}
 
-    /// At initialization a calculated output or state derivative depends on the start values of
-    /// the states it reads (initial="exact"), on the inputs it reads and on the model parameters
-    /// that change it: the same sparsity as in Continuous-Time Mode plus the parameters' probes.
-    fn initial_knowns(&self, v: &Variable) -> Vec<&'a Variable> {
-        let Binding::Derived(d) = v.binding else { unreachable!("a calculated unknown is derived") };
-        let mut out = self.knowns(v);
-        out.extend(self.sparsity.parameters_of(d));
-        self.sort(&mut out);
-        out
-    }
+/// One unknown of <ModelStructure> with the knowns it depends on.
+type Unknown<'a> = (&'a Variable, Vec<&'a Variable>);
 
-    fn sort(&self, list: &mut Vec<&'a Variable>) {
-        let position = |v: &Variable| self.vars.iter().position(|w| std::ptr::eq(w, v)).unwrap();
-        list.sort_by_key(|v| position(v));
-        list.dedup_by(|a, b| std::ptr::eq(*a, *b));
-    }
+/// The <ModelStructure> of any model, found by perturbation at `points`: an unknown (a computed
+/// output, a state derivative) depends on a known (a state, an input; at initialization also a
+/// parameter) whose move by 1e-6 of its size (at least 1e-9) changes it at any of the points, or
+/// that `declared` names (a switch's condition: the unknown jumps where the known moves, which
+/// no perturbation finds). Returns the unknowns of Outputs, Derivatives and InitialUnknowns.
+fn model_structure<M: Model>(points: &[M], declared: &[(&str, &[&str])]) -> [Vec<Unknown<'static>>; 3] {
+    let vars = points[0].variables();
+    let derivatives: Vec<&'static Variable> = (0..points[0].n_states())
+        .map(|i| {
+            let b = points[0].derivative_binding(i);
+            vars.iter().find(|v| same_binding(&v.binding, &b)).expect("every state has a derivative variable")
+        })
+        .collect();
+    let value = |m: &M, e: &M::Evaluation, v: &Variable| match v.binding {
+        Binding::State(i) => m.states()[i],
+        b => m.computed(b, e).unwrap_or(0.0),
+    };
+    // For each known, the unknowns (by position in `vars`) it moves at any of the points.
+    let step = |x: f64| 1e-6 * x.abs().max(1e-3);
+    let moved: Vec<Vec<bool>> = vars
+        .iter()
+        .map(|known| {
+            let mut moved = vec![false; vars.len()];
+            for m in points {
+                let mut k = *m;
+                match known.binding {
+                    Binding::State(i) => k.set_state(i, m.states()[i] + step(m.states()[i])),
+                    b if known.ty == VarType::Boolean && m.boolean(b).is_some() => {
+                        k.set_boolean(known, !m.boolean(b).unwrap()).expect("a Boolean parameter")
+                    }
+                    b if m.stored(b).is_some() => {
+                        // Up, or down from an upper bound.
+                        let x = m.stored(b).unwrap();
+                        k.store(known, x + step(x)).or_else(|_| k.store(known, x - step(x))).expect("a probe in range");
+                    }
+                    _ => return moved,
+                }
+                let (e, f) = (m.evaluate(), k.evaluate());
+                for (flag, v) in moved.iter_mut().zip(vars) {
+                    *flag |= value(m, &e, v) != value(&k, &f, v);
+                }
+            }
+            moved
+        })
+        .collect();
+    let knowns_of = |(u, unknown): (usize, &'static Variable), with_parameters: bool| -> Unknown<'static> {
+        if let Binding::State(_) = unknown.binding {
+            return (unknown, vec![unknown]);
+        }
+        let knowns = vars.iter().zip(&moved).filter(|(w, moved)| {
+            let eligible = matches!(w.binding, Binding::State(_))
+                || w.causality == Causality::Input
+                || (with_parameters && w.causality == Causality::Parameter);
+            let listed = declared.iter().any(|(name, ks)| *name == unknown.name && ks.contains(&w.name));
+            eligible && (moved[u] || listed)
+        });
+        (unknown, knowns.map(|(w, _)| w).collect())
+    };
+    let position = |v: &Variable| vars.iter().position(|w| std::ptr::eq(w, v)).unwrap();
+    let is_derivative = |v: &Variable| derivatives.iter().any(|d| std::ptr::eq(*d, v));
+    let indexed = vars.iter().enumerate();
+    [
+        indexed.clone().filter(|(_, v)| v.causality == Causality::Output).map(|u| knowns_of(u, false)).collect(),
+        derivatives.iter().map(|v| knowns_of((position(v), v), false)).collect(),
+        indexed
+            .filter(|(_, v)| {
+                v.initial == Some(Initial::Calculated) && (v.causality == Causality::Output || is_derivative(v))
+            })
+            .map(|u| knowns_of(u, true))
+            .collect(),
+    ]
 }
 
 fn num(v: f64) -> String {
     format!("{v}")
-}
-
-/// Does this variable describe the model (as opposed to the solver)?
-fn is_model_parameter(v: &Variable) -> bool {
-    v.causality == Causality::Parameter
-        && matches!(
-            v.binding,
-            Binding::Param(_) | Binding::GravityAsPrinted | Binding::ExternalTorque | Binding::ExactKinematics
-        )
 }
 
 fn element<'a>(name: &'a str, attrs: &[(&'a str, String)]) -> BytesStart<'a> {
@@ -339,9 +259,6 @@ pub struct RenderOptions<'a> {
     pub generated_at: Option<&'a str>,
 }
 
-/// One unknown of <ModelStructure> with the knowns it depends on.
-type Unknown<'a> = (&'a Variable, Vec<&'a Variable>);
-
 /// Everything either version's writer needs of one model: the vibration table or a companion.
 pub struct Doc<'a> {
     description: &'static str,
@@ -363,137 +280,53 @@ pub struct Doc<'a> {
     table: bool,
 }
 
-/// The vibration table's description.
-fn table_doc() -> Doc<'static> {
-    let vars = variables::variables();
-    let structure = Structure::new(vars);
+/// The description of a model at the points where its structure is probed.
+fn doc_of<M: Model>(
+    points: &[M],
+    description: &'static str,
+    guid: &'static str,
+    experiment: (f64, f64),
+) -> Doc<'static> {
+    let m = &points[0];
+    let vars = m.variables();
+    let declared = match Kind::by_identifier(m.identifier()) {
+        Some(kind) => kind.model().switching_dependencies(),
+        None => &[],
+    };
+    let [outputs, derivatives, initial_unknowns] = model_structure(points, declared);
+    let state = |i: usize| vars.iter().find(|w| matches!(w.binding, Binding::State(j) if j == i)).unwrap();
     let derivative_of = vars
         .iter()
-        .map(|v| {
-            (0..vibtable::model::N_STATES)
-                .find(|&i| variables::same_binding(&variables::derivative_of_state(i), &v.binding))
-                .map(|i| vars.iter().find(|w| matches!(w.binding, Binding::State(j) if j == i)).unwrap())
-        })
+        .map(|v| (0..m.n_states()).find(|&i| same_binding(&m.derivative_binding(i), &v.binding)).map(state))
         .collect();
-    let nominal = vars
-        .iter()
-        .map(|v| if let Binding::State(i) = v.binding { Some(vibtable::simulation::NOMINALS[i]) } else { None })
-        .collect();
-    let outputs = vars.iter().filter(|v| v.causality == Causality::Output).map(|v| (v, structure.knowns(v))).collect();
-    let derivatives = structure.derivatives.iter().map(|v| (*v, structure.knowns(v))).collect();
-    let initial_unknowns = structure.initial_unknowns().map(|v| (v, structure.initial_knowns(v))).collect();
+    let nominal =
+        vars.iter().map(|v| if let Binding::State(i) = v.binding { Some(m.nominals()[i]) } else { None }).collect();
     Doc {
-        description: "Eccentric-pendulum vibration table (Lanets et al. 2020): 5-DOF mechanics, induction motor, \
-             built-in Rosenbrock stepper",
-        guid: variables::guid(),
+        description,
+        guid,
         vars,
         derivative_of,
         nominal,
         outputs,
         derivatives,
         initial_unknowns,
-        experiment: (2.0, vibtable::simulation::DEFAULT_TOLERANCE, 0.001),
-        time: variables::FMI3_TIME.clone(),
-        table: true,
+        experiment: (experiment.0, m.default_tolerance(), experiment.1),
+        time: m.time_variable().clone(),
+        table: Kind::by_identifier(m.identifier()).is_none(),
     }
 }
 
-/// A companion's description. Its <ModelStructure> is found by perturbation at the model's
-/// generic point (`Model::generic_point`): an unknown depends on a known whose move by 1e-6 of
-/// its size (at least 1e-9) changes it.
+/// The vibration table's description.
+fn table_doc() -> Doc<'static> {
+    let description = "Eccentric-pendulum vibration table (Lanets et al. 2020): 5-DOF mechanics, induction motor, \
+                       built-in Rosenbrock stepper";
+    doc_of(&table_points(), description, variables::guid(), (2.0, 0.001))
+}
+
+/// A companion's description.
 fn component_doc(kind: Kind) -> Doc<'static> {
     let model = kind.model();
-    let vars = kind.variables();
-    let points = model.generic_points();
-    let n = model.states().len();
-    // The unknowns' values at a point: every state derivative, then every computed output.
-    let evaluate = |v: &companions::Values, y: &companions::CState| -> Vec<f64> {
-        let d = model.derivatives(v, y);
-        let o = model.output_values(0.5, v, y);
-        d.iter().take(n).chain(o.iter().take(model.outputs().len())).copied().collect()
-    };
-    let shifted = |x: f64| x + 1e-6 * x.abs().max(1e-3);
-    // For each known variable (a state, an input or a parameter), the unknowns it moves at any
-    // of the points.
-    let moved_by = |known: &Variable| -> Vec<bool> {
-        let mut moved = vec![false; n + model.outputs().len()];
-        for (values, y) in &points {
-            let base = evaluate(values, y);
-            let (mut v, mut z) = (*values, *y);
-            match known.binding {
-                Binding::State(i) => z[i] = shifted(z[i]),
-                Binding::ComponentInput(k) => v.u[k] = shifted(v.u[k]),
-                Binding::ComponentParam(k) => v.p[k] = shifted(v.p[k]),
-                _ => return moved,
-            }
-            for (m, (a, b)) in moved.iter_mut().zip(evaluate(&v, &z).iter().zip(&base)) {
-                *m |= a != b;
-            }
-        }
-        moved
-    };
-    let declared = |unknown: &Variable, known: &Variable| {
-        model.switching_dependencies().iter().any(|(u, ks)| *u == unknown.name && ks.contains(&known.name))
-    };
-    let row = |binding: &Binding| match binding {
-        Binding::ComponentDerivative(i) => Some(*i),
-        Binding::ComponentOutput(k) => Some(n + k),
-        _ => None,
-    };
-    // Every known's probes once, by position in the table.
-    let moved: Vec<Vec<bool>> = vars.iter().map(moved_by).collect();
-    let knowns_of = |v: &'static Variable, with_parameters: bool| -> Vec<&'static Variable> {
-        match (v.binding, row(&v.binding)) {
-            (Binding::State(_), _) => vec![v],
-            (_, Some(r)) => vars
-                .iter()
-                .zip(&moved)
-                .filter(|(w, moved)| {
-                    let eligible = match w.binding {
-                        Binding::State(_) | Binding::ComponentInput(_) => true,
-                        Binding::ComponentParam(_) => with_parameters,
-                        _ => false,
-                    };
-                    eligible && (moved[r] || declared(v, w))
-                })
-                .map(|(w, _)| w)
-                .collect(),
-            _ => vec![],
-        }
-    };
-    let derivative_of = vars
-        .iter()
-        .map(|v| if let Binding::ComponentDerivative(i) = v.binding { Some(&vars[i]) } else { None })
-        .collect();
-    let nominal = vars
-        .iter()
-        .map(|v| if let Binding::State(i) = v.binding { Some(model.states()[i].nominal) } else { None })
-        .collect();
-    let outputs = vars.iter().filter(|v| v.causality == Causality::Output).map(|v| (v, knowns_of(v, false))).collect();
-    let derivatives: Vec<Unknown> = vars
-        .iter()
-        .filter(|v| matches!(v.binding, Binding::ComponentDerivative(_)))
-        .map(|v| (v, knowns_of(v, false)))
-        .collect();
-    let initial_unknowns = vars
-        .iter()
-        .filter(|v| v.initial == Some(Initial::Calculated) && row(&v.binding).is_some())
-        .map(|v| (v, knowns_of(v, true)))
-        .collect();
-    let (stop, step) = model.default_experiment();
-    Doc {
-        description: model.description(),
-        guid: kind.guid(),
-        vars,
-        derivative_of,
-        nominal,
-        outputs,
-        derivatives,
-        initial_unknowns,
-        experiment: (stop, companions::DEFAULT_TOLERANCE, step),
-        time: Variable { vr: kind.time_vr(), ..variables::FMI3_TIME.clone() },
-        table: false,
-    }
+    doc_of(&companion_points(kind), model.description(), kind.guid(), model.default_experiment())
 }
 
 /// A new document with the root element open: the attributes both versions share, then the

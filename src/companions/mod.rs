@@ -504,6 +504,9 @@ impl Model for Companion {
     fn state_name(&self, i: usize) -> &'static str {
         self.dynamics().states()[i].quantity.name
     }
+    fn derivative_binding(&self, i: usize) -> Binding {
+        Binding::ComponentDerivative(i)
+    }
     fn nominals(&self) -> &[f64] {
         &table(self.kind).nominals
     }

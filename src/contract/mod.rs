@@ -83,6 +83,8 @@ pub trait Model: Copy + PartialEq + std::fmt::Debug + 'static {
     /// One state (a start value, or FMI 3.0's SetFloat64 of a state in Model Exchange).
     fn set_state(&mut self, i: usize, value: f64);
     fn state_name(&self, i: usize) -> &'static str;
+    /// The binding of the variable that holds the time derivative of state i.
+    fn derivative_binding(&self, i: usize) -> Binding;
     fn nominals(&self) -> &[f64];
     /// dx/dt at the current point into `dx`; entries past `n_states()` are zero. A fixed-size
     /// array, so that Model Exchange's per-evaluation path fills, checks and copies it without

@@ -232,6 +232,7 @@ pub fn same_binding(a: &Binding, b: &Binding) -> bool {
         (Binding::State(i), Binding::State(j)) => i == j,
         (Binding::Derived(x), Binding::Derived(y)) => x == y,
         (Binding::Input(x), Binding::Input(y)) => x == y,
+        (Binding::ComponentDerivative(i), Binding::ComponentDerivative(j)) => i == j,
         _ => false,
     }
 }

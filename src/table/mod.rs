@@ -79,6 +79,9 @@ impl Model for Table {
     fn state_name(&self, i: usize) -> &'static str {
         STATE_NAMES[i]
     }
+    fn derivative_binding(&self, i: usize) -> Binding {
+        variables::derivative_of_state(i)
+    }
     fn nominals(&self) -> &[f64] {
         &NOMINALS
     }
