@@ -14,7 +14,7 @@ pub mod converter;
 pub mod drive;
 pub mod foundation;
 
-use crate::contract::variables::{guid_of, time_variable, Binding, Causality, Initial, VarType, Variability, Variable};
+use crate::contract::variables::{guid_of, time_variable, Binding, Builder, Causality, VarType, Variability, Variable};
 use crate::contract::{Model, Seeds, StepFailure, StepperWork};
 use crate::solver::{tableau, FullLu, OdeSystem, Rosenbrock, Stepper, Tolerances};
 use nalgebra::{SMatrix, SVector};
@@ -242,89 +242,34 @@ fn table(kind: Kind) -> &'static Table {
 /// parameters, then `tolerance`; value references 1, 2, ... in this order (the 1-based
 /// positions, as for the table since 0.2.0).
 fn build_variables(model: &dyn Dynamics) -> Vec<Variable> {
-    let mut vars = vec![];
-    let mut push = |name: &'static str,
-                    causality: Causality,
-                    variability: Variability,
-                    initial: Option<Initial>,
-                    binding: Binding,
-                    q: (&'static str, &'static str, Option<f64>, Option<f64>, Option<f64>)| {
-        let (unit, description, start, min, max) = q;
-        let vr = vars.len() as u32 + 1;
-        let real =
-            Variable::new(name, vr, VarType::Real, causality, variability, initial, binding, unit, description, start);
-        vars.push(Variable { min, max, ..real });
-    };
+    use Causality::*;
+    let mut b = Builder::default();
     for (i, s) in model.states().iter().enumerate() {
         let q = s.quantity;
-        let causality = if s.output { Causality::Output } else { Causality::Local };
-        push(
-            q.name,
-            causality,
-            Variability::Continuous,
-            Some(Initial::Exact),
-            Binding::State(i),
-            (q.unit, q.description, Some(q.start), q.min, q.max),
-        );
+        let causality = if s.output { Output } else { Local };
+        b.state(q.name, i, causality, q.unit, q.description, q.start).within(q.min, q.max);
     }
     for (k, q) in model.outputs().iter().enumerate() {
-        push(
-            q.name,
-            Causality::Output,
-            Variability::Continuous,
-            Some(Initial::Calculated),
-            Binding::ComponentOutput(k),
-            (q.unit, q.description, None, q.min, q.max),
-        );
+        b.computed(q.name, Binding::ComponentOutput(k), Output, q.unit, q.description).within(q.min, q.max);
     }
     for (i, s) in model.states().iter().enumerate() {
         let name: &'static str = Box::leak(format!("der_{}", s.quantity.name).into_boxed_str());
         let description: &'static str = Box::leak(format!("Time derivative of {}", s.quantity.name).into_boxed_str());
-        push(
-            name,
-            Causality::Local,
-            Variability::Continuous,
-            Some(Initial::Calculated),
-            Binding::ComponentDerivative(i),
-            (s.rate_unit, description, None, None, None),
-        );
+        b.computed(name, Binding::ComponentDerivative(i), Local, s.rate_unit, description);
     }
     for (k, q) in model.inputs().iter().enumerate() {
-        push(
-            q.name,
-            Causality::Input,
-            Variability::Continuous,
-            None,
-            Binding::ComponentInput(k),
-            (q.unit, q.description, Some(q.start), q.min, q.max),
-        );
+        b.input(q.name, Binding::ComponentInput(k), q.unit, q.description, q.start).within(q.min, q.max);
     }
+    let (real, fixed) = (VarType::Real, Variability::Fixed);
     for (k, q) in model.parameters().iter().enumerate() {
-        push(
-            q.name,
-            Causality::Parameter,
-            Variability::Fixed,
-            Some(Initial::Exact),
-            Binding::ComponentParam(k),
-            (q.unit, q.description, Some(q.start), q.min, q.max),
-        );
+        let binding = Binding::ComponentParam(k);
+        b.parameter(q.name, real, fixed, binding, q.unit, q.description, q.start).within(q.min, q.max);
     }
     let (lo, hi) = crate::simulation::TOLERANCE_RANGE;
-    push(
-        "tolerance",
-        Causality::Parameter,
-        Variability::Fixed,
-        Some(Initial::Exact),
-        Binding::Tolerance,
-        (
-            "1",
-            "Relative tolerance of the built-in Rodas5P stepper, used when the master defines none",
-            Some(DEFAULT_TOLERANCE),
-            Some(lo),
-            Some(hi),
-        ),
-    );
-    vars
+    let description = "Relative tolerance of the built-in Rodas5P stepper, used when the master defines none";
+    b.parameter("tolerance", real, fixed, Binding::Tolerance, "1", description, DEFAULT_TOLERANCE)
+        .within(Some(lo), Some(hi));
+    b.vars
 }
 
 /// The start values of a model's parameters and inputs.

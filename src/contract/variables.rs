@@ -168,13 +168,20 @@ pub struct Variable {
     pub max: Option<f64>,
 }
 
-impl Variable {
-    /// A variable of the interface, without bounds (a model sets `min` and `max` where it has
-    /// them): the one constructor every model's variable table uses.
+/// The one builder of a model's variable table (the table's and every companion's): each
+/// variable takes the next value reference, its 1-based position, which is also its position in
+/// both XMLs' ModelVariables (since release 0.2.0; tests/value_references-0.2.0.csv pins them).
+#[derive(Default)]
+pub struct Builder {
+    pub vars: Vec<Variable>,
+}
+
+impl Builder {
+    /// Any variable, without bounds (set `min` and `max` on the answer, or [`Variable::within`]).
     #[allow(clippy::too_many_arguments)]
-    pub fn new(
+    pub fn push(
+        &mut self,
         name: &'static str,
-        vr: u32,
         ty: VarType,
         causality: Causality,
         variability: Variability,
@@ -183,21 +190,75 @@ impl Variable {
         unit: &'static str,
         description: &'static str,
         start: Option<f64>,
-    ) -> Variable {
-        Variable {
-            name,
-            vr,
-            ty,
-            causality,
-            variability,
-            initial,
-            binding,
-            unit,
-            description,
-            start,
-            min: None,
-            max: None,
-        }
+    ) -> &mut Variable {
+        let vr = self.vars.len() as u32 + 1;
+        let (min, max) = (None, None);
+        let v = Variable { name, vr, ty, causality, variability, initial, binding, unit, description, start, min, max };
+        self.vars.push(v);
+        self.vars.last_mut().unwrap()
+    }
+
+    /// A continuous state (an output or a local): its start value is the initial condition.
+    pub fn state(
+        &mut self,
+        name: &'static str,
+        i: usize,
+        causality: Causality,
+        unit: &'static str,
+        description: &'static str,
+        start: f64,
+    ) -> &mut Variable {
+        let (real, cont, exact) = (VarType::Real, Variability::Continuous, Some(Initial::Exact));
+        self.push(name, real, causality, cont, exact, Binding::State(i), unit, description, Some(start))
+    }
+
+    /// A Real the model computes (an output, a local, a state derivative).
+    pub fn computed(
+        &mut self,
+        name: &'static str,
+        binding: Binding,
+        causality: Causality,
+        unit: &'static str,
+        description: &'static str,
+    ) -> &mut Variable {
+        let (real, cont, calculated) = (VarType::Real, Variability::Continuous, Some(Initial::Calculated));
+        self.push(name, real, causality, cont, calculated, binding, unit, description, None)
+    }
+
+    /// A continuous Real input.
+    pub fn input(
+        &mut self,
+        name: &'static str,
+        binding: Binding,
+        unit: &'static str,
+        description: &'static str,
+        start: f64,
+    ) -> &mut Variable {
+        let (real, cont) = (VarType::Real, Variability::Continuous);
+        self.push(name, real, Causality::Input, cont, None, binding, unit, description, Some(start))
+    }
+
+    /// A parameter with its start value.
+    #[allow(clippy::too_many_arguments)]
+    pub fn parameter(
+        &mut self,
+        name: &'static str,
+        ty: VarType,
+        variability: Variability,
+        binding: Binding,
+        unit: &'static str,
+        description: &'static str,
+        start: f64,
+    ) -> &mut Variable {
+        let exact = Some(Initial::Exact);
+        self.push(name, ty, Causality::Parameter, variability, exact, binding, unit, description, Some(start))
+    }
+}
+
+impl Variable {
+    /// Its admissible range.
+    pub fn within(&mut self, min: Option<f64>, max: Option<f64>) {
+        (self.min, self.max) = (min, max);
     }
 
     /// Is it a count that needs 64 bits without sign (the stepper's counters), rather than an
