@@ -344,6 +344,31 @@ pub fn null_argument<T>(name: &str) -> Answer<T> {
     refuse(format!("argument {name} is a null pointer"))
 }
 
+/// Refuse a null pointer given for argument `name`.
+pub fn non_null<T>(ptr: *const T, name: &str) -> Answer {
+    if ptr.is_null() {
+        null_argument(name)
+    } else {
+        Ok(())
+    }
+}
+
+/// The argument `name` as a slice of `n` elements, or the refusal that names it as null.
+///
+/// # Safety
+/// As for [`slice`].
+pub unsafe fn arg<'a, T>(ptr: *const T, n: usize, name: &str) -> Answer<&'a [T]> {
+    // SAFETY: the caller's contract.
+    unsafe { slice(ptr, n) }.map_or_else(|| null_argument(name), Ok)
+}
+
+/// # Safety
+/// As for [`slice_mut`].
+pub unsafe fn arg_mut<'a, T>(ptr: *mut T, n: usize, name: &str) -> Answer<&'a mut [T]> {
+    // SAFETY: the caller's contract.
+    unsafe { slice_mut(ptr, n) }.map_or_else(|| null_argument(name), Ok)
+}
+
 /// # Safety
 /// `s` is null or a NUL-terminated string.
 pub unsafe fn string(s: *const c_char) -> Option<String> {
@@ -366,9 +391,7 @@ pub fn c_string(s: &str) -> CString {
 /// `categories` points to `n` entries when not null, each null or a C string.
 pub unsafe fn categories(categories: *const *const c_char, n: usize) -> Answer<Vec<String>> {
     // SAFETY: n entries by the standard's contract.
-    let Some(list) = (unsafe { slice(categories, n) }) else {
-        return null_argument("categories");
-    };
+    let list = unsafe { arg(categories, n, "categories") }?;
     let mut names = vec![];
     for &p in list {
         // SAFETY: each entry null or a C string.
@@ -416,9 +439,7 @@ fn states_registry<R>(f: impl FnOnce(&mut StateRegistry) -> R) -> R {
 
 /// The state behind a live handle.
 fn saved(handle: *mut c_void) -> Answer<Saved> {
-    if handle.is_null() {
-        return null_argument("FMUState");
-    }
+    non_null(handle, "FMUState")?;
     states_registry(|r| r.live.get(&(handle as usize)).map(|(_, snap)| **snap))
         .map_or_else(|| refuse("FMUState is not a live state of this FMU (freed, or not made by it)"), Ok)
 }
@@ -504,9 +525,7 @@ fn own_handle<M: Saves>(inst: &Instance<M>, owner: Handle, handle: usize, functi
 /// # Safety
 /// `slot` is null, a state handle, or points to a state slot.
 pub unsafe fn get_state<M: Saves>(c: Handle, inst: &Instance<M>, slot: *mut *mut c_void, function: &str) -> Answer {
-    if slot.is_null() {
-        return null_argument("FMUState");
-    }
+    non_null(slot, "FMUState")?;
     // SAFETY: non-null, by the caller's contract.
     unsafe { store_in_slot(c, inst, slot, inst.save(), function) }
 }
@@ -547,9 +566,7 @@ pub fn set_state<M: Saves>(inst: &mut Instance<M>, handle: *mut c_void, admit: i
 /// # Safety
 /// `slot` is null, a state handle, or points to a state slot.
 pub unsafe fn free_state<M: Saves>(c: Handle, inst: &Instance<M>, slot: *mut *mut c_void, function: &str) -> Answer {
-    if slot.is_null() {
-        return null_argument("FMUState");
-    }
+    non_null(slot, "FMUState")?;
     // SAFETY: non-null, by the caller's contract.
     let slot = match unsafe { self::slot(slot) } {
         Slot::Address(slot) => slot,
@@ -581,9 +598,7 @@ pub unsafe fn free_state<M: Saves>(c: Handle, inst: &Instance<M>, slot: *mut *mu
 /// # Safety
 /// `size` is null or points to a writable size.
 pub unsafe fn serialized_size(handle: *mut c_void, size: *mut usize) -> Answer {
-    if size.is_null() {
-        return null_argument("size");
-    }
+    non_null(size, "size")?;
     let snapshot = saved(handle)?;
     // SAFETY: non-null pointer to the importer's variable.
     unsafe { *size = snapshot.to_bytes().len() };
@@ -600,9 +615,7 @@ pub unsafe fn serialize_state(handle: *mut c_void, bytes: *mut u8, size: usize, 
         return refuse(format!("size = {size}, but the serialized state has {} bytes ({size_function})", data.len()));
     }
     // SAFETY: size bytes, by the standard's contract.
-    let Some(out) = (unsafe { slice_mut(bytes, size) }) else {
-        return null_argument("serializedState");
-    };
+    let out = unsafe { arg_mut(bytes, size, "serializedState") }?;
     out.copy_from_slice(&data);
     Ok(())
 }
@@ -620,13 +633,9 @@ pub unsafe fn deserialize_state<M: Saves>(
     slot: *mut *mut c_void,
     function: &str,
 ) -> Answer {
-    if slot.is_null() {
-        return null_argument("FMUState");
-    }
+    non_null(slot, "FMUState")?;
     // SAFETY: size bytes, by the standard's contract.
-    let Some(data) = (unsafe { slice(bytes, size) }) else {
-        return null_argument("serializedState");
-    };
+    let data = unsafe { arg(bytes, size, "serializedState") }?;
     let snapshot = inst.deserialize(data)?;
     // SAFETY: non-null, by the caller's contract.
     unsafe { store_in_slot(c, inst, slot, snapshot, function) }

@@ -6,7 +6,7 @@
 
 use super::types::*;
 use super::{with_instance, with_instance_checked_first};
-use crate::boundary::{self, null_argument, slice, slice_mut, string, Shown};
+use crate::boundary::{self, arg, arg_mut, non_null, null_argument, slice, slice_mut, string, Shown};
 use crate::instance::{refuse, states, Answer, Core, LogSink, Refusal, Status};
 use std::ffi::{c_char, c_int};
 
@@ -235,12 +235,8 @@ macro_rules! getter {
                 format_args!("vr = {}, nvr = {nvr}", Shown(unsafe { slice(vr, nvr) })),
                 |inst| {
                     // SAFETY: nvr elements each, by the standard's contract.
-                    let Some(vrs) = (unsafe { slice(vr, nvr) }) else {
-                        return null_argument("vr");
-                    };
-                    let Some(values) = (unsafe { slice_mut(value, nvr) }) else {
-                        return null_argument("value");
-                    };
+                    let vrs = unsafe { arg(vr, nvr, "vr") }?;
+                    let values = unsafe { arg_mut(value, nvr, "value") }?;
                     inst.$method(vrs, values)
                 },
             )
@@ -266,12 +262,8 @@ macro_rules! setter {
                 Shown(unsafe { slice(value, nvr) })
             );
             with_instance!(c, stringify!($fname), $mask, args, |inst| {
-                let Some(vrs) = (unsafe { slice(vr, nvr) }) else {
-                    return null_argument("vr");
-                };
-                let Some(values) = (unsafe { slice(value, nvr) }) else {
-                    return null_argument("value");
-                };
+                let vrs = unsafe { arg(vr, nvr, "vr") }?;
+                let values = unsafe { arg(value, nvr, "value") }?;
                 inst.$method(vrs, values)
             })
         }
@@ -433,10 +425,10 @@ pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
     );
     with_instance!(c, "fmi2GetDirectionalDerivative", masks::DIRECTIONAL_DERIVATIVE, args, |inst| {
         // SAFETY: the counts given, by the standard's contract.
-        let Some(unknowns) = (unsafe { slice(unknown, n_unknown) }) else { return null_argument("vUnknown_ref") };
-        let Some(knowns) = (unsafe { slice(known, n_known) }) else { return null_argument("vKnown_ref") };
-        let Some(seed) = (unsafe { slice(dv_known, n_known) }) else { return null_argument("dvKnown") };
-        let Some(out) = (unsafe { slice_mut(dv_unknown, n_unknown) }) else { return null_argument("dvUnknown") };
+        let unknowns = unsafe { arg(unknown, n_unknown, "vUnknown_ref") }?;
+        let knowns = unsafe { arg(known, n_known, "vKnown_ref") }?;
+        let seed = unsafe { arg(dv_known, n_known, "dvKnown") }?;
+        let out = unsafe { arg_mut(dv_unknown, n_unknown, "dvUnknown") }?;
         inst.directional_derivative(unknowns, knowns, seed, out)
     })
 }
@@ -469,9 +461,7 @@ pub extern "C" fn fmi2EnterEventMode(c: Fmi2Component) -> Fmi2Status {
 #[no_mangle]
 pub unsafe extern "C" fn fmi2NewDiscreteStates(c: Fmi2Component, info: *mut Fmi2EventInfo) -> Fmi2Status {
     with_instance!(c, "fmi2NewDiscreteStates", masks::NEW_DISCRETE_STATES, format_args!(""), |_| {
-        if info.is_null() {
-            return null_argument("fmi2eventInfo");
-        }
+        non_null(info, "fmi2eventInfo")?;
         // SAFETY: non-null pointer to the importer's struct.
         unsafe {
             *info = Fmi2EventInfo {
@@ -541,7 +531,7 @@ macro_rules! state_vector {
             let args = format_args!("nx = {nx}, {} = {}", $arg, handed_in($input, x as *const Fmi2Real, nx));
             with_instance_checked_first!(c, stringify!($fname), $mask, args, |inst| {
                 // SAFETY: nx elements, by the standard's contract.
-                let Some(v) = (unsafe { $slice(x, nx) }) else { return null_argument($arg) };
+                let v = unsafe { $slice(x, nx, $arg) }?;
                 inst.$method(v)
             })
         }
@@ -552,7 +542,7 @@ state_vector!(
     fmi2SetContinuousStates,
     masks::SET_CONTINUOUS_STATES,
     *const Fmi2Real,
-    slice,
+    arg,
     set_continuous_states,
     "x",
     true
@@ -561,7 +551,7 @@ state_vector!(
     fmi2GetContinuousStates,
     masks::GET_CONTINUOUS_STATES,
     *mut Fmi2Real,
-    slice_mut,
+    arg_mut,
     get_continuous_states,
     "x",
     false
@@ -570,7 +560,7 @@ state_vector!(
     fmi2GetDerivatives,
     masks::GET_DERIVATIVES,
     *mut Fmi2Real,
-    slice_mut,
+    arg_mut,
     get_derivatives,
     "derivatives",
     false
@@ -579,7 +569,7 @@ state_vector!(
     fmi2GetNominalsOfContinuousStates,
     masks::GET_NOMINALS,
     *mut Fmi2Real,
-    slice_mut,
+    arg_mut,
     get_nominals,
     "x_nominal",
     false
@@ -623,15 +613,9 @@ pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
     );
     with_instance!(c, "fmi2SetRealInputDerivatives", masks::SET_REAL_INPUT_DERIVATIVES, args, |inst| {
         // SAFETY: nvr elements each, by the standard's contract.
-        let Some(vrs) = (unsafe { slice(vr, nvr) }) else {
-            return null_argument("vr");
-        };
-        let Some(orders) = (unsafe { slice(order, nvr) }) else {
-            return null_argument("order");
-        };
-        let Some(values) = (unsafe { slice(value, nvr) }) else {
-            return null_argument("value");
-        };
+        let vrs = unsafe { arg(vr, nvr, "vr") }?;
+        let orders = unsafe { arg(order, nvr, "order") }?;
+        let values = unsafe { arg(value, nvr, "value") }?;
         inst.set_input_derivatives(vrs, orders, values)
     })
 }
@@ -650,15 +634,9 @@ pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
         format_args!("vr = {}, order = {}", Shown(unsafe { slice(vr, nvr) }), Shown(unsafe { slice(order, nvr) }));
     with_instance!(c, "fmi2GetRealOutputDerivatives", masks::GET_REAL_OUTPUT_DERIVATIVES, args, |inst| {
         // SAFETY: nvr elements each, by the standard's contract.
-        let Some(vrs) = (unsafe { slice(vr, nvr) }) else {
-            return null_argument("vr");
-        };
-        let Some(orders) = (unsafe { slice(order, nvr) }) else {
-            return null_argument("order");
-        };
-        let Some(values) = (unsafe { slice_mut(value, nvr) }) else {
-            return null_argument("value");
-        };
+        let vrs = unsafe { arg(vr, nvr, "vr") }?;
+        let orders = unsafe { arg(order, nvr, "order") }?;
+        let values = unsafe { arg_mut(value, nvr, "value") }?;
         inst.get_output_derivatives(vrs, orders, values)
     })
 }
@@ -702,9 +680,7 @@ fn not_available<T>(kind: c_int) -> Answer<T> {
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetStatus(c: Fmi2Component, kind: c_int, value: *mut c_int) -> Fmi2Status {
     with_instance!(c, "fmi2GetStatus", masks::GET_STATUS, format_args!("s = {kind}"), |_| {
-        if value.is_null() {
-            return null_argument("value");
-        }
+        non_null(value, "value")?;
         not_available(kind)
     })
 }
@@ -714,9 +690,7 @@ pub unsafe extern "C" fn fmi2GetStatus(c: Fmi2Component, kind: c_int, value: *mu
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetRealStatus(c: Fmi2Component, kind: c_int, value: *mut Fmi2Real) -> Fmi2Status {
     with_instance!(c, "fmi2GetRealStatus", masks::GET_STATUS, format_args!("s = {kind}"), |inst| {
-        if value.is_null() {
-            return null_argument("value");
-        }
+        non_null(value, "value")?;
         if kind == FMI2_LAST_SUCCESSFUL_TIME {
             // SAFETY: non-null pointer to the importer's variable.
             unsafe { *value = inst.last_successful_time() };
@@ -732,9 +706,7 @@ pub unsafe extern "C" fn fmi2GetRealStatus(c: Fmi2Component, kind: c_int, value:
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetIntegerStatus(c: Fmi2Component, kind: c_int, value: *mut Fmi2Integer) -> Fmi2Status {
     with_instance!(c, "fmi2GetIntegerStatus", masks::GET_STATUS, format_args!("s = {kind}"), |_| {
-        if value.is_null() {
-            return null_argument("value");
-        }
+        non_null(value, "value")?;
         not_available(kind)
     })
 }
@@ -744,9 +716,7 @@ pub unsafe extern "C" fn fmi2GetIntegerStatus(c: Fmi2Component, kind: c_int, val
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetBooleanStatus(c: Fmi2Component, kind: c_int, value: *mut Fmi2Boolean) -> Fmi2Status {
     with_instance!(c, "fmi2GetBooleanStatus", masks::GET_STATUS, format_args!("s = {kind}"), |inst| {
-        if value.is_null() {
-            return null_argument("value");
-        }
+        non_null(value, "value")?;
         if kind == FMI2_TERMINATED {
             // SAFETY: non-null pointer to the importer's variable.
             unsafe { *value = if inst.now.terminate_requested { FMI2_TRUE } else { FMI2_FALSE } };
@@ -762,9 +732,7 @@ pub unsafe extern "C" fn fmi2GetBooleanStatus(c: Fmi2Component, kind: c_int, val
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetStringStatus(c: Fmi2Component, kind: c_int, value: *mut Fmi2String) -> Fmi2Status {
     with_instance!(c, "fmi2GetStringStatus", masks::GET_STATUS, format_args!("s = {kind}"), |_| {
-        if value.is_null() {
-            return null_argument("value");
-        }
+        non_null(value, "value")?;
         not_available(kind)
     })
 }

@@ -9,7 +9,7 @@
 
 use super::types::*;
 use super::{with_instance, with_instance_checked_first};
-use crate::boundary::{self, null_argument, slice, slice_mut, string, Handle, Shown};
+use crate::boundary::{self, arg, arg_mut, non_null, null_argument, slice, slice_mut, string, Handle, Shown};
 use crate::instance::{refuse, states, Answer, Core, LogSink, Status};
 use std::ffi::{c_char, c_int};
 
@@ -356,12 +356,8 @@ macro_rules! getter {
             );
             with_instance_checked_first!(instance, stringify!($fname), masks::GET_VALUES, args, |inst| {
                 scalars(n_value_references, n_values)?;
-                let Some(vrs) = (unsafe { slice(value_references, n_value_references) }) else {
-                    return null_argument("valueReferences");
-                };
-                let Some(values) = (unsafe { slice_mut(values, n_values) }) else {
-                    return null_argument("values");
-                };
+                let vrs = unsafe { arg(value_references, n_value_references, "valueReferences") }?;
+                let values = unsafe { arg_mut(values, n_values, "values") }?;
                 inst.$method(vrs, values)
             })
         }
@@ -389,12 +385,8 @@ macro_rules! setter {
             );
             with_instance!(instance, stringify!($fname), $mask, args, |inst| {
                 scalars(n_value_references, n_values)?;
-                let Some(vrs) = (unsafe { slice(value_references, n_value_references) }) else {
-                    return null_argument("valueReferences");
-                };
-                let Some(values) = (unsafe { slice(values, n_values) }) else {
-                    return null_argument("values");
-                };
+                let vrs = unsafe { arg(value_references, n_value_references, "valueReferences") }?;
+                let values = unsafe { arg(values, n_values, "values") }?;
                 inst.$method(vrs, values)
             })
         }
@@ -717,10 +709,10 @@ unsafe fn derivative_arguments<'a>(
         ));
     }
     // SAFETY: the counts given, by the standard's contract.
-    let Some(u) = (unsafe { slice(unknowns, n_unknowns) }) else { return null_argument("unknowns") };
-    let Some(k) = (unsafe { slice(knowns, n_knowns) }) else { return null_argument("knowns") };
-    let Some(s) = (unsafe { slice(seed, n_seed) }) else { return null_argument("seed") };
-    let Some(out) = (unsafe { slice_mut(sensitivity, n_sensitivity) }) else { return null_argument("sensitivity") };
+    let u = unsafe { arg(unknowns, n_unknowns, "unknowns") }?;
+    let k = unsafe { arg(knowns, n_knowns, "knowns") }?;
+    let s = unsafe { arg(seed, n_seed, "seed") }?;
+    let out = unsafe { arg_mut(sensitivity, n_sensitivity, "sensitivity") }?;
     Ok((u, k, s, out))
 }
 
@@ -803,9 +795,7 @@ pub unsafe extern "C" fn fmi3UpdateDiscreteStates(
     next_event_time: *mut Fmi3Float64,
 ) -> Fmi3Status {
     with_instance!(instance, "fmi3UpdateDiscreteStates", masks::UPDATE_DISCRETE_STATES, format_args!(""), |_| {
-        if next_event_time.is_null() {
-            return null_argument("nextEventTime");
-        }
+        non_null(next_event_time, "nextEventTime")?;
         // SAFETY: checked for null; the importer's variables.
         unsafe {
             clear_flags(&[
@@ -861,7 +851,7 @@ macro_rules! state_vector {
         pub unsafe extern "C" fn $fname(instance: Fmi3Instance, x: $ptr, n: usize) -> Fmi3Status {
             with_instance_checked_first!(instance, stringify!($fname), $mask, format_args!("n = {n}"), |inst| {
                 // SAFETY: n elements, by the standard's contract.
-                let Some(v) = (unsafe { $slice(x, n) }) else { return null_argument($arg) };
+                let v = unsafe { $slice(x, n, $arg) }?;
                 inst.$method(v)
             })
         }
@@ -872,7 +862,7 @@ state_vector!(
     fmi3SetContinuousStates,
     masks::SET_CONTINUOUS_STATES,
     *const f64,
-    slice,
+    arg,
     set_continuous_states,
     "continuousStates"
 );
@@ -880,7 +870,7 @@ state_vector!(
     fmi3GetContinuousStates,
     masks::GET_CONTINUOUS,
     *mut f64,
-    slice_mut,
+    arg_mut,
     get_continuous_states,
     "continuousStates"
 );
@@ -888,11 +878,11 @@ state_vector!(
     fmi3GetContinuousStateDerivatives,
     masks::GET_CONTINUOUS,
     *mut f64,
-    slice_mut,
+    arg_mut,
     get_derivatives,
     "derivatives"
 );
-state_vector!(fmi3GetNominalsOfContinuousStates, masks::GET_NOMINALS, *mut f64, slice_mut, get_nominals, "nominals");
+state_vector!(fmi3GetNominalsOfContinuousStates, masks::GET_NOMINALS, *mut f64, arg_mut, get_nominals, "nominals");
 
 /// The model has no event indicators.
 ///
@@ -917,9 +907,7 @@ pub unsafe extern "C" fn fmi3GetEventIndicators(instance: Fmi3Instance, indicato
 unsafe fn number(instance: Handle, function: &str, out: *mut usize, states: bool) -> Fmi3Status {
     with_instance!(instance, function, masks::GET_NUMBER_OF, format_args!(""), |inst| {
         let value = if states { inst.n_states() } else { 0 };
-        if out.is_null() {
-            return null_argument("n");
-        }
+        non_null(out, "n")?;
         // SAFETY: non-null pointer to the importer's variable.
         unsafe { *out = value };
         Ok(())
@@ -973,11 +961,9 @@ pub unsafe extern "C" fn fmi3GetOutputDerivatives(
     );
     with_instance!(instance, "fmi3GetOutputDerivatives", masks::GET_OUTPUT_DERIVATIVES, args, |inst| {
         scalars(n_value_references, n_values)?;
-        let Some(vrs) = (unsafe { slice(value_references, n_value_references) }) else {
-            return null_argument("valueReferences");
-        };
-        let Some(orders) = (unsafe { slice(orders, n_value_references) }) else { return null_argument("orders") };
-        let Some(values) = (unsafe { slice_mut(values, n_values) }) else { return null_argument("values") };
+        let vrs = unsafe { arg(value_references, n_value_references, "valueReferences") }?;
+        let orders = unsafe { arg(orders, n_value_references, "orders") }?;
+        let values = unsafe { arg_mut(values, n_values, "values") }?;
         inst.get_output_derivatives(vrs, orders, values)
     })
 }
@@ -1003,9 +989,7 @@ pub unsafe extern "C" fn fmi3DoStep(
          {communication_step_size}, noSetFMUStatePriorToCurrentPoint = {no_set_fmu_state_prior}"
     );
     with_instance!(instance, "fmi3DoStep", masks::DO_STEP, args, |inst| {
-        if last_successful_time.is_null() {
-            return null_argument("lastSuccessfulTime");
-        }
+        non_null(last_successful_time, "lastSuccessfulTime")?;
         // SAFETY: checked for null; the importer's variables.
         unsafe {
             clear_flags(&[
