@@ -5,6 +5,11 @@
 
 // Host-side code (an importer and the main job on it): part of the packager, not of the
 // shipped library, so that the library builds for every target.
+#[path = "build_fmu/analysis.rs"]
+mod analysis;
+#[cfg(test)]
+#[path = "build_fmu/analysis_tests.rs"]
+mod analysis_tests;
 #[path = "build_fmu/book.rs"]
 mod book;
 #[allow(dead_code)]
@@ -22,12 +27,12 @@ mod platforms;
 #[path = "build_fmu/ssp.rs"]
 mod ssp;
 
+use analysis::Figures;
 use importer::Library;
 use platforms::{CrossTools, Platform};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::Command;
-use vibtable::analysis::Figures;
 use vibtable::companions::KINDS;
 use vibtable::table::variables::{self, Causality, MODEL_IDENTIFIER};
 
@@ -470,7 +475,7 @@ fn main_job(opts: &Options, chosen: &[Platform], library: &Path, id: &str, root:
     ];
     let text: String = rows.iter().map(|(name, v)| format!("{name},{v:e}\n")).collect();
     std::fs::write(&figures_csv, format!("name,value\n{text}")).map_err(|e| e.to_string())?;
-    println!("\nFigures of model-notes section 5 (last {} s of the run):\n", vibtable::analysis::STEADY_WINDOW);
+    println!("\nFigures of model-notes section 5 (last {} s of the run):\n", analysis::STEADY_WINDOW);
     let table = figures.render_table();
     print!("{table}");
     if opts.step == DEFAULT_STEP && id == MODEL_IDENTIFIER {

@@ -1,9 +1,9 @@
 //! The main job: the paper's 2 s start-up from rest, simulated through the FMU's C API as an
 //! importer would, with the figures of model-notes section 5.
 
+use super::analysis::Series;
 use super::importer::{Library, Slave};
 use std::fmt::Write as _;
-use vibtable::analysis::Series;
 use vibtable::fmi2::types::Fmi2Status;
 use vibtable::table::variables::{self, guid};
 

@@ -8,16 +8,19 @@
 //! manual's Performance chapter includes.
 
 #[allow(dead_code)]
+#[path = "../build_fmu/analysis.rs"]
+mod analysis;
+#[allow(dead_code)]
 #[path = "../build_fmu/importer.rs"]
 mod importer;
 #[allow(dead_code)]
 #[path = "../build_fmu/main_job.rs"]
 mod main_job;
 
+use analysis::Figures;
 use importer::{built_library_near, Library};
 use std::fmt::Write as _;
 use std::time::Instant;
-use vibtable::analysis::Figures;
 
 fn main() -> Result<(), String> {
     let given = std::env::args().nth(1);

@@ -22,7 +22,7 @@
 //!   (tableaus as data), DOP853 and `auto` with the stiffness switch; neither knows FMI or the
 //!   other's problem.
 //! - [`math`]: sin, cos, pow, exp, hypot from the pure-Rust `libm` crate on every target, so
-//!   that every platform computes the same bits; [`analysis`]: the figures of a run.
+//!   that every platform computes the same bits.
 //!
 //! Host-side code is not in this crate: rendering modelDescription.xml, the FMU's documentation
 //! page and the variables page, the importer that loads a built library and drives it through
@@ -30,7 +30,6 @@
 //! and examples include what they need from there. The shipped library is the FMU and nothing
 //! else.
 
-pub mod analysis;
 mod boundary;
 pub mod companions;
 pub mod contract;

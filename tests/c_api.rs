@@ -4,10 +4,10 @@
 
 mod common;
 
+use common::analysis::Figures;
 use common::importer::{Slave, EXPORTED};
 use common::*;
 use std::ffi::CStr;
-use vibtable::analysis::Figures;
 use vibtable::fmi2::types::{Fmi2Status, FMI2_COSIMULATION, FMI2_MODEL_EXCHANGE};
 use vibtable::model::{Inputs, Params, State, VibrationTable};
 use vibtable::table::variables::guid;
@@ -548,7 +548,7 @@ fn exact_kinematics_agrees_with_the_small_angle_model_on_the_fast_amplitudes() {
         assert_eq!(s.setup_experiment(None, 0.0, None), Fmi2Status::Ok);
         assert_eq!(s.enter_initialization_mode(), Fmi2Status::Ok);
         assert_eq!(s.exit_initialization_mode(), Fmi2Status::Ok);
-        let mut series = vibtable::analysis::Series::default();
+        let mut series = common::analysis::Series::default();
         for k in 0..=20_000 {
             if k > 0 {
                 assert_eq!(s.do_step((k - 1) as f64 * 1e-4, 1e-4), Fmi2Status::Ok);
@@ -560,9 +560,9 @@ fn exact_kinematics_agrees_with_the_small_angle_model_on_the_fast_amplitudes() {
             series.phi1.push(v[2]);
             series.phi2_dot.push(v[3]);
         }
-        let w = vibtable::analysis::time_mean(&series.t, &series.phi2_dot, 1.8);
+        let w = common::analysis::time_mean(&series.t, &series.phi2_dot, 1.8);
         let from = 18_000;
-        let amp = |x: &[f64]| vibtable::analysis::first_harmonic_amplitude(&series.t[from..], &x[from..], w);
+        let amp = |x: &[f64]| common::analysis::first_harmonic_amplitude(&series.t[from..], &x[from..], w);
         [amp(&series.x1), amp(&series.y1), amp(&series.phi1), w]
     };
     let small = figures(false);

@@ -21,9 +21,9 @@
 
 mod common;
 
+use common::analysis::Figures;
 use common::*;
 use std::path::PathBuf;
-use vibtable::analysis::Figures;
 use vibtable::fmi2::types::Fmi2Status;
 
 const OUTPUTS: [&str; 8] = ["x1", "y1", "phi1", "phi2", "phi3", "phi2_dot", "M", "P_motor"];

@@ -1,5 +1,5 @@
 """Steady-state figures of a run, from sampled time series: the one first-harmonic fit and the one
-figure set of the Python side. They follow the Rust side's definitions (src/analysis.rs:
+figure set of the Python side. They follow the Rust side's definitions (build_fmu/analysis.rs:
 `time_mean`, trapezoidal in time; `first_harmonic_amplitude`, least squares on
 1, t, cos, sin), computed here by a different method (numpy's lstsq on the samples, not the
 normal equations), and a test checks that both agree on the packaged FMU's main job.

@@ -5,6 +5,8 @@
 use std::sync::{OnceLock, RwLock, RwLockReadGuard, RwLockWriteGuard};
 use vibtable::fmi2::types::Fmi2Status;
 use vibtable::table::variables::{self, guid};
+#[path = "../../build_fmu/analysis.rs"]
+pub mod analysis;
 pub mod fmi3;
 #[path = "../../build_fmu/importer.rs"]
 pub mod importer;

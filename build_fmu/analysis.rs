@@ -11,7 +11,7 @@ pub fn first_harmonic_amplitude(t: &[f64], x: &[f64], omega: f64) -> f64 {
     let t0 = t.first().copied().unwrap_or(0.0);
     for (&ti, &xi) in t.iter().zip(x) {
         let tau = ti - t0;
-        let (s, c) = crate::math::sin_cos(omega * tau);
+        let (s, c) = vibtable::math::sin_cos(omega * tau);
         let basis = Vector4::new(1.0, tau, c, s);
         normal += basis * basis.transpose();
         rhs += basis * xi;
@@ -19,7 +19,7 @@ pub fn first_harmonic_amplitude(t: &[f64], x: &[f64], omega: f64) -> f64 {
     match normal.cholesky() {
         Some(chol) => {
             let coef = chol.solve(&rhs);
-            crate::math::hypot(coef[2], coef[3])
+            vibtable::math::hypot(coef[2], coef[3])
         }
         None => f64::NAN,
     }
@@ -210,38 +210,5 @@ impl Figures {
                 &format!("{name:<32} {:>10} {:>12} {:>12} {dev:>9}  {unit}\n", fmt(paper), fmt(reference), fmt(value));
         }
         out
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    // Test problems and references with the platform's own functions (an independent
-    // implementation); the FMU's code uses crate::math.
-    #![allow(clippy::disallowed_methods)]
-    use super::*;
-
-    #[test]
-    fn harmonic_fit_recovers_a_known_signal() {
-        let t: Vec<f64> = (0..2000).map(|i| 1.8 + i as f64 * 1e-4).collect();
-        let x: Vec<f64> = t.iter().map(|&t| 0.5 + 0.1 * t + 3.2e-4 * (300.0 * t + 0.4).sin()).collect();
-        let amp = first_harmonic_amplitude(&t, &x, 300.0);
-        assert!((amp - 3.2e-4).abs() < 1e-9, "{amp}");
-    }
-
-    #[test]
-    fn settling_and_mean() {
-        let t: Vec<f64> = (0..=100).map(|i| i as f64 * 0.01).collect();
-        let x: Vec<f64> = t.iter().map(|&t| if t < 0.5 { 0.0 } else { 1.0 }).collect();
-        assert_eq!(settling_time(&t, &x, 1.0, 0.01), 0.5);
-        assert!((time_mean(&t, &x, 0.6) - 1.0).abs() < 1e-12);
-    }
-
-    #[test]
-    fn slow_period_of_a_sine_with_fast_ripple() {
-        let t: Vec<f64> = (0..40000).map(|i| i as f64 * 1e-4).collect();
-        let x: Vec<f64> =
-            t.iter().map(|&t| (2.0 * std::f64::consts::PI * t / 1.465).sin() + 0.3 * (300.0 * t).sin()).collect();
-        let period = slow_swing_period(&t, &x, 2.0 * std::f64::consts::PI / 300.0, 0.2, 0.2);
-        assert!((period - 1.465).abs() < 1e-3, "{period}");
     }
 }
