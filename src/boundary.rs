@@ -417,6 +417,95 @@ impl<T: std::fmt::Debug> std::fmt::Display for Shown<'_, T> {
 
 // ---- FMU states ---------------------------------------------------------------------------
 
+/// The six FMU-state functions of a standard, which both standards define alike (FMI 2.0.4
+/// section 2.1.8, FMI 3.0.2 section 2.2.6.4) on the handles below: `fmu_state_functions!(
+/// instance type, state type, byte type, status type, the standard's word for a state in the
+/// call log, its check of a state before it is set; the six names)`, expanded in each boundary.
+macro_rules! fmu_state_functions {
+    ($instance:ty, $state:ty, $byte:ty, $status:ty, $word:literal, $admit:expr;
+     $get:ident, $set:ident, $free:ident, $size:ident, $serialize:ident, $deserialize:ident) => {
+        /// # Safety
+        /// `state` points to an FMU-state slot.
+        #[no_mangle]
+        pub unsafe extern "C" fn $get(c: $instance, state: *mut $state) -> $status {
+            let args = format_args!(concat!($word, " slot = {:?}"), state);
+            with_instance!(c, stringify!($get), masks::FMU_STATE, args, |inst| {
+                // SAFETY: the slot as the importer gave it.
+                unsafe { $crate::boundary::get_state(c, inst, state, stringify!($get)) }
+            })
+        }
+
+        /// # Safety
+        /// `state` is any value; it is looked up, never dereferenced.
+        #[no_mangle]
+        pub unsafe extern "C" fn $set(c: $instance, state: $state) -> $status {
+            let args = format_args!(concat!($word, " = {:?}"), state);
+            with_instance!(c, stringify!($set), masks::FMU_STATE, args, |inst| {
+                $crate::boundary::set_state(inst, state, $admit)
+            })
+        }
+
+        /// # Safety
+        /// `state` points to an FMU-state slot.
+        #[no_mangle]
+        pub unsafe extern "C" fn $free(c: $instance, state: *mut $state) -> $status {
+            let args = format_args!(concat!($word, " slot = {:?}"), state);
+            with_instance!(c, stringify!($free), masks::FMU_STATE, args, |inst| {
+                // SAFETY: the slot as the importer gave it.
+                unsafe { $crate::boundary::free_state(c, inst, state, stringify!($free)) }
+            })
+        }
+
+        /// # Safety
+        /// `size` points to a writable size; `state` as for the set function.
+        #[no_mangle]
+        pub unsafe extern "C" fn $size(c: $instance, state: $state, size: *mut usize) -> $status {
+            let args = format_args!(concat!($word, " = {:?}"), state);
+            with_instance!(c, stringify!($size), masks::FMU_STATE, args, |_| {
+                // SAFETY: the pointer as the importer gave it.
+                unsafe { $crate::boundary::serialized_size(state, size) }
+            })
+        }
+
+        /// # Safety
+        /// `bytes` points to `size` writable bytes; `state` as for the set function.
+        #[no_mangle]
+        pub unsafe extern "C" fn $serialize(c: $instance, state: $state, bytes: *mut $byte, size: usize) -> $status {
+            let args = format_args!(concat!($word, " = {:?}, size = {}"), state, size);
+            with_instance!(c, stringify!($serialize), masks::FMU_STATE, args, |_| {
+                // SAFETY: size bytes, by the standard's contract.
+                unsafe { $crate::boundary::serialize_state(state, bytes as *mut u8, size, stringify!($size)) }
+            })
+        }
+
+        /// # Safety
+        /// `bytes` points to `size` bytes; `state` points to a state slot.
+        #[no_mangle]
+        pub unsafe extern "C" fn $deserialize(
+            c: $instance,
+            bytes: *const $byte,
+            size: usize,
+            state: *mut $state,
+        ) -> $status {
+            let args = format_args!(concat!("size = {}, ", $word, " slot = {:?}"), size, state);
+            with_instance!(c, stringify!($deserialize), masks::FMU_STATE, args, |inst| {
+                // SAFETY: size bytes and a slot, by the standard's contract.
+                unsafe {
+                    $crate::boundary::deserialize_state(
+                        c,
+                        inst,
+                        bytes as *const u8,
+                        size,
+                        state,
+                        stringify!($deserialize),
+                    )
+                }
+            })
+        }
+    };
+}
+pub(crate) use fmu_state_functions;
+
 /// The live FMU states, by handle. A handle given to the importer is a number, not an address:
 /// it is never dereferenced, only looked up here, so a stale (freed) or foreign handle is simply
 /// not found and answered with Error. Handles come from a counter and are never reused in the

@@ -330,80 +330,9 @@ pub unsafe extern "C" fn fmi2SetString(
 // ---- FMU state ----------------------------------------------------------------------------
 // The handles and their rules are shared with FMI 3.0 (`boundary`).
 
-/// # Safety
-/// `state` points to an `fmi2FMUstate` slot.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetFMUstate(c: Fmi2Component, state: *mut Fmi2FmuState) -> Fmi2Status {
-    with_instance!(c, "fmi2GetFMUstate", masks::FMU_STATE, format_args!("FMUstate slot = {state:?}"), |inst| {
-        // SAFETY: the slot as the importer gave it.
-        unsafe { boundary::get_state(c, inst, state, "fmi2GetFMUstate") }
-    })
-}
-
-/// # Safety
-/// `state` is any value; it is looked up, never dereferenced.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SetFMUstate(c: Fmi2Component, state: Fmi2FmuState) -> Fmi2Status {
-    with_instance!(c, "fmi2SetFMUstate", masks::FMU_STATE, format_args!("FMUstate = {state:?}"), |inst| {
-        boundary::set_state(inst, state, |_| Ok(()))
-    })
-}
-
-/// # Safety
-/// `state` points to an `fmi2FMUstate` slot.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2FreeFMUstate(c: Fmi2Component, state: *mut Fmi2FmuState) -> Fmi2Status {
-    with_instance!(c, "fmi2FreeFMUstate", masks::FMU_STATE, format_args!("FMUstate slot = {state:?}"), |inst| {
-        // SAFETY: the slot as the importer gave it.
-        unsafe { boundary::free_state(c, inst, state, "fmi2FreeFMUstate") }
-    })
-}
-
-/// # Safety
-/// `size` points to a writable size; `state` as for fmi2SetFMUstate.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
-    c: Fmi2Component,
-    state: Fmi2FmuState,
-    size: *mut usize,
-) -> Fmi2Status {
-    with_instance!(c, "fmi2SerializedFMUstateSize", masks::FMU_STATE, format_args!("FMUstate = {state:?}"), |_| {
-        // SAFETY: the pointer as the importer gave it.
-        unsafe { boundary::serialized_size(state, size) }
-    })
-}
-
-/// # Safety
-/// `bytes` points to `size` writable bytes; `state` as for fmi2SetFMUstate.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SerializeFMUstate(
-    c: Fmi2Component,
-    state: Fmi2FmuState,
-    bytes: *mut Fmi2Byte,
-    size: usize,
-) -> Fmi2Status {
-    let args = format_args!("FMUstate = {state:?}, size = {size}");
-    with_instance!(c, "fmi2SerializeFMUstate", masks::FMU_STATE, args, |_| {
-        // SAFETY: size bytes, by the standard's contract.
-        unsafe { boundary::serialize_state(state, bytes as *mut u8, size, "fmi2SerializedFMUstateSize") }
-    })
-}
-
-/// # Safety
-/// `bytes` points to `size` bytes; `state` points to a state slot.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
-    c: Fmi2Component,
-    bytes: *const Fmi2Byte,
-    size: usize,
-    state: *mut Fmi2FmuState,
-) -> Fmi2Status {
-    let args = format_args!("size = {size}, FMUstate slot = {state:?}");
-    with_instance!(c, "fmi2DeSerializeFMUstate", masks::FMU_STATE, args, |inst| {
-        // SAFETY: size bytes and a slot, by the standard's contract.
-        unsafe { boundary::deserialize_state(c, inst, bytes as *const u8, size, state, "fmi2DeSerializeFMUstate") }
-    })
-}
+boundary::fmu_state_functions!(Fmi2Component, Fmi2FmuState, Fmi2Byte, Fmi2Status, "FMUstate", |_| Ok(());
+    fmi2GetFMUstate, fmi2SetFMUstate, fmi2FreeFMUstate, fmi2SerializedFMUstateSize, fmi2SerializeFMUstate,
+    fmi2DeSerializeFMUstate);
 
 /// # Safety
 /// Each array points to as many elements as its count says.

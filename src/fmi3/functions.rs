@@ -602,81 +602,9 @@ pub extern "C" fn fmi3ExitConfigurationMode(instance: Fmi3Instance) -> Fmi3Statu
 
 // ---- FMU state: the handles, rules and byte layout of FMI 2.0 (`boundary`) ----------------
 
-/// # Safety
-/// `state` points to an `fmi3FMUState` slot.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3GetFMUState(instance: Fmi3Instance, state: *mut Fmi3FmuState) -> Fmi3Status {
-    with_instance!(instance, "fmi3GetFMUState", masks::FMU_STATE, format_args!("FMUState slot = {state:?}"), |inst| {
-        // SAFETY: the slot as the importer gave it.
-        unsafe { boundary::get_state(instance, inst, state, "fmi3GetFMUState") }
-    })
-}
-
-/// # Safety
-/// `state` is any value; it is looked up, never dereferenced.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3SetFMUState(instance: Fmi3Instance, state: Fmi3FmuState) -> Fmi3Status {
-    with_instance!(instance, "fmi3SetFMUState", masks::FMU_STATE, format_args!("FMUState = {state:?}"), |inst| {
-        boundary::set_state(inst, state, super::admit)
-    })
-}
-
-/// # Safety
-/// `state` points to an `fmi3FMUState` slot.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3FreeFMUState(instance: Fmi3Instance, state: *mut Fmi3FmuState) -> Fmi3Status {
-    with_instance!(instance, "fmi3FreeFMUState", masks::FMU_STATE, format_args!("FMUState slot = {state:?}"), |inst| {
-        // SAFETY: the slot as the importer gave it.
-        unsafe { boundary::free_state(instance, inst, state, "fmi3FreeFMUState") }
-    })
-}
-
-/// # Safety
-/// `size` points to a writable size; `state` as for fmi3SetFMUState.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3SerializedFMUStateSize(
-    instance: Fmi3Instance,
-    state: Fmi3FmuState,
-    size: *mut usize,
-) -> Fmi3Status {
-    let args = format_args!("FMUState = {state:?}");
-    with_instance!(instance, "fmi3SerializedFMUStateSize", masks::FMU_STATE, args, |_| {
-        // SAFETY: the pointer as the importer gave it.
-        unsafe { boundary::serialized_size(state, size) }
-    })
-}
-
-/// # Safety
-/// `serialized_state` points to `size` writable bytes; `state` as for fmi3SetFMUState.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3SerializeFMUState(
-    instance: Fmi3Instance,
-    state: Fmi3FmuState,
-    serialized_state: *mut Fmi3Byte,
-    size: usize,
-) -> Fmi3Status {
-    let args = format_args!("FMUState = {state:?}, size = {size}");
-    with_instance!(instance, "fmi3SerializeFMUState", masks::FMU_STATE, args, |_| {
-        // SAFETY: size bytes, by the standard's contract.
-        unsafe { boundary::serialize_state(state, serialized_state, size, "fmi3SerializedFMUStateSize") }
-    })
-}
-
-/// # Safety
-/// `serialized_state` points to `size` bytes; `state` points to a state slot.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3DeserializeFMUState(
-    instance: Fmi3Instance,
-    serialized_state: *const Fmi3Byte,
-    size: usize,
-    state: *mut Fmi3FmuState,
-) -> Fmi3Status {
-    let args = format_args!("size = {size}, FMUState slot = {state:?}");
-    with_instance!(instance, "fmi3DeserializeFMUState", masks::FMU_STATE, args, |inst| {
-        // SAFETY: size bytes and a slot, by the standard's contract.
-        unsafe { boundary::deserialize_state(instance, inst, serialized_state, size, state, "fmi3DeserializeFMUState") }
-    })
-}
+boundary::fmu_state_functions!(Fmi3Instance, Fmi3FmuState, Fmi3Byte, Fmi3Status, "FMUState", super::admit;
+    fmi3GetFMUState, fmi3SetFMUState, fmi3FreeFMUState, fmi3SerializedFMUStateSize, fmi3SerializeFMUState,
+    fmi3DeserializeFMUState);
 
 // ---- partial derivatives ------------------------------------------------------------------
 
