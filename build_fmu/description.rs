@@ -357,6 +357,32 @@ fn open_description(
     xml
 }
 
+/// The attributes every variable's element begins with, in both versions.
+fn variable_attributes(v: &Variable) -> Vec<(&'static str, String)> {
+    let mut attrs = vec![
+        ("name", v.name.to_string()),
+        ("valueReference", v.vr.to_string()),
+        ("description", v.description.to_string()),
+        ("causality", v.causality.name().into()),
+        ("variability", v.variability.name().into()),
+    ];
+    attrs.extend(v.initial.map(|initial| ("initial", initial.name().to_string())));
+    attrs
+}
+
+/// A <ModelStructure> entry's attributes: the unknown (FMI 2.0 by index, FMI 3.0 by value
+/// reference) and its dependencies, sorted, each once.
+fn unknown_attributes(unknown: (&'static str, usize), mut deps: Vec<usize>) -> Vec<(&'static str, String)> {
+    deps.sort_unstable();
+    deps.dedup();
+    let list: Vec<String> = deps.iter().map(|d| d.to_string()).collect();
+    let mut attrs = vec![(unknown.0, unknown.1.to_string()), ("dependencies", list.join(" "))];
+    if !list.is_empty() {
+        attrs.push(("dependenciesKind", vec!["dependent"; list.len()].join(" ")));
+    }
+    attrs
+}
+
 fn flag(b: bool) -> String {
     b.to_string()
 }
@@ -426,16 +452,7 @@ fn render_fmi2(doc: &Doc, opts: &RenderOptions) -> String {
 
     xml.open("ModelVariables", &[]);
     for (k, v) in vars.iter().enumerate() {
-        let mut attrs = vec![
-            ("name", v.name.to_string()),
-            ("valueReference", v.vr.to_string()),
-            ("description", v.description.to_string()),
-            ("causality", v.causality.name().into()),
-            ("variability", v.variability.name().into()),
-        ];
-        if let Some(initial) = v.initial {
-            attrs.push(("initial", initial.name().into()));
-        }
+        let attrs = variable_attributes(v);
         xml.open("ScalarVariable", &attrs);
         let mut type_attrs = vec![];
         if v.ty == VarType::Real {
@@ -463,15 +480,8 @@ fn render_fmi2(doc: &Doc, opts: &RenderOptions) -> String {
     xml.close("ModelVariables");
 
     let unknown = |xml: &mut Xml, (v, deps): &Unknown| {
-        let mut deps: Vec<usize> = deps.iter().map(|d| index_of(d)).collect();
-        deps.sort_unstable();
-        deps.dedup();
-        let list: Vec<String> = deps.iter().map(|d| d.to_string()).collect();
-        let mut attrs = vec![("index", index_of(v).to_string()), ("dependencies", list.join(" "))];
-        if !list.is_empty() {
-            attrs.push(("dependenciesKind", vec!["dependent"; list.len()].join(" ")));
-        }
-        xml.empty("Unknown", &attrs);
+        let deps = deps.iter().map(|d| index_of(d)).collect();
+        xml.empty("Unknown", &unknown_attributes(("index", index_of(v)), deps));
     };
     xml.open("ModelStructure", &[]);
     for (element, unknowns) in
@@ -538,16 +548,7 @@ fn render_fmi3_of(doc: &Doc, opts: &RenderOptions) -> String {
 
     xml.open("ModelVariables", &[]);
     for (k, v) in vars.iter().enumerate() {
-        let mut attrs = vec![
-            ("name", v.name.to_string()),
-            ("valueReference", v.vr.to_string()),
-            ("description", v.description.to_string()),
-            ("causality", v.causality.name().into()),
-            ("variability", v.variability.name().into()),
-        ];
-        if let Some(initial) = v.initial {
-            attrs.push(("initial", initial.name().into()));
-        }
+        let mut attrs = variable_attributes(v);
         if v.ty == VarType::Real {
             attrs.push(("unit", v.unit.to_string()));
             if let Some((_, display, _)) = DISPLAY_UNITS.iter().find(|(u, _, _)| *u == v.unit) {
@@ -574,29 +575,14 @@ fn render_fmi3_of(doc: &Doc, opts: &RenderOptions) -> String {
     // The independent variable last: its value reference is the number after the last FMI 2.0
     // variable and equals its position, like every other (issue 24).
     let time = &doc.time;
-    xml.empty(
-        vibtable::fmi3::type_name(time),
-        &[
-            ("name", time.name.to_string()),
-            ("valueReference", time.vr.to_string()),
-            ("description", time.description.to_string()),
-            ("causality", time.causality.name().into()),
-            ("variability", time.variability.name().into()),
-            ("unit", time.unit.to_string()),
-        ],
-    );
+    let mut attrs = variable_attributes(time);
+    attrs.push(("unit", time.unit.to_string()));
+    xml.empty(vibtable::fmi3::type_name(time), &attrs);
     xml.close("ModelVariables");
 
     let unknown = |xml: &mut Xml, element: &str, (v, deps): &Unknown| {
-        let mut deps: Vec<u32> = deps.iter().map(|d| d.vr).collect();
-        deps.sort_unstable();
-        deps.dedup();
-        let list: Vec<String> = deps.iter().map(|d| d.to_string()).collect();
-        let mut attrs = vec![("valueReference", v.vr.to_string()), ("dependencies", list.join(" "))];
-        if !list.is_empty() {
-            attrs.push(("dependenciesKind", vec!["dependent"; list.len()].join(" ")));
-        }
-        xml.empty(element, &attrs);
+        let deps = deps.iter().map(|d| d.vr as usize).collect();
+        xml.empty(element, &unknown_attributes(("valueReference", v.vr as usize), deps));
     };
     xml.open("ModelStructure", &[]);
     for (element, unknowns) in [
