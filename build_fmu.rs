@@ -28,12 +28,12 @@ mod platforms;
 mod ssp;
 
 use analysis::Figures;
+use description::Fmu;
 use importer::Library;
 use platforms::{CrossTools, Platform};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::Command;
-use vibtable::companions::KINDS;
 use vibtable::table::variables::{self, Causality, MODEL_IDENTIFIER};
 
 const USAGE: &str = "\
@@ -304,27 +304,14 @@ fn run() -> Result<(), String> {
     let chosen = choose_platforms(&tools, opts.platforms.as_deref())?;
     let library = build_library(&root)?;
     let id = opts.model_identifier.as_str();
-    // The committed descriptions (FMI 2.0, and FMI 3.0 from the same variable table).
-    let mut committed_xmls = vec![
-        (description::COMMITTED_PATH.to_string(), description::render()),
-        (description::COMMITTED_PATH_FMI3.to_string(), description::render_fmi3()),
-    ];
-    for kind in KINDS {
-        let opts = description::RenderOptions { model_identifier: kind.model().identifier(), generated_at: None };
-        committed_xmls
-            .push((description::committed_component_path(kind, false), description::render_component(kind, &opts)));
-        committed_xmls
-            .push((description::committed_component_path(kind, true), description::render_component_fmi3(kind, &opts)));
-    }
-    for (path, xml) in committed_xmls {
-        write_if_changed(&root.join(path), &xml)?;
+    // The committed descriptions of every FMU, FMI 2.0 and FMI 3.0 from the same variable table.
+    for fmu in Fmu::all() {
+        for fmi3 in [false, true] {
+            write_if_changed(&root.join(fmu.committed_path(fmi3)), &fmu.committed(fmi3))?;
+        }
     }
     write_if_changed(&root.join(description::BOOK_VARIABLES_PATH), &description::book_variables_page())?;
     let generated_at = generation_time();
-    let packaged_xml = description::render_with(&description::RenderOptions {
-        model_identifier: id,
-        generated_at: Some(&generated_at),
-    });
     let cross: Vec<Platform> = chosen.iter().copied().filter(|&p| p != Platform::Linux64).collect();
     let mut built = platforms::build_cross(&tools, &root, &target_dir(&root), &cross, id)?;
     if chosen.contains(&Platform::Linux64) {
@@ -350,51 +337,40 @@ fn run() -> Result<(), String> {
             .map(|(p, folder, bytes)| (format!("binaries/{folder}/{}", p.binary_name(id)), bytes.clone()))
             .collect()
     };
-    let (binaries, binaries_fmi3) = (named(&library_files, id), named(&library_files_fmi3, id));
     let (ref_csv, ref_opt) = reference_results(&Library::load(&library)?)?;
     let doc = fmu_page::index_html(id);
     let ls = "extra/org.fmi-standard.fmi-ls-ref";
     let manifest = manifest();
-    let mut entries: Vec<(String, &[u8])> = vec![("modelDescription.xml".into(), packaged_xml.as_bytes())];
-    entries.extend(binaries.iter().map(|(name, bytes)| (name.clone(), bytes.as_slice())));
-    entries.extend([
-        ("documentation/index.html".into(), doc.as_bytes()),
+    // The table's reference result of its default experiment (FMI-LS-REF), in both its archives.
+    let reference: Vec<(String, &[u8])> = vec![
         (format!("{ls}/fmi-ls-manifest.xml"), manifest.as_bytes()),
         (format!("{ls}/{id}_ref.csv"), ref_csv.as_bytes()),
         (format!("{ls}/{id}_ref.opt"), ref_opt.as_bytes()),
         (format!("{ls}/README.md"), REF_README.as_bytes()),
-    ]);
-    write_zip(&opts.out, &entries)?;
-    println!("FMU written: {}", opts.out.display());
-    // The FMI 3.0 archive: the same library, documentation and reference result, its own
-    // description and binary folders.
-    let packaged_xml_fmi3 = description::render_fmi3_with(&description::RenderOptions {
-        model_identifier: id,
-        generated_at: Some(&generated_at),
-    });
-    let out_fmi3 = fmi3_path(&opts.out);
-    let mut entries_fmi3: Vec<(String, &[u8])> = vec![("modelDescription.xml".into(), packaged_xml_fmi3.as_bytes())];
-    entries_fmi3.extend(binaries_fmi3.iter().map(|(name, bytes)| (name.clone(), bytes.as_slice())));
-    entries_fmi3.extend(
-        entries.iter().filter(|(name, _)| !name.starts_with("binaries/") && name != "modelDescription.xml").cloned(),
-    );
-    write_zip(&out_fmi3, &entries_fmi3)?;
-    println!("FMU written: {} (FMI 3.0)", out_fmi3.display());
-    // The companions (issue 22): the same library under each one's model identifier (their
-    // fmiXInstantiate picks the model by the archive's GUID), their own descriptions and pages.
-    for kind in KINDS {
-        let cid = kind.model().identifier();
-        let ropts = description::RenderOptions { model_identifier: cid, generated_at: Some(&generated_at) };
-        let page = fmu_page::component_html(kind);
-        for (fmi3, xml, files) in [
-            (false, description::render_component(kind, &ropts), &library_files),
-            (true, description::render_component_fmi3(kind, &ropts), &library_files_fmi3),
-        ] {
-            let bins = named(files, cid);
+    ];
+    // Every FMU in both standards: the same library under each one's model identifier (a
+    // companion's fmiXInstantiate picks the model by the archive's GUID), with its own
+    // description and page.
+    for fmu in Fmu::all() {
+        let (fid, page) = match fmu {
+            Fmu::Table => (id, doc.clone()),
+            Fmu::Companion(kind) => (kind.model().identifier(), fmu_page::component_html(kind)),
+        };
+        let ropts = description::RenderOptions { model_identifier: fid, generated_at: Some(&generated_at) };
+        for (fmi3, files) in [(false, &library_files), (true, &library_files_fmi3)] {
+            let xml = description::render(fmu, fmi3, &ropts);
+            let bins = named(files, fid);
             let mut entries: Vec<(String, &[u8])> = vec![("modelDescription.xml".into(), xml.as_bytes())];
             entries.extend(bins.iter().map(|(name, bytes)| (name.clone(), bytes.as_slice())));
             entries.push(("documentation/index.html".into(), page.as_bytes()));
-            let path = companion_path(&opts.out, cid, fmi3);
+            let path = match fmu {
+                Fmu::Table if fmi3 => fmi3_path(&opts.out),
+                Fmu::Table => opts.out.clone(),
+                Fmu::Companion(_) => companion_path(&opts.out, fid, fmi3),
+            };
+            if fmu == Fmu::Table {
+                entries.extend(reference.iter().cloned());
+            }
             write_zip(&path, &entries)?;
             println!("FMU written: {}{}", path.display(), if fmi3 { " (FMI 3.0)" } else { "" });
         }

@@ -11,9 +11,6 @@ use vibtable::simulation::{Simulation, SolverSettings};
 use vibtable::table::variables::{self, Binding, Causality, Initial, VarType, Variable};
 use vibtable::table::Table;
 
-/// Where the committed copy lives, relative to the crate root.
-pub const COMMITTED_PATH: &str = "modelDescription/modelDescription.xml";
-
 /// SI base-unit exponents (kg, m, s, rad) of every unit the table uses.
 pub fn base_unit(unit: &str) -> Option<[i32; 4]> {
     Some(match unit {
@@ -387,30 +384,51 @@ fn flag(b: bool) -> String {
     b.to_string()
 }
 
-/// The committed modelDescription.xml: default model identifier, no generation time.
-pub fn render() -> String {
-    render_with(&RenderOptions { model_identifier: variables::MODEL_IDENTIFIER, generated_at: None })
+/// The FMUs of this library: the vibration table and each of its companions.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Fmu {
+    Table,
+    Companion(Kind),
 }
 
-/// The complete modelDescription.xml.
-pub fn render_with(opts: &RenderOptions) -> String {
-    render_fmi2(&table_doc(), opts)
+impl Fmu {
+    pub fn all() -> impl Iterator<Item = Fmu> {
+        std::iter::once(Fmu::Table).chain(vibtable::companions::KINDS.map(Fmu::Companion))
+    }
+
+    /// Its default model identifier.
+    pub fn identifier(self) -> &'static str {
+        match self {
+            Fmu::Table => variables::MODEL_IDENTIFIER,
+            Fmu::Companion(kind) => kind.model().identifier(),
+        }
+    }
+
+    /// Where the committed copy of its description lives, relative to the crate root.
+    pub fn committed_path(self, fmi3: bool) -> String {
+        let stem = if self == Fmu::Table { "modelDescription" } else { self.identifier() };
+        format!("modelDescription/{stem}{}.xml", if fmi3 { "-fmi3" } else { "" })
+    }
+
+    /// The committed description: default model identifier, no generation time.
+    pub fn committed(self, fmi3: bool) -> String {
+        render(self, fmi3, &RenderOptions { model_identifier: self.identifier(), generated_at: None })
+    }
 }
 
-/// A companion's FMI 2.0 modelDescription.xml.
-pub fn render_component(kind: Kind, opts: &RenderOptions) -> String {
-    render_fmi2(&component_doc(kind), opts)
-}
-
-/// A companion's FMI 3.0 modelDescription.xml.
-pub fn render_component_fmi3(kind: Kind, opts: &RenderOptions) -> String {
-    render_fmi3_of(&component_doc(kind), opts)
-}
-
-/// Where the committed copies of the companions' descriptions live, relative to the crate root
-/// (FMI 2.0; FMI 3.0 with `-fmi3` before `.xml`).
-pub fn committed_component_path(kind: Kind, fmi3: bool) -> String {
-    format!("modelDescription/{}{}.xml", kind.model().identifier(), if fmi3 { "-fmi3" } else { "" })
+/// The modelDescription.xml of `fmu`, FMI 2.0 or FMI 3.0, from the same variable table: the
+/// same variables with the same value references (FMI 3.0 adds the independent `time`, last),
+/// FMI 3.0's dependencies by value reference (section 2.4.8), which are also the positions.
+pub fn render(fmu: Fmu, fmi3: bool, opts: &RenderOptions) -> String {
+    let doc = match fmu {
+        Fmu::Table => table_doc(),
+        Fmu::Companion(kind) => component_doc(kind),
+    };
+    if fmi3 {
+        render_fmi3(&doc, opts)
+    } else {
+        render_fmi2(&doc, opts)
+    }
 }
 
 fn render_fmi2(doc: &Doc, opts: &RenderOptions) -> String {
@@ -498,27 +516,12 @@ fn render_fmi2(doc: &Doc, opts: &RenderOptions) -> String {
     xml.finish()
 }
 
-/// Where the committed FMI 3.0 copy lives, relative to the crate root.
-pub const COMMITTED_PATH_FMI3: &str = "modelDescription/modelDescription-fmi3.xml";
-
 /// Display units offered in the FMI 3.0 description: (unit, display unit, factor), display
 /// value = factor * value (FMI 3.0 section 2.4.3).
 const DISPLAY_UNITS: [(&str, &str, f64); 3] =
     [("m", "mm", 1e3), ("rad", "deg", 180.0 / std::f64::consts::PI), ("rad/s", "rpm", 30.0 / std::f64::consts::PI)];
 
-/// The committed FMI 3.0 modelDescription.xml: default model identifier, no generation time.
-pub fn render_fmi3() -> String {
-    render_fmi3_with(&RenderOptions { model_identifier: variables::MODEL_IDENTIFIER, generated_at: None })
-}
-
-/// The FMI 3.0 modelDescription.xml, from the same variable table as FMI 2.0's: the same
-/// variables with the same value references (plus the independent `time`, last), dependencies
-/// by value reference (FMI 3.0 section 2.4.8), which are also the variables' positions.
-pub fn render_fmi3_with(opts: &RenderOptions) -> String {
-    render_fmi3_of(&table_doc(), opts)
-}
-
-fn render_fmi3_of(doc: &Doc, opts: &RenderOptions) -> String {
+fn render_fmi3(doc: &Doc, opts: &RenderOptions) -> String {
     let vars = doc.vars;
     let mut xml = open_description(doc, opts, "3.0", ("instantiationToken", doc.guid.into()), &[]);
     let common = [
@@ -655,8 +658,7 @@ mod tests {
     fn the_description_lists_every_dependency_seen_around_the_generic_points() {
         for kind in vibtable::companions::KINDS {
             let model = kind.model();
-            let xml =
-                render_component(kind, &RenderOptions { model_identifier: model.identifier(), generated_at: None });
+            let xml = Fmu::Companion(kind).committed(false);
             let listed = |index: u32| -> Vec<u32> {
                 let tag = format!("<Unknown index=\"{index}\" dependencies=\"");
                 let outputs_and_derivatives = &xml[..xml.find("<InitialUnknowns>").unwrap()];
@@ -699,34 +701,13 @@ mod tests {
     }
 
     #[test]
-    fn committed_model_description_is_current() {
-        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(COMMITTED_PATH);
-        let committed = std::fs::read_to_string(&path).unwrap_or_default();
-        assert!(
-            committed == render(),
-            "{COMMITTED_PATH} is stale: run `cargo run --release --bin build_fmu` and commit the result"
-        );
-    }
-
-    #[test]
-    fn committed_fmi3_model_description_is_current() {
-        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(COMMITTED_PATH_FMI3);
-        let committed = std::fs::read_to_string(&path).unwrap_or_default();
-        assert!(
-            committed == render_fmi3(),
-            "{COMMITTED_PATH_FMI3} is stale: run `cargo run --release --bin build_fmu` and commit the result"
-        );
-    }
-
-    #[test]
-    fn committed_companion_descriptions_are_current() {
-        for kind in vibtable::companions::KINDS {
-            let opts = RenderOptions { model_identifier: kind.model().identifier(), generated_at: None };
-            for (fmi3, xml) in [(false, render_component(kind, &opts)), (true, render_component_fmi3(kind, &opts))] {
-                let path = committed_component_path(kind, fmi3);
+    fn committed_model_descriptions_are_current() {
+        for fmu in Fmu::all() {
+            for fmi3 in [false, true] {
+                let path = fmu.committed_path(fmi3);
                 let committed = std::fs::read_to_string(std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(&path));
                 assert!(
-                    committed.ok().as_deref() == Some(xml.as_str()),
+                    committed.ok() == Some(fmu.committed(fmi3)),
                     "{path} is stale: run `cargo run --release --bin build_fmu` and commit the result"
                 );
             }
