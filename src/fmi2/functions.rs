@@ -451,14 +451,21 @@ fn handed_in(input: bool, x: *const Fmi2Real, nx: usize) -> Shown<'static, Fmi2R
     Shown(if input { unsafe { slice(x, nx) } } else { Some(&[]) })
 }
 
+/// fmi2SetContinuousStates (`in`) and the getters of a state-sized vector (`out`).
 macro_rules! state_vector {
-    ($fname:ident, $mask:expr, $ptr:ty, $slice:ident, $method:ident, $arg:literal, $input:literal) => {
+    (in $fname:ident, $mask:ident, $arg:literal, $method:ident) => {
+        state_vector!(@ $fname, $mask, *const Fmi2Real, arg, $arg, $method, true);
+    };
+    (out $fname:ident, $mask:ident, $arg:literal, $method:ident) => {
+        state_vector!(@ $fname, $mask, *mut Fmi2Real, arg_mut, $arg, $method, false);
+    };
+    (@ $fname:ident, $mask:ident, $ptr:ty, $slice:ident, $arg:literal, $method:ident, $input:literal) => {
         /// # Safety
         /// The array points to `nx` elements.
         #[no_mangle]
         pub unsafe extern "C" fn $fname(c: Fmi2Component, x: $ptr, nx: usize) -> Fmi2Status {
             let args = format_args!("nx = {nx}, {} = {}", $arg, handed_in($input, x as *const Fmi2Real, nx));
-            with_instance_checked_first!(c, stringify!($fname), $mask, args, |inst| {
+            with_instance_checked_first!(c, stringify!($fname), masks::$mask, args, |inst| {
                 // SAFETY: nx elements, by the standard's contract.
                 let v = unsafe { $slice(x, nx, $arg) }?;
                 inst.$method(v)
@@ -467,42 +474,10 @@ macro_rules! state_vector {
     };
 }
 
-state_vector!(
-    fmi2SetContinuousStates,
-    masks::SET_CONTINUOUS_STATES,
-    *const Fmi2Real,
-    arg,
-    set_continuous_states,
-    "x",
-    true
-);
-state_vector!(
-    fmi2GetContinuousStates,
-    masks::GET_CONTINUOUS_STATES,
-    *mut Fmi2Real,
-    arg_mut,
-    get_continuous_states,
-    "x",
-    false
-);
-state_vector!(
-    fmi2GetDerivatives,
-    masks::GET_DERIVATIVES,
-    *mut Fmi2Real,
-    arg_mut,
-    get_derivatives,
-    "derivatives",
-    false
-);
-state_vector!(
-    fmi2GetNominalsOfContinuousStates,
-    masks::GET_NOMINALS,
-    *mut Fmi2Real,
-    arg_mut,
-    get_nominals,
-    "x_nominal",
-    false
-);
+state_vector!(in fmi2SetContinuousStates, SET_CONTINUOUS_STATES, "x", set_continuous_states);
+state_vector!(out fmi2GetContinuousStates, GET_CONTINUOUS_STATES, "x", get_continuous_states);
+state_vector!(out fmi2GetDerivatives, GET_DERIVATIVES, "derivatives", get_derivatives);
+state_vector!(out fmi2GetNominalsOfContinuousStates, GET_NOMINALS, "x_nominal", get_nominals);
 
 /// The model has no event indicators (numberOfEventIndicators = 0).
 ///

@@ -771,13 +771,20 @@ pub extern "C" fn fmi3SetTime(instance: Fmi3Instance, time: Fmi3Float64) -> Fmi3
     })
 }
 
+/// fmi3SetContinuousStates (`in`) and the getters of a state-sized vector (`out`).
 macro_rules! state_vector {
-    ($fname:ident, $mask:expr, $ptr:ty, $slice:ident, $method:ident, $arg:literal) => {
+    (in $fname:ident, $mask:ident, $arg:literal, $method:ident) => {
+        state_vector!(@ $fname, $mask, *const f64, arg, $arg, $method);
+    };
+    (out $fname:ident, $mask:ident, $arg:literal, $method:ident) => {
+        state_vector!(@ $fname, $mask, *mut f64, arg_mut, $arg, $method);
+    };
+    (@ $fname:ident, $mask:ident, $ptr:ty, $slice:ident, $arg:literal, $method:ident) => {
         /// # Safety
         /// The array points to `n` elements.
         #[no_mangle]
         pub unsafe extern "C" fn $fname(instance: Fmi3Instance, x: $ptr, n: usize) -> Fmi3Status {
-            with_instance_checked_first!(instance, stringify!($fname), $mask, format_args!("n = {n}"), |inst| {
+            with_instance_checked_first!(instance, stringify!($fname), masks::$mask, format_args!("n = {n}"), |inst| {
                 // SAFETY: n elements, by the standard's contract.
                 let v = unsafe { $slice(x, n, $arg) }?;
                 inst.$method(v)
@@ -786,31 +793,10 @@ macro_rules! state_vector {
     };
 }
 
-state_vector!(
-    fmi3SetContinuousStates,
-    masks::SET_CONTINUOUS_STATES,
-    *const f64,
-    arg,
-    set_continuous_states,
-    "continuousStates"
-);
-state_vector!(
-    fmi3GetContinuousStates,
-    masks::GET_CONTINUOUS,
-    *mut f64,
-    arg_mut,
-    get_continuous_states,
-    "continuousStates"
-);
-state_vector!(
-    fmi3GetContinuousStateDerivatives,
-    masks::GET_CONTINUOUS,
-    *mut f64,
-    arg_mut,
-    get_derivatives,
-    "derivatives"
-);
-state_vector!(fmi3GetNominalsOfContinuousStates, masks::GET_NOMINALS, *mut f64, arg_mut, get_nominals, "nominals");
+state_vector!(in fmi3SetContinuousStates, SET_CONTINUOUS_STATES, "continuousStates", set_continuous_states);
+state_vector!(out fmi3GetContinuousStates, GET_CONTINUOUS, "continuousStates", get_continuous_states);
+state_vector!(out fmi3GetContinuousStateDerivatives, GET_CONTINUOUS, "derivatives", get_derivatives);
+state_vector!(out fmi3GetNominalsOfContinuousStates, GET_NOMINALS, "nominals", get_nominals);
 
 /// The model has no event indicators.
 ///
