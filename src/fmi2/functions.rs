@@ -579,67 +579,35 @@ fn not_available<T>(kind: c_int) -> Answer<T> {
     ))
 }
 
-/// # Safety
-/// `value` points to a writable status when not null.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetStatus(c: Fmi2Component, kind: c_int, value: *mut c_int) -> Fmi2Status {
-    with_instance!(c, "fmi2GetStatus", masks::GET_STATUS, format_args!("s = {kind}"), |_| {
-        non_null(value, "value")?;
-        not_available(kind)
-    })
-}
-
-/// # Safety
-/// `value` points to a writable real when not null.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetRealStatus(c: Fmi2Component, kind: c_int, value: *mut Fmi2Real) -> Fmi2Status {
-    with_instance!(c, "fmi2GetRealStatus", masks::GET_STATUS, format_args!("s = {kind}"), |inst| {
-        non_null(value, "value")?;
-        if kind == FMI2_LAST_SUCCESSFUL_TIME {
-            // SAFETY: non-null pointer to the importer's variable.
-            unsafe { *value = inst.last_successful_time() };
-            Ok(())
-        } else {
-            not_available(kind)
+/// fmi2Get*Status (FMI 2.0.4 section 4.2.3): the one status kind of its type this FMU answers
+/// (`$kind` with the value `$value`), every other not available.
+macro_rules! status_getter {
+    ($fname:ident, $ty:ty $(, $kind:ident => |$inst:ident| $value:expr)?) => {
+        /// # Safety
+        /// `value` points to a writable variable of the type when not null.
+        #[no_mangle]
+        pub unsafe extern "C" fn $fname(c: Fmi2Component, kind: c_int, value: *mut $ty) -> Fmi2Status {
+            with_instance!(c, stringify!($fname), masks::GET_STATUS, format_args!("s = {kind}"), |_inst| {
+                non_null(value, "value")?;
+                $(if kind == $kind {
+                    let $inst = _inst;
+                    // SAFETY: non-null pointer to the importer's variable.
+                    unsafe { *value = $value };
+                    return Ok(());
+                })?
+                not_available(kind)
+            })
         }
-    })
+    };
 }
 
-/// # Safety
-/// `value` points to a writable integer when not null.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetIntegerStatus(c: Fmi2Component, kind: c_int, value: *mut Fmi2Integer) -> Fmi2Status {
-    with_instance!(c, "fmi2GetIntegerStatus", masks::GET_STATUS, format_args!("s = {kind}"), |_| {
-        non_null(value, "value")?;
-        not_available(kind)
-    })
-}
-
-/// # Safety
-/// `value` points to a writable boolean when not null.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetBooleanStatus(c: Fmi2Component, kind: c_int, value: *mut Fmi2Boolean) -> Fmi2Status {
-    with_instance!(c, "fmi2GetBooleanStatus", masks::GET_STATUS, format_args!("s = {kind}"), |inst| {
-        non_null(value, "value")?;
-        if kind == FMI2_TERMINATED {
-            // SAFETY: non-null pointer to the importer's variable.
-            unsafe { *value = if inst.now.terminate_requested { FMI2_TRUE } else { FMI2_FALSE } };
-            Ok(())
-        } else {
-            not_available(kind)
-        }
-    })
-}
-
-/// # Safety
-/// `value` points to a writable string pointer when not null.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetStringStatus(c: Fmi2Component, kind: c_int, value: *mut Fmi2String) -> Fmi2Status {
-    with_instance!(c, "fmi2GetStringStatus", masks::GET_STATUS, format_args!("s = {kind}"), |_| {
-        non_null(value, "value")?;
-        not_available(kind)
-    })
-}
+status_getter!(fmi2GetStatus, c_int);
+status_getter!(fmi2GetRealStatus, Fmi2Real, FMI2_LAST_SUCCESSFUL_TIME => |inst| inst.last_successful_time());
+status_getter!(fmi2GetIntegerStatus, Fmi2Integer);
+status_getter!(fmi2GetBooleanStatus, Fmi2Boolean, FMI2_TERMINATED => |inst| {
+    if inst.now.terminate_requested { FMI2_TRUE } else { FMI2_FALSE }
+});
+status_getter!(fmi2GetStringStatus, Fmi2String);
 
 #[cfg(test)]
 mod tests {
