@@ -67,7 +67,8 @@ impl Platform {
     }
 
     /// FMI 3.0's folders for this platform (FMI 3.0.2 section 2.5.1.4: `<arch>-<sys>`), each with
-    /// the Rust target whose library goes there: one per architecture, no universal binary.
+    /// the Rust target whose library goes there: one per architecture, no universal binary. The
+    /// targets are also those whose libraries make up the FMI 2.0 binary (darwin64's universal).
     pub fn fmi3_folders(self) -> &'static [(&'static str, &'static str)] {
         match self {
             Platform::Linux64 => &[("x86_64-unknown-linux-gnu", "x86_64-linux")],
@@ -76,16 +77,6 @@ impl Platform {
                 &[("x86_64-apple-darwin", "x86_64-darwin"), ("aarch64-apple-darwin", "aarch64-darwin")]
             }
             Platform::Aarch64Linux => &[("aarch64-unknown-linux-gnu", "aarch64-linux")],
-        }
-    }
-
-    /// The Rust targets whose libraries make up this platform's binary.
-    pub fn targets(self) -> &'static [&'static str] {
-        match self {
-            Platform::Linux64 => &["x86_64-unknown-linux-gnu"],
-            Platform::Win64 => &["x86_64-pc-windows-gnu"],
-            Platform::Darwin64 => &["x86_64-apple-darwin", "aarch64-apple-darwin"],
-            Platform::Aarch64Linux => &["aarch64-unknown-linux-gnu"],
         }
     }
 }
@@ -317,7 +308,8 @@ pub fn build_cross(
     platforms: &[Platform],
     id: &str,
 ) -> Result<Vec<Built>, String> {
-    let targets: Vec<&str> = platforms.iter().flat_map(|p| p.targets().iter().copied()).collect();
+    let targets: Vec<&str> =
+        platforms.iter().flat_map(|p| p.fmi3_folders().iter().map(|(target, _)| *target)).collect();
     if targets.is_empty() {
         return Ok(vec![]);
     }
@@ -332,9 +324,9 @@ pub fn build_cross(
     let mut binaries = vec![];
     for &platform in platforms {
         let built: Vec<PathBuf> = platform
-            .targets()
+            .fmi3_folders()
             .iter()
-            .map(|target| {
+            .map(|(target, _)| {
                 let file = match platform {
                     Platform::Win64 => "vibtable.dll",
                     Platform::Aarch64Linux | Platform::Linux64 => "libvibtable.so",
@@ -355,14 +347,13 @@ pub fn build_cross(
             let tool = tools.install_name_tool.as_ref().ok_or("no llvm-install-name-tool")?;
             let strip = tools.strip.as_ref().ok_or("no llvm-strip")?;
             let mut slices = vec![];
-            for (lib, target) in built.iter().zip(platform.targets()) {
+            for (lib, (target, folder)) in built.iter().zip(platform.fmi3_folders()) {
                 let slice = out.join(format!("{target}.dylib"));
                 std::fs::copy(lib, &slice).map_err(|e| format!("copying {}: {e}", lib.display()))?;
                 run(Command::new(strip).arg("-x").arg(&slice), "llvm-strip -x")?;
                 let install_name = format!("@rpath/{}", platform.binary_name(id));
                 run(Command::new(tool).arg("-id").arg(install_name).arg(&slice), "llvm-install-name-tool -id")?;
-                let folder = platform.fmi3_folders().iter().find(|(t, _)| t == target).unwrap().1;
-                fmi3.push((folder, slice.clone()));
+                fmi3.push((*folder, slice.clone()));
                 slices.push(slice);
             }
             let lipo = tools.lipo.as_ref().ok_or("no llvm-lipo")?;
