@@ -454,10 +454,10 @@ fn handed_in(input: bool, x: *const Fmi2Real, nx: usize) -> Shown<'static, Fmi2R
 /// fmi2SetContinuousStates (`in`) and the getters of a state-sized vector (`out`).
 macro_rules! state_vector {
     (in $fname:ident, $mask:ident, $arg:literal, $method:ident) => {
-        state_vector!(@ $fname, $mask, *const Fmi2Real, arg, $arg, $method, true);
+        state_vector!(@ $fname, $mask, *const Fmi2Real, slice, $arg, $method, true);
     };
     (out $fname:ident, $mask:ident, $arg:literal, $method:ident) => {
-        state_vector!(@ $fname, $mask, *mut Fmi2Real, arg_mut, $arg, $method, false);
+        state_vector!(@ $fname, $mask, *mut Fmi2Real, slice_mut, $arg, $method, false);
     };
     (@ $fname:ident, $mask:ident, $ptr:ty, $slice:ident, $arg:literal, $method:ident, $input:literal) => {
         /// # Safety
@@ -467,7 +467,9 @@ macro_rules! state_vector {
             let args = format_args!("nx = {nx}, {} = {}", $arg, handed_in($input, x as *const Fmi2Real, nx));
             with_instance_checked_first!(c, stringify!($fname), masks::$mask, args, |inst| {
                 // SAFETY: nx elements, by the standard's contract.
-                let v = unsafe { $slice(x, nx, $arg) }?;
+                // An Option and let-else rather than `arg`'s Result: on Model Exchange's per-evaluation
+                // path the Result is returned through memory (scripts/me_instructions.sh shows it).
+                let Some(v) = (unsafe { $slice(x, nx) }) else { return null_argument($arg) };
                 inst.$method(v)
             })
         }

@@ -774,10 +774,10 @@ pub extern "C" fn fmi3SetTime(instance: Fmi3Instance, time: Fmi3Float64) -> Fmi3
 /// fmi3SetContinuousStates (`in`) and the getters of a state-sized vector (`out`).
 macro_rules! state_vector {
     (in $fname:ident, $mask:ident, $arg:literal, $method:ident) => {
-        state_vector!(@ $fname, $mask, *const f64, arg, $arg, $method);
+        state_vector!(@ $fname, $mask, *const f64, slice, $arg, $method);
     };
     (out $fname:ident, $mask:ident, $arg:literal, $method:ident) => {
-        state_vector!(@ $fname, $mask, *mut f64, arg_mut, $arg, $method);
+        state_vector!(@ $fname, $mask, *mut f64, slice_mut, $arg, $method);
     };
     (@ $fname:ident, $mask:ident, $ptr:ty, $slice:ident, $arg:literal, $method:ident) => {
         /// # Safety
@@ -786,7 +786,9 @@ macro_rules! state_vector {
         pub unsafe extern "C" fn $fname(instance: Fmi3Instance, x: $ptr, n: usize) -> Fmi3Status {
             with_instance_checked_first!(instance, stringify!($fname), masks::$mask, format_args!("n = {n}"), |inst| {
                 // SAFETY: n elements, by the standard's contract.
-                let v = unsafe { $slice(x, n, $arg) }?;
+                // An Option and let-else rather than `arg`'s Result: on Model Exchange's per-evaluation
+                // path the Result is returned through memory (scripts/me_instructions.sh shows it).
+                let Some(v) = (unsafe { $slice(x, n) }) else { return null_argument($arg) };
                 inst.$method(v)
             })
         }
