@@ -13,7 +13,8 @@
 //!
 //!     cargo run --release --example explicit_peer [-- --quick]
 //!
-//! (`--quick`: the 2 s run only.) `ode_solvers` is a dev-dependency: the FMU does not contain it.
+//! (`--quick`: the 2 s run only.) `ode_solvers` is a dev-dependency of x86_64 Linux, the benchmark
+//! host (Cargo.toml says why): the FMU does not contain it.
 //!
 //! Then two stiff parameter sets, where `auto` must hand over to Rodas5P and cost at most 1.15 x
 //! Rodas5P's time at equal error: a rotor time constant T_D = 2 us (the paper's 7.2 ms; the
