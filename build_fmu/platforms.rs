@@ -315,7 +315,7 @@ pub fn build_cross(
     }
     let started = std::time::Instant::now();
     let mut cmd = cross_cargo(tools, root, target_dir, &targets)?;
-    cmd.args(["build", "--release", "--lib", BUILD_STD, BUILD_STD_FEATURES]);
+    cmd.args(["build", "--release", "--lib", "--no-default-features", BUILD_STD, BUILD_STD_FEATURES]);
     for target in &targets {
         cmd.args(["--target", target]);
     }

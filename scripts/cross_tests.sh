@@ -21,8 +21,9 @@ arm=aarch64-unknown-linux-gnu
 cross() {
   local target="$1"
   shift
+  # Without the packager's feature: its binary and crates are not built for the other targets.
   env RUSTC=/usr/bin/rustc RUSTC_BOOTSTRAP=1 /usr/bin/cargo test --profile cross-test -Zbuild-std=std,panic_unwind \
-    --target "$target" "$@"
+    --no-default-features --target "$target" "$@"
 }
 suites=(--lib --test c_api --test bad_input --test call_sequence --test robustness --test no_alloc --test fmi3
   --test importer_habits --test companions)
