@@ -99,15 +99,15 @@ type Unknown<'a> = (&'a Variable, Vec<&'a Variable>);
 /// output, a state derivative) depends on a known (a state, an input; at initialization also a
 /// parameter) whose move by 1e-6 of its size (at least 1e-9) changes it at any of the points, or
 /// that `declared` names (a switch's condition: the unknown jumps where the known moves, which
-/// no perturbation finds). Returns the unknowns of Outputs, Derivatives and InitialUnknowns.
-fn model_structure<M: Model>(points: &[M], declared: &[(&str, &[&str])]) -> [Vec<Unknown<'static>>; 3] {
+/// no perturbation finds); `derivatives` holds each state's derivative variable. Returns the
+/// unknowns of Outputs, Derivatives and InitialUnknowns.
+fn model_structure<M: Model>(
+    points: &[M],
+    derivatives: &[&'static Variable],
+    declared: &[(&str, &[&str])],
+) -> [Vec<Unknown<'static>>; 3] {
     let vars = points[0].variables();
-    let derivatives: Vec<&'static Variable> = (0..points[0].n_states())
-        .map(|i| {
-            let b = points[0].derivative_binding(i);
-            vars.iter().find(|v| same_binding(&v.binding, &b)).expect("every state has a derivative variable")
-        })
-        .collect();
+    let bases: Vec<M::Evaluation> = points.iter().map(|m| m.evaluate()).collect();
     let value = |m: &M, e: &M::Evaluation, v: &Variable| match v.binding {
         Binding::State(i) => m.states()[i],
         b => m.computed(b, e).unwrap_or(0.0),
@@ -118,7 +118,7 @@ fn model_structure<M: Model>(points: &[M], declared: &[(&str, &[&str])]) -> [Vec
         .iter()
         .map(|known| {
             let mut moved = vec![false; vars.len()];
-            for m in points {
+            for (m, e) in points.iter().zip(&bases) {
                 let mut k = *m;
                 match known.binding {
                     Binding::State(i) => k.set_state(i, m.states()[i] + step(m.states()[i])),
@@ -132,9 +132,9 @@ fn model_structure<M: Model>(points: &[M], declared: &[(&str, &[&str])]) -> [Vec
                     }
                     _ => return moved,
                 }
-                let (e, f) = (m.evaluate(), k.evaluate());
+                let f = k.evaluate();
                 for (flag, v) in moved.iter_mut().zip(vars) {
-                    *flag |= value(m, &e, v) != value(&k, &f, v);
+                    *flag |= value(m, e, v) != value(&k, &f, v);
                 }
             }
             moved
@@ -277,25 +277,34 @@ pub struct Doc<'a> {
     table: bool,
 }
 
-/// The description of a model at the points where its structure is probed.
-fn doc_of<M: Model>(
-    points: &[M],
-    description: &'static str,
-    guid: &'static str,
-    experiment: (f64, f64),
-) -> Doc<'static> {
+/// The description of `fmu`, its structure probed at `points`.
+fn doc_of<M: Model>(fmu: Fmu, points: &[M]) -> Doc<'static> {
+    let no_switches: &[(&str, &[&str])] = &[];
+    let (description, guid, (stop, step), declared) = match fmu {
+        Fmu::Table => (
+            "Eccentric-pendulum vibration table (Lanets et al. 2020): 5-DOF mechanics, induction motor, built-in \
+             Rosenbrock stepper",
+            variables::guid(),
+            (2.0, 0.001),
+            no_switches,
+        ),
+        Fmu::Companion(kind) => {
+            let model = kind.model();
+            (model.description(), kind.guid(), model.default_experiment(), model.switching_dependencies())
+        }
+    };
     let m = &points[0];
     let vars = m.variables();
-    let declared = match Kind::by_identifier(m.identifier()) {
-        Some(kind) => kind.model().switching_dependencies(),
-        None => &[],
-    };
-    let [outputs, derivatives, initial_unknowns] = model_structure(points, declared);
-    let state = |i: usize| vars.iter().find(|w| matches!(w.binding, Binding::State(j) if j == i)).unwrap();
-    let derivative_of = vars
-        .iter()
-        .map(|v| (0..m.n_states()).find(|&i| same_binding(&m.derivative_binding(i), &v.binding)).map(state))
+    // The variable holding each state's time derivative, in state order.
+    let derivatives: Vec<&'static Variable> = (0..m.n_states())
+        .map(|i| {
+            let b = m.derivative_binding(i);
+            vars.iter().find(|v| same_binding(&v.binding, &b)).expect("every state has a derivative variable")
+        })
         .collect();
+    let [outputs, derivative_unknowns, initial_unknowns] = model_structure(points, &derivatives, declared);
+    let state = |i: usize| vars.iter().find(|w| matches!(w.binding, Binding::State(j) if j == i)).unwrap();
+    let derivative_of = vars.iter().map(|v| derivatives.iter().position(|d| std::ptr::eq(*d, v)).map(state)).collect();
     let nominal =
         vars.iter().map(|v| if let Binding::State(i) = v.binding { Some(m.nominals()[i]) } else { None }).collect();
     Doc {
@@ -305,25 +314,12 @@ fn doc_of<M: Model>(
         derivative_of,
         nominal,
         outputs,
-        derivatives,
+        derivatives: derivative_unknowns,
         initial_unknowns,
-        experiment: (experiment.0, m.default_tolerance(), experiment.1),
+        experiment: (stop, m.default_tolerance(), step),
         time: m.time_variable().clone(),
-        table: Kind::by_identifier(m.identifier()).is_none(),
+        table: fmu == Fmu::Table,
     }
-}
-
-/// The vibration table's description.
-fn table_doc() -> Doc<'static> {
-    let description = "Eccentric-pendulum vibration table (Lanets et al. 2020): 5-DOF mechanics, induction motor, \
-                       built-in Rosenbrock stepper";
-    doc_of(&table_points(), description, variables::guid(), (2.0, 0.001))
-}
-
-/// A companion's description.
-fn component_doc(kind: Kind) -> Doc<'static> {
-    let model = kind.model();
-    doc_of(&companion_points(kind), model.description(), kind.guid(), model.default_experiment())
 }
 
 /// A new document with the root element open: the attributes both versions share, then the
@@ -421,8 +417,8 @@ impl Fmu {
 /// FMI 3.0's dependencies by value reference (section 2.4.8), which are also the positions.
 pub fn render(fmu: Fmu, fmi3: bool, opts: &RenderOptions) -> String {
     let doc = match fmu {
-        Fmu::Table => table_doc(),
-        Fmu::Companion(kind) => component_doc(kind),
+        Fmu::Table => doc_of(fmu, &table_points()),
+        Fmu::Companion(kind) => doc_of(fmu, &companion_points(kind)),
     };
     if fmi3 {
         render_fmi3(&doc, opts)
