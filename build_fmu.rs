@@ -36,34 +36,8 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 use vibtable::table::variables::{self, Causality, MODEL_IDENTIFIER};
 
-const USAGE: &str = "\
-build_fmu: build and package the vibration-table FMU, then run its main job
-
-USAGE:
-    cargo run --release --bin build_fmu -- [OPTIONS]
-
-OPTIONS:
-    --out <PATH>       the FMI 2.0 .fmu to write (default: out/VibrationTable.fmu), or a directory
-                       to write <NAME>.fmu into; the FMI 3.0 archive goes beside it as
-                       <stem>-fmi3.fmu
-    --skip-main-job    package only; do not simulate the start-up
-    --step <SECONDS>   communication step of the main job (default: 1e-4)
-    --model-identifier <NAME>
-                       modelIdentifier, modelName and binary name (default: VibrationTable)
-    --platforms <LIST> binaries to include: `all` or a comma-separated subset of linux64, win64,
-                       darwin64, aarch64-linux (default: linux64 and every platform whose cross
-                       toolchain is installed; `bash scripts/setup_cross.sh` installs them;
-                       aarch64-linux goes into the FMI 3.0 archives only)
-    -h, --help         print this help
-
-The FMI 2.0 FMU holds modelDescription.xml, binaries/<platform>/<NAME>.{so,dll,dylib}, documentation/index.html and the
-reference result of the default experiment in extra/org.fmi-standard.fmi-ls-ref/. The FMI 3.0
-FMU (<stem>-fmi3.fmu) holds the same with the FMI 3.0 description and binaries/<arch>-<sys>/
-(x86_64-linux, aarch64-linux, x86_64-windows, x86_64-darwin, aarch64-darwin). A cross-check style folder (out/crosscheck/...) is written beside it, and, when mdBook 0.5.4 is
-installed (`bash scripts/setup_book.sh`; $MDBOOK names another binary), the manual (docs/book)
-rendered into book/ beside the FMU (out/book/index.html). SOURCE_DATE_EPOCH, when set, fixes
-generationDateAndTime (reproducible builds).
-";
+/// The help text (`--help`).
+const USAGE: &str = include_str!("build_fmu/pages/usage.txt");
 
 /// The main job's communication step unless `--step` says otherwise.
 const DEFAULT_STEP: f64 = 1e-4;
@@ -250,23 +224,11 @@ fn reference_results(lib: &Library) -> Result<(String, String), String> {
     Ok((csv, opt))
 }
 
-const REF_README: &str = "Reference result of the default experiment of this FMU: the paper's 2 s start-up from rest
-with default parameters, every output at 1 ms communication points, computed by the FMU's own
-Rosenbrock stepper at tolerance 1e-10 (its error there is below 1e-9 of the amplitudes; checked
-against an independent DOP853 run at rtol 1e-13 in the project's benchmark). The _ref.opt file
-gives the settings in the FMI cross-check format. Compare a run at tolerance 1e-6 within about
-1e-5 of each output's amplitude.
-";
+/// The README of the reference result (FMI-LS-REF) in the table's archives.
+const REF_README: &str = include_str!("build_fmu/pages/ref_readme.md");
 
-fn manifest() -> String {
-    concat!(
-        "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n",
-        "<fmiLayeredStandardManifest xmlns:fmi-ls=\"http://fmi-standard.org/fmi-ls-manifest\" ",
-        "fmi-ls:fmi-ls-name=\"org.fmi-standard.fmi-ls-ref\" fmi-ls:fmi-ls-version=\"1.0.0\" ",
-        "fmi-ls:fmi-ls-description=\"Reference results of the default experiment\"/>\n"
-    )
-    .to_string()
-}
+/// The layered standard's manifest of the reference result.
+const MANIFEST: &str = include_str!("build_fmu/pages/fmi-ls-manifest.xml");
 
 fn write_zip(out: &Path, entries: &[(String, &[u8])]) -> Result<(), String> {
     use zip::write::SimpleFileOptions;
@@ -340,10 +302,9 @@ fn run() -> Result<(), String> {
     let (ref_csv, ref_opt) = reference_results(&Library::load(&library)?)?;
     let doc = fmu_page::index_html(id);
     let ls = "extra/org.fmi-standard.fmi-ls-ref";
-    let manifest = manifest();
     // The table's reference result of its default experiment (FMI-LS-REF), in both its archives.
     let reference: Vec<(String, &[u8])> = vec![
-        (format!("{ls}/fmi-ls-manifest.xml"), manifest.as_bytes()),
+        (format!("{ls}/fmi-ls-manifest.xml"), MANIFEST.as_bytes()),
         (format!("{ls}/{id}_ref.csv"), ref_csv.as_bytes()),
         (format!("{ls}/{id}_ref.opt"), ref_opt.as_bytes()),
         (format!("{ls}/README.md"), REF_README.as_bytes()),

@@ -310,6 +310,36 @@ pub fn instantiating(body: impl FnOnce() -> Handle) -> Handle {
     catch_unwind(AssertUnwindSafe(body)).unwrap_or(std::ptr::null_mut())
 }
 
+/// What both standards' instantiate functions do once their arguments are read: refuse (NULL,
+/// with `function: reason` logged through `core`) for the standard's own `refusal` or a missing
+/// or unknown `token` (its argument's name in `token_name`), else register the instance of the
+/// model the token names.
+pub fn instantiate(
+    core: Core,
+    function: &str,
+    refusal: Option<String>,
+    token: Option<String>,
+    token_name: &str,
+    model_exchange: bool,
+) -> Handle {
+    let fail = |core: &Core, message: String| {
+        core.log(Status::Error, "logStatusError", &format!("{function}: {message}"));
+        std::ptr::null_mut()
+    };
+    if let Some(reason) = refusal {
+        return fail(&core, reason);
+    }
+    let Some(token) = token else { return fail(&core, format!("{token_name} is a null pointer")) };
+    match Live::for_guid(&token, core, model_exchange) {
+        Ok(instance) => {
+            let core = instance.core();
+            core.log_call(|| format!("{function}: {}", core.name));
+            register(instance)
+        }
+        Err((core, message)) => fail(&core, format!("{token_name} {message}")),
+    }
+}
+
 // ---- C arrays and strings -----------------------------------------------------------------
 
 /// A slice from a C array; None when the pointer is null but elements are expected.

@@ -211,11 +211,6 @@ impl Kind {
     pub fn guid(self) -> &'static str {
         &table(self).guid
     }
-
-    /// FMI 3.0's `time`: the number after the last variable.
-    pub fn time_vr(self) -> u32 {
-        table(self).time.vr
-    }
 }
 
 struct Table {

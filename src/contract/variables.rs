@@ -5,86 +5,40 @@
 
 use crate::model::ParamInfo;
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum VarType {
-    Real,
-    Integer,
-    Boolean,
+/// Enums whose variants have a name in modelDescription.xml: the enum with `name()`.
+macro_rules! xml_enum {
+    ($(#[$doc:meta])* $ty:ident { $($(#[$vdoc:meta])* $variant:ident = $name:literal),* $(,)? }) => {
+        $(#[$doc])*
+        #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+        pub enum $ty { $($(#[$vdoc])* $variant),* }
+
+        impl $ty {
+            /// The name in modelDescription.xml.
+            pub fn name(self) -> &'static str {
+                match self { $($ty::$variant => $name),* }
+            }
+        }
+    };
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Causality {
-    Parameter,
-    Input,
-    Output,
-    Local,
+xml_enum!(VarType { Real = "Real", Integer = "Integer", Boolean = "Boolean" });
+xml_enum!(Causality {
+    Parameter = "parameter",
+    Input = "input",
+    Output = "output",
+    Local = "local",
     /// FMI 3.0's `time` only.
-    Independent,
-}
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Variability {
-    Fixed,
+    Independent = "independent",
+});
+xml_enum!(Variability {
+    Fixed = "fixed",
     /// A parameter that may change at communication points (the load on the table).
-    Tunable,
+    Tunable = "tunable",
     /// Changes only at communication points (the solver's counters).
-    Discrete,
-    Continuous,
-}
-
-/// Parameters a master may change during the run: a load put on or taken off the table.
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Initial {
-    Exact,
-    Calculated,
-}
-
-impl Initial {
-    /// The name in modelDescription.xml.
-    pub fn name(self) -> &'static str {
-        match self {
-            Initial::Exact => "exact",
-            Initial::Calculated => "calculated",
-        }
-    }
-}
-
-impl VarType {
-    /// The element name in modelDescription.xml.
-    pub fn name(self) -> &'static str {
-        match self {
-            VarType::Real => "Real",
-            VarType::Integer => "Integer",
-            VarType::Boolean => "Boolean",
-        }
-    }
-}
-
-impl Causality {
-    /// The name in modelDescription.xml.
-    pub fn name(self) -> &'static str {
-        match self {
-            Causality::Parameter => "parameter",
-            Causality::Input => "input",
-            Causality::Output => "output",
-            Causality::Local => "local",
-            Causality::Independent => "independent",
-        }
-    }
-}
-
-impl Variability {
-    /// The name in modelDescription.xml.
-    pub fn name(self) -> &'static str {
-        match self {
-            Variability::Fixed => "fixed",
-            Variability::Tunable => "tunable",
-            Variability::Discrete => "discrete",
-            Variability::Continuous => "continuous",
-        }
-    }
-}
+    Discrete = "discrete",
+    Continuous = "continuous",
+});
+xml_enum!(Initial { Exact = "exact", Calculated = "calculated" });
 
 impl Variable {
     /// The start value as modelDescription.xml writes it (true/false, an integer, a real).

@@ -87,39 +87,23 @@ pub unsafe extern "C" fn fmi2Instantiate(
     if functions.is_null() {
         return std::ptr::null_mut();
     }
-    let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+    boundary::instantiating(|| {
         // SAFETY: non-null, points to the importer's callback struct.
         let callbacks = unsafe { *functions };
         // SAFETY: null or NUL-terminated strings from the importer.
-        let name = unsafe { string(instance_name) };
-        let guid = unsafe { string(fmu_guid) };
-        let model_exchange = fmu_type == FMI2_MODEL_EXCHANGE;
+        let (name, guid) = unsafe { (string(instance_name), string(fmu_guid)) };
         let name_shown = name.clone().unwrap_or_else(|| "?".into());
         let sink = log_sink(&callbacks, &name_shown);
         let core = Core::new(name_shown, &super::DIALECT, sink, logging_on != FMI2_FALSE);
-        let fail = |core: &Core, message: String| {
-            core.log(Status::Error, "logStatusError", &format!("fmi2Instantiate: {message}"));
-            std::ptr::null_mut()
+        let refusal = if name.as_deref().is_none_or(str::is_empty) {
+            Some("instanceName must be a non-empty string".into())
+        } else if fmu_type != FMI2_COSIMULATION && fmu_type != FMI2_MODEL_EXCHANGE {
+            Some(format!("fmuType = {fmu_type} is not an fmi2Type"))
+        } else {
+            None
         };
-        match name.as_deref() {
-            None | Some("") => return fail(&core, "instanceName must be a non-empty string".into()),
-            _ => {}
-        }
-        if fmu_type != FMI2_COSIMULATION && fmu_type != FMI2_MODEL_EXCHANGE {
-            return fail(&core, format!("fmuType = {fmu_type} is not an fmi2Type"));
-        }
-        let Some(guid) = guid else {
-            return fail(&core, "fmuGUID is a null pointer".into());
-        };
-        let instance = match boundary::Live::for_guid(&guid, core, model_exchange) {
-            Ok(live) => live,
-            Err((core, message)) => return fail(&core, format!("fmuGUID {message}")),
-        };
-        let core = instance.core();
-        core.log_call(|| format!("fmi2Instantiate: {}", core.name));
-        boundary::register(instance)
-    }));
-    result.unwrap_or(std::ptr::null_mut())
+        boundary::instantiate(core, "fmi2Instantiate", refusal, guid, "fmuGUID", fmu_type == FMI2_MODEL_EXCHANGE)
+    })
 }
 
 /// The importer's logger as the instance's sink. '%' is doubled because the logger is a

@@ -122,35 +122,16 @@ unsafe fn instantiate(
 ) -> Fmi3Instance {
     boundary::instantiating(|| {
         // SAFETY: null or NUL-terminated strings from the importer.
-        let name = unsafe { string(instance_name) };
-        let token = unsafe { string(instantiation_token) };
-        let core = Core::new(
-            name.clone().unwrap_or_else(|| "?".into()),
-            &super::DIALECT,
-            log_sink(environment, log_message),
-            flag(logging_on),
-        );
-        let fail = |core: &Core, message: String| -> Fmi3Instance {
-            core.log(Status::Error, "logStatusError", &format!("{function}: {message}"));
-            std::ptr::null_mut()
-        };
+        let (name, token) = unsafe { (string(instance_name), string(instantiation_token)) };
+        let sink = log_sink(environment, log_message);
+        let core = Core::new(name.clone().unwrap_or_else(|| "?".into()), &super::DIALECT, sink, flag(logging_on));
         // FMI 3.0.2 section 2.3.1: "must have at least one character that is not a white space".
-        if name.as_deref().is_none_or(|n| n.trim().is_empty()) {
-            return fail(&core, "instanceName must be a non-empty string that is not only white space".into());
-        }
-        let Some(token) = token else {
-            return fail(&core, "instantiationToken is a null pointer".into());
+        let refusal = if name.as_deref().is_none_or(|n| n.trim().is_empty()) {
+            Some("instanceName must be a non-empty string that is not only white space".into())
+        } else {
+            refusal
         };
-        if let Some(reason) = refusal {
-            return fail(&core, reason);
-        }
-        let instance = match boundary::Live::for_guid(&token, core, model_exchange) {
-            Ok(live) => live,
-            Err((core, message)) => return fail(&core, format!("instantiationToken {message}")),
-        };
-        let core = instance.core();
-        core.log_call(|| format!("{function}: {}", core.name));
-        boundary::register(instance)
+        boundary::instantiate(core, function, refusal, token, "instantiationToken", model_exchange)
     })
 }
 
@@ -608,42 +589,9 @@ boundary::fmu_state_functions!(Fmi3Instance, Fmi3FmuState, Fmi3Byte, Fmi3Status,
 
 // ---- partial derivatives ------------------------------------------------------------------
 
-/// unknowns, knowns, seed, sensitivity.
-type DerivativeArguments<'a> = (&'a [u32], &'a [u32], &'a [f64], &'a mut [f64]);
-
-/// The arguments of fmi3GetDirectionalDerivative and fmi3GetAdjointDerivative as slices: the
-/// seed is as long as the knowns (directional) or the unknowns (adjoint), the sensitivity as the
-/// other (FMI 3.0.2 section 2.2.11; all variables are scalars).
-///
-/// # Safety
-/// Each array points to as many elements as its count says, when not null.
-#[allow(clippy::too_many_arguments)]
-unsafe fn derivative_arguments<'a>(
-    unknowns: *const Fmi3ValueReference,
-    n_unknowns: usize,
-    knowns: *const Fmi3ValueReference,
-    n_knowns: usize,
-    seed: *const f64,
-    n_seed: usize,
-    sensitivity: *mut f64,
-    n_sensitivity: usize,
-    adjoint: bool,
-) -> Answer<DerivativeArguments<'a>> {
-    let (seed_len, sensitivity_len) = if adjoint { (n_unknowns, n_knowns) } else { (n_knowns, n_unknowns) };
-    if n_seed != seed_len || n_sensitivity != sensitivity_len {
-        return refuse(format!(
-            "nSeed = {n_seed} and nSensitivity = {n_sensitivity}, but with {n_unknowns} unknowns and {n_knowns} \
-             knowns (all scalars) they must be {seed_len} and {sensitivity_len}"
-        ));
-    }
-    // SAFETY: the counts given, by the standard's contract.
-    let u = unsafe { arg(unknowns, n_unknowns, "unknowns") }?;
-    let k = unsafe { arg(knowns, n_knowns, "knowns") }?;
-    let s = unsafe { arg(seed, n_seed, "seed") }?;
-    let out = unsafe { arg_mut(sensitivity, n_sensitivity, "sensitivity") }?;
-    Ok((u, k, s, out))
-}
-
+/// fmi3GetDirectionalDerivative and fmi3GetAdjointDerivative: the seed is as long as the knowns
+/// (directional) or the unknowns (adjoint), the sensitivity as the other (FMI 3.0.2 section
+/// 2.2.11; all variables are scalars).
 macro_rules! partial_derivative {
     ($fname:ident, $method:ident, $adjoint:literal) => {
         /// # Safety
@@ -660,7 +608,7 @@ macro_rules! partial_derivative {
             sensitivity: *mut f64,
             n_sensitivity: usize,
         ) -> Fmi3Status {
-            // SAFETY (the log's view): the counts given, by the standard's contract.
+            // SAFETY (the log's view and the body's): the counts given, by the standard's contract.
             let args = format_args!(
                 "unknowns = {}, knowns = {}, seed = {}",
                 Shown(unsafe { slice(unknowns, n_unknowns) }),
@@ -668,20 +616,18 @@ macro_rules! partial_derivative {
                 Shown(unsafe { slice(seed, n_seed) })
             );
             with_instance!(instance, stringify!($fname), masks::PARTIAL_DERIVATIVES, args, |inst| {
-                // SAFETY: as the importer gave them.
-                let (u, k, s, out) = unsafe {
-                    derivative_arguments(
-                        unknowns,
-                        n_unknowns,
-                        knowns,
-                        n_knowns,
-                        seed,
-                        n_seed,
-                        sensitivity,
-                        n_sensitivity,
-                        $adjoint,
-                    )
-                }?;
+                let (seed_len, sensitivity_len) =
+                    if $adjoint { (n_unknowns, n_knowns) } else { (n_knowns, n_unknowns) };
+                if n_seed != seed_len || n_sensitivity != sensitivity_len {
+                    return refuse(format!(
+                        "nSeed = {n_seed} and nSensitivity = {n_sensitivity}, but with {n_unknowns} unknowns and \
+                         {n_knowns} knowns (all scalars) they must be {seed_len} and {sensitivity_len}"
+                    ));
+                }
+                let u = unsafe { arg(unknowns, n_unknowns, "unknowns") }?;
+                let k = unsafe { arg(knowns, n_knowns, "knowns") }?;
+                let s = unsafe { arg(seed, n_seed, "seed") }?;
+                let out = unsafe { arg_mut(sensitivity, n_sensitivity, "sensitivity") }?;
                 inst.$method(u, k, s, out)
             })
         }

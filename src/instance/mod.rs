@@ -114,15 +114,6 @@ impl BooleanValue for u8 {
     }
 }
 
-impl BooleanValue for bool {
-    fn from_bool(b: bool) -> Self {
-        b
-    }
-    fn is_true(self) -> bool {
-        self
-    }
-}
-
 /// What became of a call that did not succeed, in the core's neutral terms; each boundary
 /// turns it into its standard's status (and, for a failed step, its state).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
