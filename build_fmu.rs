@@ -154,36 +154,21 @@ fn build_library(root: &Path) -> Result<PathBuf, String> {
 /// command that installs it), or by default linux64 and every cross platform whose toolchain is
 /// present (saying which are left out and why).
 fn choose_platforms(tools: &CrossTools, asked: Option<&[Platform]>) -> Result<Vec<Platform>, String> {
-    if let Some(asked) = asked {
-        let mut problems = vec![];
-        for &p in asked {
-            let missing = tools.missing(p);
-            if !missing.is_empty() {
-                problems.push(format!("{} needs {}", p.name(), missing.join("; ")));
-            }
-        }
-        if !problems.is_empty() {
-            return Err(format!(
-                "missing cross toolchain:\n  {}\ninstall them with: {}",
-                problems.join("\n  "),
-                platforms::SETUP
-            ));
-        }
-        return Ok(asked.to_vec());
-    }
-    let mut chosen = vec![];
-    for p in platforms::ALL {
-        let missing = tools.missing(p);
-        if missing.is_empty() {
-            chosen.push(p);
-        } else {
-            println!(
-                "leaving out {}: missing {} (install with `{}`, or ask for it with --platforms)",
+    let (mut chosen, mut problems) = (vec![], vec![]);
+    for &p in asked.unwrap_or(&platforms::ALL) {
+        match tools.missing(p).join("; ") {
+            missing if missing.is_empty() => chosen.push(p),
+            missing if asked.is_some() => problems.push(format!("{} needs {missing}", p.name())),
+            missing => println!(
+                "leaving out {}: missing {missing} (install with `{}`, or ask for it with --platforms)",
                 p.name(),
-                missing.join("; "),
                 platforms::SETUP
-            );
+            ),
         }
+    }
+    if !problems.is_empty() {
+        let problems = problems.join("\n  ");
+        return Err(format!("missing cross toolchain:\n  {problems}\ninstall them with: {}", platforms::SETUP));
     }
     Ok(chosen)
 }
@@ -315,7 +300,7 @@ fn run() -> Result<(), String> {
     for fmu in Fmu::all() {
         let (fid, page) = match fmu {
             Fmu::Table => (id, doc.clone()),
-            Fmu::Companion(kind) => (kind.model().identifier(), fmu_page::component_html(kind)),
+            Fmu::Companion(kind) => (kind.model().interface().identifier, fmu_page::component_html(kind)),
         };
         let ropts = description::RenderOptions { model_identifier: fid, generated_at: Some(&generated_at) };
         for (fmi3, files) in [(false, &library_files), (true, &library_files_fmi3)] {

@@ -290,7 +290,7 @@ fn doc_of<M: Model>(fmu: Fmu, points: &[M]) -> Doc<'static> {
         ),
         Fmu::Companion(kind) => {
             let model = kind.model();
-            (model.description(), kind.guid(), model.default_experiment(), model.switching_dependencies())
+            (model.interface().description, kind.guid(), model.default_experiment(), model.switching_dependencies())
         }
     };
     let m = &points[0];
@@ -396,7 +396,7 @@ impl Fmu {
     pub fn identifier(self) -> &'static str {
         match self {
             Fmu::Table => variables::MODEL_IDENTIFIER,
-            Fmu::Companion(kind) => kind.model().identifier(),
+            Fmu::Companion(kind) => kind.model().interface().identifier,
         }
     }
 
@@ -638,7 +638,7 @@ pub fn book_variables_page() -> String {
     out += &variables_table(variables::variables());
     for kind in vibtable::companions::KINDS {
         let model = kind.model();
-        out += &format!("\n## {}\n\n{}\n\n", model.identifier(), model.description());
+        out += &format!("\n## {}\n\n{}\n\n", model.interface().identifier, model.interface().description);
         out += &variables_table(kind.variables());
     }
     out
@@ -662,7 +662,7 @@ mod tests {
                 let rest = &outputs_and_derivatives[at + tag.len()..];
                 rest[..rest.find('"').unwrap()].split_whitespace().map(|d| d.parse().unwrap()).collect()
             };
-            let n = model.states().len();
+            let n = model.interface().states.len();
             for (v, y) in vibtable::companions::points_around(model) {
                 let base_d = model.derivatives(&v, &y);
                 let base_o = model.output_values(0.5, &v, &y);
@@ -684,7 +684,7 @@ mod tests {
                             assert!(
                                 listed(unknown.vr).contains(&known.vr),
                                 "{}: {} moves with {} (not listed)",
-                                model.identifier(),
+                                model.interface().identifier,
                                 unknown.name,
                                 known.name
                             );

@@ -3,6 +3,7 @@
 //! the solver, and the start-up plot, all generated from the code's own tables and a run of the
 //! model, so the page cannot drift from the FMU it ships in.
 
+use vibtable::companions::Kind;
 use vibtable::model::{idx, Inputs, State, VibrationTable};
 use vibtable::simulation::{Simulation, SolverSettings};
 use vibtable::table::variables;
@@ -127,22 +128,22 @@ pub fn index_html(model_identifier: &str) -> String {
     )
 }
 
-/// A companion FMU's documentation page: what it is, its equations (the module documentation of
-/// its model, where they are written once), how it connects to the table, and its variables.
-pub fn component_html(kind: vibtable::companions::Kind) -> String {
+/// A companion FMU's documentation page: what it is, its equations and how it connects to the
+/// table (build_fmu/pages/equations/, beside the page's template), and its variables.
+pub fn component_html(kind: Kind) -> String {
     let model = kind.model();
-    let id = model.identifier();
+    let id = model.interface().identifier;
     let equations = match kind {
-        vibtable::companions::Kind::Drive => vibtable::companions::drive::EQUATIONS,
-        vibtable::companions::Kind::Converter => vibtable::companions::converter::EQUATIONS,
-        vibtable::companions::Kind::Foundation => vibtable::companions::foundation::EQUATIONS,
-        vibtable::companions::Kind::Amplitude => vibtable::companions::amplitude::EQUATIONS,
+        Kind::Drive => include_str!("pages/equations/InductionMotorDrive.txt"),
+        Kind::Converter => include_str!("pages/equations/FrequencyConverter.txt"),
+        Kind::Foundation => include_str!("pages/equations/Foundation.txt"),
+        Kind::Amplitude => include_str!("pages/equations/AmplitudeController.txt"),
     };
     fill(
         include_str!("pages/companion.html"),
         &[
             ("id", id),
-            ("description", &escape(model.description())),
+            ("description", &escape(model.interface().description)),
             ("version", env!("CARGO_PKG_VERSION")),
             ("equations", &escape(equations)),
             ("rows", &rows_of(kind.variables())),

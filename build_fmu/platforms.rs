@@ -128,17 +128,12 @@ impl CrossTools {
         let rust_lld = output(Command::new(host_rustc).args(["--print", "sysroot"]))
             .map(|s| PathBuf::from(s).join("lib/rustlib/x86_64-unknown-linux-gnu/bin/rust-lld"))
             .filter(|p| p.is_file());
-        let tbd = root.join(".venv-cross/lib/python3.11/site-packages/ziglang/lib/libc/darwin/libSystem.tbd");
-        let libsystem_tbd = if tbd.is_file() {
-            Some(tbd)
-        } else {
-            // Any Python version of the cross environment.
-            std::fs::read_dir(root.join(".venv-cross/lib")).ok().and_then(|dirs| {
-                dirs.flatten()
-                    .map(|d| d.path().join("site-packages/ziglang/lib/libc/darwin/libSystem.tbd"))
-                    .find(|p| p.is_file())
-            })
-        };
+        // In the cross environment of any Python version (.venv-cross/lib/python3.X).
+        let libsystem_tbd = std::fs::read_dir(root.join(".venv-cross/lib")).ok().and_then(|dirs| {
+            dirs.flatten()
+                .map(|d| d.path().join("site-packages/ziglang/lib/libc/darwin/libSystem.tbd"))
+                .find(|p| p.is_file())
+        });
         CrossTools {
             rustc,
             cargo,

@@ -113,7 +113,7 @@ impl Live {
             None => {
                 let known: Vec<String> =
                     std::iter::once(format!("{} {}", variables::MODEL_IDENTIFIER, variables::guid()))
-                        .chain(KINDS.iter().map(|k| format!("{} {}", k.model().identifier(), k.guid())))
+                        .chain(KINDS.iter().map(|k| format!("{} {}", k.model().interface().identifier, k.guid())))
                         .collect();
                 let message =
                     format!("{guid} does not match the GUID of any model of this library ({})", known.join(", "));

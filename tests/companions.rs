@@ -426,7 +426,7 @@ fn every_companions_directional_derivatives_agree_with_central_differences() {
     let _instances = common::shared();
     for kind in KINDS {
         let model = kind.model();
-        let n = model.states().len();
+        let n = model.interface().states.len();
         let vars = kind.variables();
         let of =
             |pick: fn(&Binding) -> bool| vars.iter().filter(|v| pick(&v.binding)).map(|v| v.vr).collect::<Vec<_>>();
@@ -467,7 +467,7 @@ fn every_companions_directional_derivatives_agree_with_central_differences() {
                 let mut knowns: Vec<(u32, Move)> = vec![];
                 for (j, var) in vars.iter().enumerate().filter(|(_, v)| matches!(v.binding, Binding::State(_))) {
                     let (x0, u0) = (x.to_vec(), values.u.to_vec());
-                    let scale = model.states()[j].nominal;
+                    let scale = model.interface().states[j].nominal;
                     knowns.push((
                         var.vr,
                         Box::new(move |h| {
@@ -519,7 +519,7 @@ fn every_companions_directional_derivatives_agree_with_central_differences() {
                         assert!(
                             (fd - exact[i]).abs() <= 1e-6 * scale,
                             "{standard} {}: d {} / d {}: {} against central differences {fd}",
-                            model.identifier(),
+                            model.interface().identifier,
                             vars[unknown as usize - 1].name,
                             vars[*known as usize - 1].name,
                             exact[i]
@@ -528,7 +528,11 @@ fn every_companions_directional_derivatives_agree_with_central_differences() {
                     }
                 }
             }
-            assert!(kinks * 20 < compared, "{standard} {}: {kinks} kinks, {compared} compared", model.identifier());
+            assert!(
+                kinks * 20 < compared,
+                "{standard} {}: {kinks} kinks, {compared} compared",
+                model.interface().identifier
+            );
         }
     }
 }

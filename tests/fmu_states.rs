@@ -83,7 +83,7 @@ fn the_tables_model_exchange_state_of_0_2_0_is_read() {
 fn the_companions_states_of_0_2_0_are_read_and_step_on() {
     let _instances = common::shared();
     for kind in KINDS {
-        let file = format!("{}-cs-0.03s.bin", kind.model().identifier());
+        let file = format!("{}-cs-0.03s.bin", kind.model().interface().identifier);
         let old = seed(&file);
         let s = Slave::instantiate(library(), "v020", kind.guid(), false).unwrap();
         ok(&s, s.enter_initialization_mode());

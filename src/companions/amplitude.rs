@@ -22,15 +22,6 @@ pub struct Amplitude;
 
 pub static AMPLITUDE: Amplitude = Amplitude;
 
-/// The equations and connections, as the documentation page shows them.
-pub const EQUATIONS: &str = "mean_square' = (acceleration^2 - mean_square) / tau
-amplitude = sqrt(2 max(mean_square, 0))
-e = target - amplitude
-c = speed_nominal + kp e + ki z,   speed_setpoint = clamp(c, speed_min, speed_max)
-z' = e (1 - s): s rises from 0 to 1 as c passes the clamp in e's direction by 0 to 1 rad/s (anti-windup)
-
-Connections: acceleration <- table y1_ddot; speed_setpoint -> FrequencyConverter speed_setpoint.";
-
 const PARAMETERS: [Quantity; 7] = [
     q("target", "m/s2", "Acceleration amplitude to reach", 24.5, Some(0.0)),
     q("kp", "rad.s/m", "Proportional gain: speed per unit of amplitude error", 1.0, Some(0.0)),

@@ -30,17 +30,6 @@ use nalgebra::SMatrix;
 
 pub struct Converter;
 
-/// The equations and connections, as the documentation page shows them.
-pub const EQUATIONS: &str = "e = speed_setpoint - speed
-c = speed_setpoint + kp e + ki z                     PI command (setpoint fed forward)
-omega_command = clamp(c, omega_min, omega_max)
-omega0' = clamp((omega_command - omega0) / T_f, -ramp_rate, ramp_rate)
-z' = e (1 - s_range)(1 - s_ramp): 0 while the range (by 1 rad/s) or the ramp (by 5 %) holds the
-     command in the direction e drives it, spread over those bands (anti-windup)
-u_supply = clamp(omega0 / omega_nom, 0, 1)            V/f, at most rated voltage
-
-Connections: speed <- table phi2_dot; omega0, u_supply -> InductionMotorDrive.";
-
 pub static CONVERTER: Converter = Converter;
 
 const PARAMETERS: [Quantity; 7] = [

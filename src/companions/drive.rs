@@ -23,16 +23,6 @@ use std::sync::LazyLock;
 
 pub struct Drive;
 
-/// The equations and connections, as the documentation page shows them.
-pub const EQUATIONS: &str = "psi = u_supply omega_nom / omega0,   a = (omega0 - shaft_speed) / (s_k omega_nom)
-T_D flux_X' = psi - flux_X + a flux_Y
-T_D flux_Y' =     - flux_Y - a flux_X
-M_motor = -2 Mmax psi flux_Y,   P_shaft = M_motor shaft_speed   (model-notes 4 and 4b)
-M = M_motor - M_load r(t),  r = clamp((t - t_load)/t_rise, 0, 1)  (a load torque step on the shaft)
-
-Connections: shaft_speed <- table phi2_dot; M -> table M_ext (external_torque = true);
-omega0, u_supply <- FrequencyConverter.";
-
 pub static DRIVE: Drive = Drive;
 
 /// The motor's parameters, taken from the table's declarations: names, defaults, units,

@@ -17,15 +17,6 @@ use nalgebra::SMatrix;
 
 pub struct Foundation;
 
-/// The equations and connections, as the documentation page shows them.
-pub const EQUATIONS: &str = "M_f x''   = F_x - k_soil x - c_x x',            c_x = 2 zeta sqrt(k_soil M_f)
-M_f y''   = F_y - k_soil y - c_y y',            c_y = c_x
-J_f phi'' = M - k_phi phi - c_phi phi',         k_phi = k_soil rocking_arm2, c_phi = 2 zeta sqrt(k_phi J_f)
-E = kinetic + spring energy,   P_soil = power of the dampers        (model-notes 3b)
-
-Connections: F_x, F_y, M <- table F_found_x, F_found_y, M_found;
-x, y, phi, x_dot, y_dot, phi_dot -> table x_found, y_found, phi_found, x_found_dot, y_found_dot, phi_found_dot.";
-
 pub static FOUNDATION: Foundation = Foundation;
 
 /// A 2000 kg block, 1.5 m x 1.0 m in the rocking plane, on soil of 1e6 N/m per axis with 5 %

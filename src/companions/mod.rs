@@ -128,26 +128,8 @@ impl Sensitivities {
 
 /// A companion's equations. Everything is given by position in the model's lists.
 pub trait Dynamics: Sync {
+    /// Its names and lists.
     fn interface(&self) -> &'static Interface;
-    fn identifier(&self) -> &'static str {
-        self.interface().identifier
-    }
-    fn description(&self) -> &'static str {
-        self.interface().description
-    }
-    fn states(&self) -> &'static [StateInfo] {
-        self.interface().states
-    }
-    /// Outputs computed from states, inputs and parameters (beside the states that are outputs).
-    fn outputs(&self) -> &'static [Quantity] {
-        self.interface().outputs
-    }
-    fn inputs(&self) -> &'static [Quantity] {
-        self.interface().inputs
-    }
-    fn parameters(&self) -> &'static [Quantity] {
-        self.interface().parameters
-    }
     /// dy/dt; entries past the model's states stay zero.
     fn derivatives(&self, v: &Values, y: &CState) -> CState;
     /// d(dy/dt)/dy.
@@ -196,7 +178,7 @@ impl Kind {
 
     /// The companion a model identifier names.
     pub fn by_identifier(identifier: &str) -> Option<Kind> {
-        KINDS.into_iter().find(|k| k.model().identifier() == identifier)
+        KINDS.into_iter().find(|k| k.model().interface().identifier == identifier)
     }
 
     /// The companion whose GUID (instantiation token) this is.
@@ -229,7 +211,7 @@ fn table(kind: Kind) -> &'static Table {
         let vars = build_variables(model);
         let guid = guid_of(&vars);
         let time = time_variable(vars.len() as u32 + 1);
-        Table { vars, guid, time, nominals: model.states().iter().map(|s| s.nominal).collect() }
+        Table { vars, guid, time, nominals: model.interface().states.iter().map(|s| s.nominal).collect() }
     })
 }
 
@@ -239,24 +221,24 @@ fn table(kind: Kind) -> &'static Table {
 fn build_variables(model: &dyn Dynamics) -> Vec<Variable> {
     use Causality::*;
     let mut b = Builder::default();
-    for (i, s) in model.states().iter().enumerate() {
+    for (i, s) in model.interface().states.iter().enumerate() {
         let q = s.quantity;
         let causality = if s.output { Output } else { Local };
         b.state(q.name, i, causality, q.unit, q.description, q.start).within(q.min, q.max);
     }
-    for (k, q) in model.outputs().iter().enumerate() {
+    for (k, q) in model.interface().outputs.iter().enumerate() {
         b.computed(q.name, Binding::ComponentOutput(k), Output, q.unit, q.description).within(q.min, q.max);
     }
-    for (i, s) in model.states().iter().enumerate() {
+    for (i, s) in model.interface().states.iter().enumerate() {
         let name: &'static str = Box::leak(format!("der_{}", s.quantity.name).into_boxed_str());
         let description: &'static str = Box::leak(format!("Time derivative of {}", s.quantity.name).into_boxed_str());
         b.computed(name, Binding::ComponentDerivative(i), Local, s.rate_unit, description);
     }
-    for (k, q) in model.inputs().iter().enumerate() {
+    for (k, q) in model.interface().inputs.iter().enumerate() {
         b.input(q.name, Binding::ComponentInput(k), q.unit, q.description, q.start).within(q.min, q.max);
     }
     let (real, fixed) = (VarType::Real, Variability::Fixed);
-    for (k, q) in model.parameters().iter().enumerate() {
+    for (k, q) in model.interface().parameters.iter().enumerate() {
         let binding = Binding::ComponentParam(k);
         b.parameter(q.name, real, fixed, binding, q.unit, q.description, q.start).within(q.min, q.max);
     }
@@ -270,10 +252,10 @@ fn build_variables(model: &dyn Dynamics) -> Vec<Variable> {
 /// The start values of a model's parameters and inputs.
 pub fn start_values(model: &dyn Dynamics) -> Values {
     let mut v = Values { p: [0.0; MAX_PARAMS], u: [0.0; MAX_INPUTS] };
-    for (k, q) in model.parameters().iter().enumerate() {
+    for (k, q) in model.interface().parameters.iter().enumerate() {
         v.p[k] = q.start;
     }
-    for (k, q) in model.inputs().iter().enumerate() {
+    for (k, q) in model.interface().inputs.iter().enumerate() {
         v.u[k] = q.start;
     }
     v
@@ -282,7 +264,7 @@ pub fn start_values(model: &dyn Dynamics) -> Values {
 /// The start values of a model's states.
 pub fn start_state(model: &dyn Dynamics) -> CState {
     let mut y = CState::zeros();
-    for (i, s) in model.states().iter().enumerate() {
+    for (i, s) in model.interface().states.iter().enumerate() {
         y[i] = s.quantity.start;
     }
     y
@@ -311,11 +293,11 @@ pub(crate) fn check_range(q: &Quantity, value: f64) -> Result<(), String> {
 /// model's `n` carry error (the rest stay zero): the weights are scaled by sqrt(n / MAX_STATES)
 /// so that the norm is the root mean square over the model's own states, as for the table.
 pub fn tolerances(model: &dyn Dynamics, tol: f64) -> Tolerances<MAX_STATES> {
-    let n = model.states().len();
+    let n = model.interface().states.len();
     let scale = (n as f64 / MAX_STATES as f64).sqrt();
     let mut rtol = SVector::<f64, MAX_STATES>::from_element(tol * scale);
     let mut atol = SVector::<f64, MAX_STATES>::from_element(tol * scale);
-    for (i, s) in model.states().iter().enumerate() {
+    for (i, s) in model.interface().states.iter().enumerate() {
         atol[i] = tol * s.nominal * scale;
     }
     for i in n..MAX_STATES {
@@ -380,7 +362,7 @@ impl Companion {
     /// size), as the table's parameter derivatives; the states and inputs stay.
     fn parameter_derivative(&self, k: usize, seed: f64) -> Evaluation {
         let value = self.values.p[k];
-        let start = self.dynamics().parameters()[k].start;
+        let start = self.dynamics().interface().parameters[k].start;
         let h = 1e-4 * value.abs().max(1e-3 * start.abs()).max(1e-6);
         let at = |dh: f64| {
             let mut c = *self;
@@ -408,7 +390,7 @@ impl Model for Companion {
     type Evaluation = Evaluation;
 
     fn identifier(&self) -> &'static str {
-        self.dynamics().identifier()
+        self.dynamics().interface().identifier
     }
     fn fresh(&self) -> Self {
         Companion::new(self.kind)
@@ -424,7 +406,7 @@ impl Model for Companion {
     }
 
     fn n_states(&self) -> usize {
-        self.dynamics().states().len()
+        self.dynamics().interface().states.len()
     }
     fn time(&self) -> f64 {
         self.integrator.stepping.t
@@ -442,7 +424,7 @@ impl Model for Companion {
         self.integrator.stepping.y[i] = value;
     }
     fn state_name(&self, i: usize) -> &'static str {
-        self.dynamics().states()[i].quantity.name
+        self.dynamics().interface().states[i].quantity.name
     }
     fn derivative_binding(&self, i: usize) -> Binding {
         Binding::ComponentDerivative(i)
@@ -481,13 +463,13 @@ impl Model for Companion {
         let model = self.dynamics();
         match var.binding {
             Binding::ComponentInput(k) => {
-                check_range(&model.inputs()[k], value)?;
+                check_range(&model.interface().inputs[k], value)?;
                 let changed = self.values.u[k] != value;
                 self.values.u[k] = value;
                 Ok(changed)
             }
             Binding::ComponentParam(k) => {
-                check_range(&model.parameters()[k], value)?;
+                check_range(&model.interface().parameters[k], value)?;
                 self.values.p[k] = value;
                 Ok(false)
             }
@@ -538,7 +520,7 @@ impl Model for Companion {
 
     fn directional(&self, seeds: &Seeds) -> Evaluation {
         let (model, v, y, t) = (self.dynamics(), &self.values, &self.integrator.stepping.y, self.integrator.stepping.t);
-        let (n, m) = (model.states().len(), model.inputs().len());
+        let (n, m) = (model.interface().states.len(), model.interface().inputs.len());
         let mut dy = CState::zeros();
         dy.as_mut_slice()[..n].copy_from_slice(&seeds.states[..n]);
         let mut du = SVector::<f64, MAX_INPUTS>::zeros();
@@ -614,13 +596,14 @@ mod tests {
         };
         for kind in KINDS {
             let model = kind.model();
-            let (n, m, o) = (model.states().len(), model.inputs().len(), model.outputs().len());
+            let (n, m, o) =
+                (model.interface().states.len(), model.interface().inputs.len(), model.interface().outputs.len());
             for (v, y) in points_around(model) {
                 let jac = model.jacobian(&v, &y);
                 let s = model.sensitivities(t, &v, &y);
-                let id = model.identifier();
+                let id = model.interface().identifier;
                 for j in 0..n {
-                    let h = 1e-6 * y[j].abs().max(model.states()[j].nominal);
+                    let h = 1e-6 * y[j].abs().max(model.interface().states[j].nominal);
                     let (mut up, mut down) = (y, y);
                     up[j] += h;
                     down[j] -= h;
@@ -676,12 +659,12 @@ mod tests {
     fn every_model_fits_the_room_and_starts_at_an_operating_point() {
         for kind in KINDS {
             let model = kind.model();
-            assert!(model.states().len() <= MAX_STATES);
-            assert!(model.parameters().len() <= MAX_PARAMS);
-            assert!(model.inputs().len() <= MAX_INPUTS);
-            assert!(model.outputs().len() <= MAX_OUTPUTS);
-            assert_eq!(model.check(&start_values(model)), Ok(()), "{}", model.identifier());
-            assert_eq!(Kind::by_identifier(model.identifier()), Some(kind));
+            assert!(model.interface().states.len() <= MAX_STATES);
+            assert!(model.interface().parameters.len() <= MAX_PARAMS);
+            assert!(model.interface().inputs.len() <= MAX_INPUTS);
+            assert!(model.interface().outputs.len() <= MAX_OUTPUTS);
+            assert_eq!(model.check(&start_values(model)), Ok(()), "{}", model.interface().identifier);
+            assert_eq!(Kind::by_identifier(model.interface().identifier), Some(kind));
             assert_eq!(Kind::by_guid(kind.guid()), Some(kind));
         }
     }
@@ -692,8 +675,8 @@ mod tests {
     fn the_tolerances_weigh_only_the_models_states() {
         let model = Kind::Drive.model();
         let tol = tolerances(model, 1e-6);
-        let n = model.states().len() as f64;
-        let per_state = 1e-6 * model.states()[0].nominal;
+        let n = model.interface().states.len() as f64;
+        let per_state = 1e-6 * model.interface().states[0].nominal;
         let norm: f64 = (0..2).map(|i| (per_state / tol.atol[i]).powi(2)).sum::<f64>() / MAX_STATES as f64;
         assert!((norm.sqrt() - 1.0).abs() < 1e-12, "{}", norm.sqrt());
         assert!((tol.atol[0] / per_state - (n / MAX_STATES as f64).sqrt()).abs() < 1e-15);

@@ -261,55 +261,30 @@ setter!(fmi2SetReal, Fmi2Real, masks::SET_REAL, set_real);
 setter!(fmi2SetInteger, Fmi2Integer, masks::SET_OTHER, set_integer);
 setter!(fmi2SetBoolean, Fmi2Boolean, masks::SET_OTHER, set_boolean);
 
-/// The answer of fmi2GetString and fmi2SetString: the arrays must be there, and any value
-/// reference is unknown (the FMU has no String variables).
-fn no_string_variables(vrs: Option<&[Fmi2ValueReference]>, values_given: bool) -> Answer {
-    boundary::none_of_these("String", vrs, values_given)
+/// fmi2GetString and fmi2SetString: the FMU has no String variables, so the arrays must be there
+/// and any value reference is unknown.
+macro_rules! no_strings {
+    ($fname:ident, $ptr:ty, $mask:ident, $slice:ident) => {
+        /// # Safety
+        /// `vr` and `value` point to `nvr` elements when not null.
+        #[no_mangle]
+        pub unsafe extern "C" fn $fname(
+            c: Fmi2Component,
+            vr: *const Fmi2ValueReference,
+            nvr: usize,
+            value: $ptr,
+        ) -> Fmi2Status {
+            // SAFETY (the log's view and the body's): nvr elements each, by the standard's contract.
+            let args = format_args!("vr = {}, nvr = {nvr}", Shown(unsafe { slice(vr, nvr) }));
+            with_instance!(c, stringify!($fname), masks::$mask, args, |_| {
+                boundary::none_of_these("String", unsafe { slice(vr, nvr) }, unsafe { $slice(value, nvr) }.is_some())
+            })
+        }
+    };
 }
 
-/// The FMU has no String variables: any value reference is unknown.
-///
-/// # Safety
-/// `vr` and `value` point to `nvr` elements when not null.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetString(
-    c: Fmi2Component,
-    vr: *const Fmi2ValueReference,
-    nvr: usize,
-    value: *mut Fmi2String,
-) -> Fmi2Status {
-    with_instance!(
-        c,
-        "fmi2GetString",
-        masks::GET_VALUES,
-        format_args!("vr = {}, nvr = {nvr}", Shown(unsafe { slice(vr, nvr) })),
-        |_| {
-            // SAFETY: nvr elements each, by the standard's contract.
-            no_string_variables(unsafe { slice(vr, nvr) }, unsafe { slice_mut(value, nvr) }.is_some())
-        },
-    )
-}
-
-/// # Safety
-/// `vr` and `value` point to `nvr` elements when not null.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SetString(
-    c: Fmi2Component,
-    vr: *const Fmi2ValueReference,
-    nvr: usize,
-    value: *const Fmi2String,
-) -> Fmi2Status {
-    with_instance!(
-        c,
-        "fmi2SetString",
-        masks::SET_OTHER,
-        format_args!("vr = {}, nvr = {nvr}", Shown(unsafe { slice(vr, nvr) })),
-        |_| {
-            // SAFETY: nvr elements each, by the standard's contract.
-            no_string_variables(unsafe { slice(vr, nvr) }, unsafe { slice(value, nvr) }.is_some())
-        },
-    )
-}
+no_strings!(fmi2GetString, *mut Fmi2String, GET_VALUES, slice_mut);
+no_strings!(fmi2SetString, *const Fmi2String, SET_OTHER, slice);
 
 // ---- FMU state ----------------------------------------------------------------------------
 // The handles and their rules are shared with FMI 3.0 (`boundary`).

@@ -434,46 +434,34 @@ absent_type!(fmi3GetUInt32, fmi3SetUInt32, u32, "UInt32");
 absent_type!(fmi3GetInt64, fmi3SetInt64, i64, "Int64");
 absent_type!(fmi3GetString, fmi3SetString, Fmi3String, "String");
 
-/// # Safety
-/// The arrays point to as many elements as their counts say, when not null.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3GetBinary(
-    instance: Fmi3Instance,
-    value_references: *const Fmi3ValueReference,
-    n_value_references: usize,
-    value_sizes: *mut usize,
-    values: *mut Fmi3Binary,
-    n_values: usize,
-) -> Fmi3Status {
-    let args = format_args!("nValueReferences = {n_value_references}");
-    with_instance!(instance, "fmi3GetBinary", masks::GET_VALUES, args, |_| {
-        // SAFETY: the counts given, by the standard's contract.
-        let vrs = unsafe { slice(value_references, n_value_references) };
-        let given =
-            unsafe { slice_mut(values, n_values) }.is_some() && unsafe { slice_mut(value_sizes, n_values) }.is_some();
-        boundary::none_of_these("Binary", vrs, given)
-    })
+/// fmi3GetBinary and fmi3SetBinary, which take the values' sizes too: no Binary variables.
+macro_rules! no_binaries {
+    ($fname:ident, $sizes:ty, $ptr:ty, $mask:ident, $slice:ident) => {
+        /// # Safety
+        /// The arrays point to as many elements as their counts say, when not null.
+        #[no_mangle]
+        pub unsafe extern "C" fn $fname(
+            instance: Fmi3Instance,
+            value_references: *const Fmi3ValueReference,
+            n_value_references: usize,
+            value_sizes: $sizes,
+            values: $ptr,
+            n_values: usize,
+        ) -> Fmi3Status {
+            let args = format_args!("nValueReferences = {n_value_references}");
+            with_instance!(instance, stringify!($fname), masks::$mask, args, |_| {
+                // SAFETY: the counts given, by the standard's contract.
+                let vrs = unsafe { slice(value_references, n_value_references) };
+                let given =
+                    unsafe { $slice(values, n_values) }.is_some() && unsafe { $slice(value_sizes, n_values) }.is_some();
+                boundary::none_of_these("Binary", vrs, given)
+            })
+        }
+    };
 }
 
-/// # Safety
-/// The arrays point to as many elements as their counts say, when not null.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3SetBinary(
-    instance: Fmi3Instance,
-    value_references: *const Fmi3ValueReference,
-    n_value_references: usize,
-    value_sizes: *const usize,
-    values: *const Fmi3Binary,
-    n_values: usize,
-) -> Fmi3Status {
-    let args = format_args!("nValueReferences = {n_value_references}");
-    with_instance!(instance, "fmi3SetBinary", masks::SET_OTHER, args, |_| {
-        // SAFETY: the counts given, by the standard's contract.
-        let vrs = unsafe { slice(value_references, n_value_references) };
-        let given = unsafe { slice(values, n_values) }.is_some() && unsafe { slice(value_sizes, n_values) }.is_some();
-        boundary::none_of_these("Binary", vrs, given)
-    })
-}
+no_binaries!(fmi3GetBinary, *mut usize, *mut Fmi3Binary, GET_VALUES, slice_mut);
+no_binaries!(fmi3SetBinary, *const usize, *const Fmi3Binary, SET_OTHER, slice);
 
 // ---- clocks, dependencies, configuration: not in this FMU ---------------------------------
 

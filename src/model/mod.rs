@@ -55,19 +55,13 @@ pub const INPUT_NAMES: [&str; N_INPUTS] =
     ["omega0", "u_supply", "M_ext", "x_found", "y_found", "phi_found", "x_found_dot", "y_found_dot", "phi_found_dot"];
 
 /// The inputs of the model, held or interpolated by the caller.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Inputs {
     pub supply: Supply,
     /// External shaft torque, N m, used when `Params::external_torque` is set.
     pub m_ext: f64,
     /// The foundation's motion.
     pub base: Base,
-}
-
-impl Default for Inputs {
-    fn default() -> Self {
-        Inputs { supply: Supply::default(), m_ext: 0.0, base: Base::default() }
-    }
 }
 
 impl Inputs {

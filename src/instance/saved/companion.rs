@@ -7,48 +7,65 @@
 //!           (count u32, values), next h, largest h, last step (h, error), counters (5 x u64)
 //! ```
 
-use super::{first_failed, unknown_format, Parse, Reader, Writer, COMPANION_MAGIC};
+use super::{first_failed, unknown_format, Parse, Reader, Saved, Saves, Writer, COMPANION_MAGIC};
 use crate::companions::{check_range, tolerances, CState, Companion, Kind, Quantity, DEFAULT_TOLERANCE, KINDS};
 use crate::instance::Snapshot;
 use crate::solver::{tableau, Rosenbrock, Stats};
 
-pub(super) fn write(c: &Companion, w: &mut Writer) {
-    let model = c.kind.model();
-    w.counted(&c.values.p[..model.parameters().len()]);
-    w.counted(&c.values.u[..model.inputs().len()]);
-    w.integrator(&c.integrator, None);
+impl Saves for Companion {
+    fn wrap(snapshot: Snapshot<Self>) -> Saved {
+        Saved::Companion(snapshot)
+    }
+    fn unwrap(saved: &Saved) -> Option<&Snapshot<Self>> {
+        match saved {
+            Saved::Companion(s) => Some(s),
+            Saved::Table(_) => None,
+        }
+    }
+    fn write(&self, w: &mut Writer) {
+        let model = self.kind.model();
+        w.counted(&self.values.p[..model.interface().parameters.len()]);
+        w.counted(&self.values.u[..model.interface().inputs.len()]);
+        w.integrator(&self.integrator, None);
+    }
+    fn read(r: &mut Reader, like: &Self, head: &Snapshot<()>) -> Parse<Companion> {
+        let kind = like.kind;
+        let mut c = read_values(r, kind, head)?;
+        let (integrator, switch) = r.integrator::<{ crate::companions::MAX_STATES }>()?;
+        let n = kind.model().interface().states.len();
+        first_failed(&[
+            (switch.is_none(), "a companion's stepper has no stiffness switch"),
+            (
+                integrator.stepping.y.iter().skip(n).all(|v| v.to_bits() == 0),
+                "a state beyond the model's carries a value",
+            ),
+        ])?;
+        c.integrator = integrator;
+        Ok(c)
+    }
+    fn read_legacy(magic: &[u8], version: u32, payload: &[u8], like: &Self) -> Parse<Snapshot<Self>> {
+        read_legacy(magic, version, payload, like.kind)
+    }
 }
 
 /// Parameters and inputs, each checked against its range, and the whole when initialized.
 fn read_values(r: &mut Reader, kind: Kind, head: &Snapshot<()>) -> Parse<Companion> {
     let model = kind.model();
     let mut c = Companion::new(kind);
-    let (np, nu) = (model.parameters().len(), model.inputs().len());
+    let (np, nu) = (model.interface().parameters.len(), model.interface().inputs.len());
     r.counted("parameters", &mut c.values.p[..np])?;
     r.counted("inputs", &mut c.values.u[..nu])?;
     let ranges = |qs: &[Quantity], vs: &[f64]| qs.iter().zip(vs).try_for_each(|(q, &v)| check_range(q, v));
-    ranges(model.parameters(), &c.values.p)?;
-    ranges(model.inputs(), &c.values.u)?;
+    ranges(model.interface().parameters, &c.values.p)?;
+    ranges(model.interface().inputs, &c.values.u)?;
     if head.initialized() {
         model.check(&c.values)?;
     }
     Ok(c)
 }
 
-pub(super) fn read(r: &mut Reader, kind: Kind, head: &Snapshot<()>) -> Parse<Companion> {
-    let mut c = read_values(r, kind, head)?;
-    let (integrator, switch) = r.integrator::<{ crate::companions::MAX_STATES }>()?;
-    let n = kind.model().states().len();
-    first_failed(&[
-        (switch.is_none(), "a companion's stepper has no stiffness switch"),
-        (integrator.stepping.y.iter().skip(n).all(|v| v.to_bits() == 0), "a state beyond the model's carries a value"),
-    ])?;
-    c.integrator = integrator;
-    Ok(c)
-}
-
 /// A state of format 1.
-pub(super) fn read_legacy(magic: &[u8], version: u32, payload: &[u8], kind: Kind) -> Parse<Snapshot<Companion>> {
+fn read_legacy(magic: &[u8], version: u32, payload: &[u8], kind: Kind) -> Parse<Snapshot<Companion>> {
     if magic != COMPANION_MAGIC || version != 1 {
         return Err(unknown_format(magic, version, (COMPANION_MAGIC, 1..=1)));
     }
@@ -56,14 +73,14 @@ pub(super) fn read_legacy(magic: &[u8], version: u32, payload: &[u8], kind: Kind
     let saved_kind = r.u8()? as usize;
     let saved_kind = *KINDS.get(saved_kind).ok_or(format!("model {saved_kind} is unknown"))?;
     if saved_kind != kind {
-        let (saved, this) = (saved_kind.model().identifier(), kind.model().identifier());
+        let (saved, this) = (saved_kind.model().interface().identifier, kind.model().interface().identifier);
         return Err(format!("the state is one of {saved}, this instance is {this}"));
     }
     let head = r.head()?;
     let mut c = read_values(r, kind, &head)?;
     let t = r.f64()?;
     let mut y = CState::zeros();
-    r.counted("states", &mut y.as_mut_slice()[..kind.model().states().len()])?;
+    r.counted("states", &mut y.as_mut_slice()[..kind.model().interface().states.len()])?;
     let (h_next, h_max, last_h, last_err) = (r.opt()?, r.f64()?, r.opt()?, r.f64()?);
     let mut counters = [0; 5];
     for c in counters.iter_mut() {
@@ -120,7 +137,7 @@ mod tests {
                 assert!(deserialize(&b, kind).is_err(), "{kind:?}: byte {i}");
             }
             for other in KINDS.into_iter().filter(|&k| k != kind) {
-                assert!(deserialize(&bytes, other).unwrap_err().contains(kind.model().identifier()));
+                assert!(deserialize(&bytes, other).unwrap_err().contains(kind.model().interface().identifier));
             }
         }
     }
@@ -132,11 +149,11 @@ mod tests {
     fn the_fuzzing_seeds_are_states_of_this_format() {
         let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("fuzz/seeds/deserialize");
         for kind in KINDS {
-            let raw = std::fs::read(dir.join(format!("{}-raw", kind.model().identifier()))).unwrap();
+            let raw = std::fs::read(dir.join(format!("{}-raw", kind.model().interface().identifier))).unwrap();
             assert_eq!(raw[0] >> 1, kind as u8 + 1);
             assert_eq!(deserialize(&raw[1..], kind).unwrap(), running(kind));
             // A state in format 1 (release 0.2.0's) reads, and reads back the same in format 6.
-            let v1 = std::fs::read(dir.join(format!("{}-raw-v1", kind.model().identifier()))).unwrap();
+            let v1 = std::fs::read(dir.join(format!("{}-raw-v1", kind.model().interface().identifier))).unwrap();
             let v1 = deserialize(&v1[1..], kind).unwrap();
             assert_eq!(deserialize(&serialize(&v1), kind).unwrap(), v1);
         }

@@ -68,48 +68,6 @@ pub trait Saves: Model {
     fn read_legacy(magic: &[u8], version: u32, payload: &[u8], like: &Self) -> Parse<Snapshot<Self>>;
 }
 
-impl Saves for crate::table::Table {
-    fn wrap(snapshot: Snapshot<Self>) -> Saved {
-        Saved::Table(snapshot)
-    }
-    fn unwrap(saved: &Saved) -> Option<&Snapshot<Self>> {
-        match saved {
-            Saved::Table(s) => Some(s),
-            Saved::Companion(_) => None,
-        }
-    }
-    fn write(&self, w: &mut Writer) {
-        table::write(self, w)
-    }
-    fn read(r: &mut Reader, _like: &Self, head: &Snapshot<()>) -> Parse<Self> {
-        table::read(r, head)
-    }
-    fn read_legacy(magic: &[u8], version: u32, payload: &[u8], _like: &Self) -> Parse<Snapshot<Self>> {
-        table::read_legacy(magic, version, payload)
-    }
-}
-
-impl Saves for Companion {
-    fn wrap(snapshot: Snapshot<Self>) -> Saved {
-        Saved::Companion(snapshot)
-    }
-    fn unwrap(saved: &Saved) -> Option<&Snapshot<Self>> {
-        match saved {
-            Saved::Companion(s) => Some(s),
-            Saved::Table(_) => None,
-        }
-    }
-    fn write(&self, w: &mut Writer) {
-        companion::write(self, w)
-    }
-    fn read(r: &mut Reader, like: &Self, head: &Snapshot<()>) -> Parse<Self> {
-        companion::read(r, like.kind, head)
-    }
-    fn read_legacy(magic: &[u8], version: u32, payload: &[u8], like: &Self) -> Parse<Snapshot<Self>> {
-        companion::read_legacy(magic, version, payload, like.kind)
-    }
-}
-
 /// The bytes of any model's snapshot.
 pub fn serialize<M: Saves>(s: &Snapshot<M>) -> Vec<u8> {
     let mut w = Writer(Vec::with_capacity(1800));

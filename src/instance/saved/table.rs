@@ -7,7 +7,7 @@
 //! interpolate (bool) | stop time
 //! ```
 
-use super::{first_failed, frame_with, unknown_format, Parse, Reader, Writer, MAGIC};
+use super::{first_failed, frame_with, unknown_format, Parse, Reader, Saved, Saves, Writer, MAGIC};
 use crate::instance::Snapshot;
 use crate::model::{Inputs, Params, State, VibrationTable, N_INPUTS, PARAMETERS};
 use crate::simulation::Simulation;
@@ -19,13 +19,35 @@ use crate::table::Table;
 /// holds six rows and says which method made it, and the switch's memory follows.
 const LEGACY: std::ops::RangeInclusive<u32> = 4..=5;
 
-pub(super) fn write(table: &Table, w: &mut Writer) {
-    let sim = &table.sim;
-    write_parameters(w, sim.model.params());
-    w.u32(table.method as u32);
-    write_inputs(w, sim);
-    w.integrator(sim.integrator.rosenbrock(), sim.integrator.switch());
-    write_communication(w, sim);
+impl Saves for Table {
+    fn wrap(snapshot: Snapshot<Self>) -> Saved {
+        Saved::Table(snapshot)
+    }
+    fn unwrap(saved: &Saved) -> Option<&Snapshot<Self>> {
+        match saved {
+            Saved::Table(s) => Some(s),
+            Saved::Companion(_) => None,
+        }
+    }
+    fn write(&self, w: &mut Writer) {
+        let sim = &self.sim;
+        write_parameters(w, sim.model.params());
+        w.u32(self.method as u32);
+        write_inputs(w, sim);
+        w.integrator(sim.integrator.rosenbrock(), sim.integrator.switch());
+        write_communication(w, sim);
+    }
+    /// The table's part of format 6.
+    fn read(r: &mut Reader, _like: &Self, head: &Snapshot<()>) -> Parse<Table> {
+        let params = read_parameters(r)?;
+        let method = read_method(r)?;
+        let (inputs, rates) = read_inputs(r, head, &params)?;
+        let (rosenbrock, switch) = r.integrator()?;
+        Table::restored(params, method, inputs, rates, rosenbrock, switch, read_communication(r)?)
+    }
+    fn read_legacy(magic: &[u8], version: u32, payload: &[u8], _like: &Self) -> Parse<Snapshot<Self>> {
+        read_legacy(magic, version, payload)
+    }
 }
 
 fn write_parameters(w: &mut Writer, params: &Params) {
@@ -45,15 +67,6 @@ fn write_communication(w: &mut Writer, sim: &Simulation) {
     w.vec(&sim.y_comm);
     w.bool(sim.interpolate);
     w.f64(sim.stop_time);
-}
-
-/// The table's part of format 6, for an instance whose part `head` has been read.
-pub(super) fn read(r: &mut Reader, head: &Snapshot<()>) -> Parse<Table> {
-    let params = read_parameters(r)?;
-    let method = read_method(r)?;
-    let (inputs, rates) = read_inputs(r, head, &params)?;
-    let (rosenbrock, switch) = r.integrator()?;
-    Table::restored(params, method, inputs, rates, rosenbrock, switch, read_communication(r)?)
 }
 
 fn read_parameters(r: &mut Reader) -> Parse<Params> {
@@ -130,7 +143,7 @@ impl Table {
 
 /// A state of format 4 or 5: the instance's part spread among the table's, the communication
 /// point before the dense-output segment.
-pub(super) fn read_legacy(magic: &[u8], version: u32, payload: &[u8]) -> Parse<Snapshot<Table>> {
+fn read_legacy(magic: &[u8], version: u32, payload: &[u8]) -> Parse<Snapshot<Table>> {
     if magic != MAGIC || !LEGACY.contains(&version) {
         return Err(unknown_format(magic, version, (MAGIC, LEGACY)));
     }
