@@ -158,13 +158,7 @@ impl Figures {
             pendulum_period: slow_swing_period(&s.t, &s.phi3, revolution, 0.2, 0.5),
             torque: mean(&s.torque),
             motor_power: mean(&s.p_motor),
-            losses: [
-                mean(&s.losses[0]),
-                mean(&s.losses[1]),
-                mean(&s.losses[2]),
-                mean(&s.losses[3]),
-                mean(&s.losses[4]),
-            ],
+            losses: s.losses.each_ref().map(|l| mean(l)),
         }
     }
 

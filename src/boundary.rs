@@ -92,15 +92,6 @@ impl Live {
         }
     }
 
-    /// The call-sequence state, whichever model.
-    #[cfg(test)]
-    pub fn state(&self) -> u32 {
-        match self {
-            Live::Table(i) => i.now.state,
-            Live::Companion(i) => i.now.state,
-        }
-    }
-
     /// The instance of the model whose GUID (FMI 3.0: instantiation token) is `guid`: the table
     /// or one of its companions; the refusal, with the core to log it through, for any other.
     pub fn for_guid(guid: &str, core: Core, model_exchange: bool) -> Result<Live, (Core, String)> {

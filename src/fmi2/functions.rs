@@ -594,8 +594,8 @@ mod tests {
         let status: Fmi2Status = with_instance!(c, "test", masks::SET_DEBUG_LOGGING, format_args!(""), |_| boom());
         assert_eq!(status, Fmi2Status::Fatal);
         // SAFETY: c is live (in the registry) and used from this thread only.
-        let state = unsafe { &*(c as *const boundary::Live) }.state();
-        assert_eq!(state, states::FATAL);
+        let boundary::Live::Table(inst) = (unsafe { &*(c as *const boundary::Live) }) else { panic!("a table") };
+        assert_eq!(inst.now.state, states::FATAL);
         assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), Fmi2Status::Error);
         assert_eq!(fmi2Reset(c), Fmi2Status::Error);
         fmi2FreeInstance(c);

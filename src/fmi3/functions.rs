@@ -9,7 +9,7 @@
 
 use super::types::*;
 use super::{with_instance, with_instance_checked_first};
-use crate::boundary::{self, arg, arg_mut, non_null, null_argument, slice, slice_mut, string, Handle, Shown};
+use crate::boundary::{self, arg, arg_mut, non_null, null_argument, slice, slice_mut, string, Shown};
 use crate::instance::{refuse, states, Answer, Core, LogSink, Status};
 use std::ffi::{c_char, c_int};
 
@@ -750,35 +750,25 @@ pub unsafe extern "C" fn fmi3GetEventIndicators(instance: Fmi3Instance, indicato
     })
 }
 
-/// Write a count for fmi3GetNumberOf*.
-///
-/// # Safety
-/// `out` is null or points to a writable size.
-unsafe fn number(instance: Handle, function: &str, out: *mut usize, states: bool) -> Fmi3Status {
-    with_instance!(instance, function, masks::GET_NUMBER_OF, format_args!(""), |inst| {
-        let value = if states { inst.n_states() } else { 0 };
-        non_null(out, "n")?;
-        // SAFETY: non-null pointer to the importer's variable.
-        unsafe { *out = value };
-        Ok(())
-    })
+/// fmi3GetNumberOf*: the count (`|inst| value`) written to `n`.
+macro_rules! number_of {
+    ($fname:ident, |$inst:pat_param| $value:expr) => {
+        /// # Safety
+        /// `n` points to a writable size.
+        #[no_mangle]
+        pub unsafe extern "C" fn $fname(instance: Fmi3Instance, n: *mut usize) -> Fmi3Status {
+            with_instance!(instance, stringify!($fname), masks::GET_NUMBER_OF, format_args!(""), |$inst| {
+                non_null(n, "n")?;
+                // SAFETY: non-null pointer to the importer's variable.
+                unsafe { *n = $value };
+                Ok(())
+            })
+        }
+    };
 }
 
-/// # Safety
-/// `n` points to a writable size.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3GetNumberOfEventIndicators(instance: Fmi3Instance, n: *mut usize) -> Fmi3Status {
-    // SAFETY: as the importer gave it.
-    unsafe { number(instance, "fmi3GetNumberOfEventIndicators", n, false) }
-}
-
-/// # Safety
-/// `n` points to a writable size.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3GetNumberOfContinuousStates(instance: Fmi3Instance, n: *mut usize) -> Fmi3Status {
-    // SAFETY: as the importer gave it.
-    unsafe { number(instance, "fmi3GetNumberOfContinuousStates", n, true) }
-}
+number_of!(fmi3GetNumberOfEventIndicators, |_| 0);
+number_of!(fmi3GetNumberOfContinuousStates, |inst| inst.n_states());
 
 // ---- Co-Simulation ------------------------------------------------------------------------
 
