@@ -93,10 +93,6 @@ pub fn startup_svg(samples: &[(f64, [f64; 6])]) -> String {
     svg
 }
 
-fn variable_rows() -> String {
-    rows_of(variables::variables())
-}
-
 fn rows_of(vars: &[variables::Variable]) -> String {
     let mut rows = String::new();
     for v in vars {
@@ -121,7 +117,7 @@ pub fn index_html(model_identifier: &str) -> String {
         &[
             ("model_identifier", model_identifier),
             ("sketch", SKETCH_SVG.trim_end()),
-            ("rows", &variable_rows()),
+            ("rows", &rows_of(variables::variables())),
             ("version", env!("CARGO_PKG_VERSION")),
             ("plot", &plot),
         ],

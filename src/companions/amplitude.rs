@@ -110,7 +110,7 @@ impl Dynamics for Amplitude {
 
     fn sensitivities(&self, _t: f64, v: &Values, y: &CState) -> Sensitivities {
         let [target, kp, ki, tau, nominal, lo, hi, ..] = v.p;
-        let mut s = Sensitivities::zeros();
+        let mut s = Sensitivities::default();
         // mean_square' = (a^2 - mean_square)/tau; z' does not see the input directly.
         s.f_u[(0, 0)] = 2.0 * v.u[0] / tau;
         // amplitude = sqrt(2 mean_square) (0 where the estimate is not positive); the setpoint

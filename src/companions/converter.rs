@@ -185,7 +185,7 @@ impl Dynamics for Converter {
 
     fn sensitivities(&self, _t: f64, v: &Values, y: &CState) -> Sensitivities {
         let l = law(v, y);
-        let mut s = Sensitivities::zeros();
+        let mut s = Sensitivities::default();
         for k in 0..2 {
             s.f_u[(0, k)] = l.d_omega0_du[k];
             s.f_u[(1, k)] = l.d_z_du[k];

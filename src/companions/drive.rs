@@ -147,7 +147,7 @@ impl Dynamics for Drive {
 
     fn sensitivities(&self, t: f64, v: &Values, y: &CState) -> Sensitivities {
         let (p, supply, w) = (Self::params(v), Self::supply(v), v.u[0]);
-        let mut s = Sensitivities::zeros();
+        let mut s = Sensitivities::default();
         // Inputs (w, omega0, u_supply): the flux by w from the state Jacobian's first column.
         let by_w = motor::flux_jacobian(&p, &supply, w, y[0], y[1]);
         let by_supply = motor::flux_input_jacobian(&p, &supply, w, y[0], y[1]);

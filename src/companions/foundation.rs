@@ -115,7 +115,7 @@ impl Dynamics for Foundation {
     }
 
     fn sensitivities(&self, _t: f64, v: &Values, y: &CState) -> Sensitivities {
-        let mut s = Sensitivities::zeros();
+        let mut s = Sensitivities::default();
         for (i, (inertia, stiffness, damping)) in axes(v).into_iter().enumerate() {
             s.f_u[(3 + i, i)] = 1.0 / inertia;
             // E = sum 1/2 I rate^2 + 1/2 k q^2, P_soil = sum c rate^2.

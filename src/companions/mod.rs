@@ -107,23 +107,12 @@ pub struct Interface {
 /// right-hand side by the inputs, and of its outputs by the states, the inputs and time
 /// (entries past the model's own stay zero). With the Jacobian they give the directional
 /// derivatives and the outputs' time derivatives exactly.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Sensitivities {
     pub f_u: SMatrix<f64, MAX_STATES, MAX_INPUTS>,
     pub out_y: SMatrix<f64, MAX_OUTPUTS, MAX_STATES>,
     pub out_u: SMatrix<f64, MAX_OUTPUTS, MAX_INPUTS>,
     pub out_t: SVector<f64, MAX_OUTPUTS>,
-}
-
-impl Sensitivities {
-    pub fn zeros() -> Self {
-        Sensitivities {
-            f_u: SMatrix::zeros(),
-            out_y: SMatrix::zeros(),
-            out_u: SMatrix::zeros(),
-            out_t: SVector::zeros(),
-        }
-    }
 }
 
 /// A companion's equations. Everything is given by position in the model's lists.
