@@ -482,9 +482,9 @@ macro_rules! fmu_state_functions {
         #[no_mangle]
         pub unsafe extern "C" fn $size(c: $instance, state: $state, size: *mut usize) -> $status {
             let args = format_args!(concat!($word, " = {:?}"), state);
-            with_instance!(c, stringify!($size), masks::FMU_STATE, args, |_| {
+            with_instance!(c, stringify!($size), masks::FMU_STATE, args, |inst| {
                 // SAFETY: the pointer as the importer gave it.
-                unsafe { $crate::boundary::serialized_size(state, size) }
+                unsafe { $crate::boundary::serialized_size(inst, state, size) }
             })
         }
 
@@ -493,9 +493,9 @@ macro_rules! fmu_state_functions {
         #[no_mangle]
         pub unsafe extern "C" fn $serialize(c: $instance, state: $state, bytes: *mut $byte, size: usize) -> $status {
             let args = format_args!(concat!($word, " = {:?}, size = {}"), state, size);
-            with_instance!(c, stringify!($serialize), masks::FMU_STATE, args, |_| {
+            with_instance!(c, stringify!($serialize), masks::FMU_STATE, args, |inst| {
                 // SAFETY: size bytes, by the standard's contract.
-                unsafe { $crate::boundary::serialize_state(state, bytes as *mut u8, size, stringify!($size)) }
+                unsafe { $crate::boundary::serialize_state(inst, state, bytes as *mut u8, size, stringify!($size)) }
             })
         }
 
@@ -535,7 +535,7 @@ pub(crate) use fmu_state_functions;
 /// instance's states are freed with it. Both standards' states live here, with the same rules.
 struct StateRegistry {
     next: u64,
-    live: HashMap<usize, (usize, Box<Saved>)>,
+    live: HashMap<usize, (usize, Saved)>,
 }
 
 static STATES: Mutex<Option<StateRegistry>> = Mutex::new(None);
@@ -547,11 +547,14 @@ fn states_registry<R>(f: impl FnOnce(&mut StateRegistry) -> R) -> R {
     f(guard.get_or_insert_with(|| StateRegistry { next: 0, live: HashMap::new() }))
 }
 
-/// The state behind a live handle.
-fn saved(handle: *mut c_void) -> Answer<Saved> {
+/// The state behind a live handle, for an instance of model `M`.
+fn saved<M: Saves>(handle: *mut c_void) -> Answer<Snapshot<M>> {
     non_null(handle, "FMUState")?;
-    states_registry(|r| r.live.get(&(handle as usize)).map(|(_, snap)| **snap))
-        .map_or_else(|| refuse("FMUState is not a live state of this FMU (freed, or not made by it)"), Ok)
+    match states_registry(|r| r.live.get(&(handle as usize)).map(|(_, s)| s.downcast_ref::<Snapshot<M>>().copied())) {
+        None => refuse("FMUState is not a live state of this FMU (freed, or not made by it)"),
+        Some(None) => refuse("the FMU state was made by an instance of another model"),
+        Some(Some(snapshot)) => Ok(snapshot),
+    }
 }
 
 /// Store `snapshot` for instance `owner`: in the state `*slot` when that is a live state of the
@@ -562,13 +565,13 @@ fn store(owner: Handle, slot: &mut *mut c_void, snapshot: Saved) {
     states_registry(|r| {
         if let Some((state_owner, snap)) = r.live.get_mut(&(*slot as usize)) {
             if *state_owner == owner as usize {
-                **snap = snapshot;
+                *snap = snapshot;
                 return;
             }
         }
         r.next += 1;
         let handle = (HANDLE_BASE + r.next) as usize;
-        r.live.insert(handle, (owner as usize, Box::new(snapshot)));
+        r.live.insert(handle, (owner as usize, snapshot));
         *slot = handle as *mut c_void;
     })
 }
@@ -664,11 +667,11 @@ unsafe fn store_in_slot<M: Saves>(
     Ok(())
 }
 
-/// fmiXSetFMUState; `admit` refuses a state the standard cannot restore.
-pub fn set_state<M: Saves>(inst: &mut Instance<M>, handle: *mut c_void, admit: impl Fn(&Saved) -> Answer) -> Answer {
-    let saved = saved(handle)?;
-    admit(&saved)?;
-    inst.restore(&saved)
+/// fmiXSetFMUState; `admit` refuses a call-sequence state the standard cannot restore.
+pub fn set_state<M: Saves>(inst: &mut Instance<M>, handle: *mut c_void, admit: impl Fn(u32) -> Answer) -> Answer {
+    let snapshot = saved::<M>(handle)?;
+    admit(snapshot.state)?;
+    inst.restore(&snapshot)
 }
 
 /// fmiXFreeFMUState.
@@ -707,11 +710,11 @@ pub unsafe fn free_state<M: Saves>(c: Handle, inst: &Instance<M>, slot: *mut *mu
 ///
 /// # Safety
 /// `size` is null or points to a writable size.
-pub unsafe fn serialized_size(handle: *mut c_void, size: *mut usize) -> Answer {
+pub unsafe fn serialized_size<M: Saves>(_: &Instance<M>, handle: *mut c_void, size: *mut usize) -> Answer {
     non_null(size, "size")?;
-    let snapshot = saved(handle)?;
+    let snapshot = saved::<M>(handle)?;
     // SAFETY: non-null pointer to the importer's variable.
-    unsafe { *size = snapshot.to_bytes().len() };
+    unsafe { *size = crate::instance::saved::serialize(&snapshot).len() };
     Ok(())
 }
 
@@ -719,8 +722,14 @@ pub unsafe fn serialized_size(handle: *mut c_void, size: *mut usize) -> Answer {
 ///
 /// # Safety
 /// `bytes` points to `size` writable bytes when not null.
-pub unsafe fn serialize_state(handle: *mut c_void, bytes: *mut u8, size: usize, size_function: &str) -> Answer {
-    let data = saved(handle)?.to_bytes();
+pub unsafe fn serialize_state<M: Saves>(
+    _: &Instance<M>,
+    handle: *mut c_void,
+    bytes: *mut u8,
+    size: usize,
+    size_function: &str,
+) -> Answer {
+    let data = crate::instance::saved::serialize(&saved::<M>(handle)?);
     if size != data.len() {
         return refuse(format!("size = {size}, but the serialized state has {} bytes ({size_function})", data.len()));
     }

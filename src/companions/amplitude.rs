@@ -14,7 +14,8 @@
 //! over without a windup transient once the table vibrates.
 
 use super::{
-    quantity as q, CState, Dynamics, Interface, Quantity, Sensitivities, StateInfo, Values, MAX_OUTPUTS, MAX_STATES,
+    quantity as q, state_info as s, CState, Dynamics, Interface, Quantity, Sensitivities, StateInfo, Values,
+    MAX_OUTPUTS, MAX_STATES,
 };
 use nalgebra::SMatrix;
 
@@ -36,18 +37,8 @@ const INPUTS: [Quantity; 1] =
     [q("acceleration", "m/s2", "Measured vertical acceleration (the table's y1_ddot)", 0.0, None)];
 
 const STATES: [StateInfo; 2] = [
-    StateInfo {
-        quantity: q("mean_square", "m2/s4", "Low-pass of the squared acceleration", 0.0, None),
-        nominal: 300.0,
-        output: false,
-        rate_unit: "m2/s5",
-    },
-    StateInfo {
-        quantity: q("z", "m/s", "Integral of the amplitude error (the PI controller's state)", 0.0, None),
-        nominal: 1.0,
-        output: false,
-        rate_unit: "m/s2",
-    },
+    s(q("mean_square", "m2/s4", "Low-pass of the squared acceleration", 0.0, None), 300.0, false, "m2/s5"),
+    s(q("z", "m/s", "Integral of the amplitude error (the PI controller's state)", 0.0, None), 1.0, false, "m/s2"),
 ];
 
 const OUTPUTS: [Quantity; 2] = [

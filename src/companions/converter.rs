@@ -24,7 +24,8 @@
 //! frequency) and holds the voltage at rated above it (field weakening).
 
 use super::{
-    quantity as q, CState, Dynamics, Interface, Quantity, Sensitivities, StateInfo, Values, MAX_OUTPUTS, MAX_STATES,
+    quantity as q, state_info as s, CState, Dynamics, Interface, Quantity, Sensitivities, StateInfo, Values,
+    MAX_OUTPUTS, MAX_STATES,
 };
 use nalgebra::SMatrix;
 
@@ -60,18 +61,13 @@ const INPUTS: [Quantity; 2] = [
 ];
 
 const STATES: [StateInfo; 2] = [
-    StateInfo {
-        quantity: q("omega0", "rad/s", "Synchronous speed of the supply (to the drive's omega0)", 10.0, None),
-        nominal: 300.0,
-        output: true,
-        rate_unit: "rad/s2",
-    },
-    StateInfo {
-        quantity: q("z", "rad", "Integral of the speed error (the PI controller's state)", 0.0, None),
-        nominal: 1.0,
-        output: false,
-        rate_unit: "rad/s",
-    },
+    s(
+        q("omega0", "rad/s", "Synchronous speed of the supply (to the drive's omega0)", 10.0, None),
+        300.0,
+        true,
+        "rad/s2",
+    ),
+    s(q("z", "rad", "Integral of the speed error (the PI controller's state)", 0.0, None), 1.0, false, "rad/s"),
 ];
 
 const OUTPUTS: [Quantity; 2] = [

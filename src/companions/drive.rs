@@ -15,7 +15,8 @@
 //! needs no time event.
 
 use super::{
-    quantity as q, CState, Dynamics, Interface, Quantity, Sensitivities, StateInfo, Values, MAX_OUTPUTS, MAX_STATES,
+    quantity as q, state_info as s, CState, Dynamics, Interface, Quantity, Sensitivities, StateInfo, Values,
+    MAX_OUTPUTS, MAX_STATES,
 };
 use crate::model::{motor, Params};
 use nalgebra::SMatrix;
@@ -58,18 +59,13 @@ static PARAMETERS: LazyLock<Vec<Quantity>> = LazyLock::new(|| {
 });
 
 const STATES: [StateInfo; 2] = [
-    StateInfo {
-        quantity: q("flux_X", "1", "Rotor flux, real part (normalised to rated flux)", 0.0, None),
-        nominal: 1.0,
-        output: false,
-        rate_unit: "1/s",
-    },
-    StateInfo {
-        quantity: q("flux_Y", "1", "Rotor flux, imaginary part (normalised); M = -2 Mmax psi flux_Y", 0.0, None),
-        nominal: 1.0,
-        output: false,
-        rate_unit: "1/s",
-    },
+    s(q("flux_X", "1", "Rotor flux, real part (normalised to rated flux)", 0.0, None), 1.0, false, "1/s"),
+    s(
+        q("flux_Y", "1", "Rotor flux, imaginary part (normalised); M = -2 Mmax psi flux_Y", 0.0, None),
+        1.0,
+        false,
+        "1/s",
+    ),
 ];
 
 const OUTPUTS: [Quantity; 3] = [

@@ -85,6 +85,12 @@ pub struct StateInfo {
     pub rate_unit: &'static str,
 }
 
+/// A continuous state of `quantity` with its nominal magnitude, whether it is an output, and the
+/// unit of its time derivative.
+pub const fn state_info(quantity: Quantity, nominal: f64, output: bool, rate_unit: &'static str) -> StateInfo {
+    StateInfo { quantity, nominal, output, rate_unit }
+}
+
 /// The values a model computes with: parameters and inputs in the order of its lists.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Values {

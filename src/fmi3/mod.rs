@@ -9,7 +9,7 @@ pub mod types;
 
 use crate::boundary::{undo, Standard};
 use crate::contract::variables::{VarType, Variable};
-use crate::instance::{refuse, states, Answer, Dialect, Instance, Refusal, Saved, Saves, Snapshot, Status};
+use crate::instance::{refuse, states, Answer, Dialect, Instance, Refusal, Saves, Snapshot, Status};
 
 /// FMI 3.0's names: the state between steps is Step Mode; `time` is a variable (FMI 3.0.2
 /// section 2.4.7.4) and the Float64 setter may set continuous states in Model Exchange
@@ -77,9 +77,8 @@ impl Standard for Fmi3 {
 /// fmi3SetFMUState's rule beside the core's: a state saved in one of FMI 2.0's Co-Simulation
 /// states that FMI 3.0 does not have (Step Failed, Step Canceled, Step In Progress) does not
 /// restore into an FMI 3.0 instance.
-pub fn admit(saved: &Saved) -> Answer {
+pub fn admit(state: u32) -> Answer {
     let fmi2_only = states::STEP_FAILED | states::STEP_CANCELED | states::STEP_IN_PROGRESS;
-    let state = saved.call_state();
     if state & fmi2_only != 0 {
         return refuse(format!(
             "the FMU state was saved in FMI 2.0's state {}, which FMI 3.0 does not have",

@@ -797,15 +797,15 @@ impl<M: Model> Instance<M> {
 impl<M: Saves> Instance<M> {
     /// The whole state for fmiXGetFMUState.
     pub fn save(&self) -> Saved {
-        M::wrap(self.now)
+        Box::new(self.now)
     }
 
     /// fmiXSetFMUState: refused (nothing changed) when the state cannot be this instance's: made
     /// by another model, or for the other interface (Model Exchange / Co-Simulation).
-    pub fn restore(&mut self, saved: &Saved) -> Answer {
-        let Some(snapshot) = M::unwrap(saved).filter(|s| s.model.identifier() == self.now.model.identifier()) else {
+    pub fn restore(&mut self, snapshot: &Snapshot<M>) -> Answer {
+        if snapshot.model.identifier() != self.now.model.identifier() {
             return refuse("the FMU state was made by an instance of another model");
-        };
+        }
         if snapshot.model_exchange != self.now.model_exchange {
             return refuse(
                 "the FMU state belongs to an instance of the other interface (Model Exchange / Co-Simulation)",
@@ -817,7 +817,8 @@ impl<M: Saves> Instance<M> {
 
     /// fmiXDeSerializeFMUState's parse, for this instance's model.
     pub fn deserialize(&self, bytes: &[u8]) -> Answer<Saved> {
-        saved::deserialize(bytes, &self.now.model).map(M::wrap).or_else(|e| refuse(format!("refused: {e}")))
+        let snapshot = saved::deserialize(bytes, &self.now.model).or_else(|e| refuse(format!("refused: {e}")))?;
+        Ok(Box::new(snapshot))
     }
 }
 

@@ -7,21 +7,12 @@
 //!           (count u32, values), next h, largest h, last step (h, error), counters (5 x u64)
 //! ```
 
-use super::{first_failed, unknown_format, Parse, Reader, Saved, Saves, Writer, COMPANION_MAGIC};
+use super::{first_failed, unknown_format, Parse, Reader, Saves, Writer, COMPANION_MAGIC};
 use crate::companions::{check_range, tolerances, CState, Companion, Kind, Quantity, DEFAULT_TOLERANCE, KINDS};
 use crate::instance::Snapshot;
 use crate::solver::{tableau, Rosenbrock, Stats};
 
 impl Saves for Companion {
-    fn wrap(snapshot: Snapshot<Self>) -> Saved {
-        Saved::Companion(snapshot)
-    }
-    fn unwrap(saved: &Saved) -> Option<&Snapshot<Self>> {
-        match saved {
-            Saved::Companion(s) => Some(s),
-            Saved::Table(_) => None,
-        }
-    }
     fn write(&self, w: &mut Writer) {
         let model = self.kind.model();
         w.counted(&self.values.p[..model.interface().parameters.len()]);

@@ -17,7 +17,6 @@ pub mod companion;
 pub mod table;
 
 use super::{states, Experiment, Snapshot};
-use crate::companions::Companion;
 use crate::contract::Model;
 use crate::solver::{tableau, DenseSegment, Rosenbrock, Stats, Switch, Tolerances, DENSE_ROWS};
 use nalgebra::SVector;
@@ -28,36 +27,12 @@ const COMPANION_MAGIC: &[u8; 8] = b"VTCOMPST";
 /// 6: one format for every model (issue 30): the instance's part first, then the model's.
 pub const FORMAT_VERSION: u32 = 6;
 
-/// A saved FMU state (fmiXGetFMUState) of any model of the plant.
-#[derive(Debug, Clone, Copy, PartialEq)]
-#[allow(clippy::large_enum_variant)] // held boxed in the state registry, copied as a whole
-pub enum Saved {
-    Table(Snapshot<crate::table::Table>),
-    Companion(Snapshot<Companion>),
-}
-
-impl Saved {
-    /// fmiXSerializeFMUState's bytes.
-    pub fn to_bytes(&self) -> Vec<u8> {
-        match self {
-            Saved::Table(s) => serialize(s),
-            Saved::Companion(s) => serialize(s),
-        }
-    }
-
-    /// The call-sequence state it was saved in.
-    pub fn call_state(&self) -> u32 {
-        match self {
-            Saved::Table(s) => s.state,
-            Saved::Companion(s) => s.state,
-        }
-    }
-}
+/// A saved FMU state (fmiXGetFMUState) of any model: its instance's [`Snapshot`], which only an
+/// instance of the same model type can take back (`downcast_ref`).
+pub type Saved = Box<dyn std::any::Any + Send>;
 
 /// A model whose instance's snapshot can be saved, serialized and read back.
-pub trait Saves: Model {
-    fn wrap(snapshot: Snapshot<Self>) -> Saved;
-    fn unwrap(saved: &Saved) -> Option<&Snapshot<Self>>;
+pub trait Saves: Model + Send {
     /// The model's part of the payload.
     fn write(&self, w: &mut Writer);
     /// The model's part for an instance of the model `like` is, in a snapshot whose instance's

@@ -7,7 +7,7 @@
 //! interpolate (bool) | stop time
 //! ```
 
-use super::{first_failed, frame_with, unknown_format, Parse, Reader, Saved, Saves, Writer, MAGIC};
+use super::{first_failed, frame_with, unknown_format, Parse, Reader, Saves, Writer, MAGIC};
 use crate::instance::Snapshot;
 use crate::model::{Inputs, Params, State, VibrationTable, N_INPUTS, PARAMETERS};
 use crate::simulation::Simulation;
@@ -20,15 +20,6 @@ use crate::table::Table;
 const LEGACY: std::ops::RangeInclusive<u32> = 4..=5;
 
 impl Saves for Table {
-    fn wrap(snapshot: Snapshot<Self>) -> Saved {
-        Saved::Table(snapshot)
-    }
-    fn unwrap(saved: &Saved) -> Option<&Snapshot<Self>> {
-        match saved {
-            Saved::Table(s) => Some(s),
-            Saved::Companion(_) => None,
-        }
-    }
     fn write(&self, w: &mut Writer) {
         let sim = &self.sim;
         write_parameters(w, sim.model.params());
