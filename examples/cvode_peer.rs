@@ -45,7 +45,7 @@ use std::time::Instant;
 use vibtable::fmi2::types::Fmi2Status;
 use vibtable::model::{idx, Inputs, Jacobian, State, VibrationTable, N_STATES};
 use vibtable::simulation::{tolerances, Plant, SolverSettings, NOMINALS};
-use vibtable::solver::{Factorisation, FullLu, OdeSystem, Rosenbrock, SecondOrder, Stepper};
+use vibtable::solver::{Factorisation, FullLu, Goal, OdeSystem, Rosenbrock, SecondOrder, Stepper};
 use vibtable::table::variables::{by_name, guid};
 
 /// The output grid every method answers on.
@@ -363,7 +363,7 @@ fn stepper_seconds(sys: &impl OdeSystem<N_STATES>, repeats: usize) -> (f64, u64)
         let mut integ = Rosenbrock::new(settings.tableau, tolerances(settings.tolerance), 0.0, State::zeros());
         let start = Instant::now();
         // As fmi2DoStep steps without interpolation: no dense output.
-        integ.advance(sys, 2.0, 2.0, false).unwrap();
+        integ.advance(sys, Goal { t_end: 2.0, land_at: 2.0, dense_output: false }).unwrap();
         let t = start.elapsed().as_secs_f64();
         if t < best.0 {
             best = (t, integ.stepping.stats.accepted_steps);
@@ -384,7 +384,7 @@ fn profile(model: &VibrationTable, repeats: usize) {
     while integ.stepping.t < 2.0 {
         let t = integ.stepping.t;
         states.push(integ.stepping.y);
-        integ.advance(&plant, t + 1e-12, 2.0, false).unwrap();
+        integ.advance(&plant, Goal { t_end: t + 1e-12, land_at: 2.0, dense_output: false }).unwrap();
         h.push(integ.stepping.t - t);
     }
     let steps = states.len();

@@ -26,7 +26,7 @@ use ode_solvers::{Dop853, System};
 use std::time::Instant;
 use vibtable::model::{idx, Inputs, State, VibrationTable, N_STATES};
 use vibtable::simulation::{absolute_tolerances, tolerances, Plant, NOMINALS};
-use vibtable::solver::{tableau, Auto, Integrator, Rosenbrock, Stepper};
+use vibtable::solver::{tableau, Auto, Goal, Integrator, Rosenbrock, Stepper};
 
 type OState = ode_solvers::SVector<f64, N_STATES>;
 
@@ -79,7 +79,7 @@ fn ours(model: &VibrationTable, tol: f64, span: f64, auto: bool, land: bool) -> 
         for k in 1..=n {
             let t = k as f64 * DT;
             let land_at = if land { t } else { f64::INFINITY };
-            integ.advance(&plant, t, land_at, !land).expect("integrates");
+            integ.advance(&plant, Goal { t_end: t, land_at, dense_output: !land }).expect("integrates");
             let st = integ.stepping();
             let y = match (&st.dense, st.t > t) {
                 (Some(d), true) => d.value(t),

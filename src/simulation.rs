@@ -6,7 +6,7 @@
 
 use crate::model::{idx, Inputs, State, VibrationTable, N_INPUTS, N_STATES};
 use crate::solver::{
-    tableau, Auto, Integrator, OdeSystem, Rosenbrock, SecondOrder, StepError, Stepper, Tableau, Tolerances,
+    tableau, Auto, Goal, Integrator, OdeSystem, Rosenbrock, SecondOrder, StepError, Stepper, Tableau, Tolerances,
 };
 use nalgebra::{SMatrix, SVector};
 
@@ -215,7 +215,7 @@ impl Simulation {
         }
         let land_at = if self.interpolate && !ramped { self.stop_time.max(t_end) } else { t_end };
         // Only interpolation reads the continuous extension; without it the steps skip it.
-        let result = self.integrator.advance(&plant, t_end, land_at, self.interpolate);
+        let result = self.integrator.advance(&plant, Goal { t_end, land_at, dense_output: self.interpolate });
         match result {
             Ok(()) => {
                 let st = self.integrator.stepping();

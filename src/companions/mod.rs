@@ -16,7 +16,7 @@ pub mod foundation;
 
 use crate::contract::variables::{guid_of, time_variable, Binding, Builder, Causality, VarType, Variability, Variable};
 use crate::contract::{Model, Seeds, StepFailure, StepperWork};
-use crate::solver::{tableau, FullLu, OdeSystem, Rosenbrock, Stepper, Tolerances};
+use crate::solver::{tableau, FullLu, Goal, OdeSystem, Rosenbrock, Stepper, Tolerances};
 use nalgebra::{SMatrix, SVector};
 use std::sync::OnceLock;
 
@@ -495,7 +495,9 @@ impl Model for Companion {
             )));
         }
         let sys = Held { model, values: self.values };
-        self.integrator.advance(&sys, target, target, false).map_err(|e| StepFailure::Failed(e.to_string()))?;
+        self.integrator
+            .advance(&sys, Goal { t_end: target, land_at: target, dense_output: false })
+            .map_err(|e| StepFailure::Failed(e.to_string()))?;
         // The last step lands on the target up to rounding: the communication time is the
         // master's.
         self.integrator.stepping.t = target;

@@ -6,7 +6,7 @@
 //! Jacobian the Rosenbrock step computes anyway, would let DOP853 take the Rosenbrock step size
 //! with a margin of two on 6 steps in a row (the hysteresis of LSODA's switch, Petzold 1983).
 
-use super::{explicit, OdeSystem, Rosenbrock, StepError, Stepper, Stepping};
+use super::{explicit, Goal, OdeSystem, Rosenbrock, StepError, Stepper, Stepping};
 use nalgebra::{SMatrix, SVector};
 
 /// Stiff tests (|h lambda| > 6.1 after an accepted DOP853 step) before the hand-over to the
@@ -118,21 +118,18 @@ impl<const N: usize> Stepper<N> for Auto<N> {
     fn step<S: OdeSystem<N>>(
         &mut self,
         sys: &S,
-        t_end: f64,
-        land_at: f64,
-        dense_output: bool,
+        goal: Goal,
         fsal: &mut Option<SVector<f64, N>>,
     ) -> Result<(), StepError> {
         if self.switch.explicit {
-            let h_lambda =
-                explicit::accepted_step(&mut self.rosenbrock.stepping, sys, t_end, land_at, dense_output, fsal)?;
+            let h_lambda = explicit::accepted_step(&mut self.rosenbrock.stepping, sys, goal, fsal)?;
             // The Rosenbrock controller's memory belongs to its own steps.
             self.rosenbrock.last_accepted = None;
             self.stiffness_test(h_lambda);
         } else {
             *fsal = None;
             let mut h_rho = None;
-            self.rosenbrock.accepted_step(sys, t_end, land_at, dense_output, |st, jac, increment| {
+            self.rosenbrock.accepted_step(sys, goal, |st, jac, increment| {
                 h_rho = Self::h_rho(st, jac, increment);
             })?;
             if let Some(h_rho) = h_rho {

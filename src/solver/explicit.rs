@@ -17,7 +17,7 @@
 // against it digit for digit; the compiler rounds each to the nearest double.
 #![allow(clippy::excessive_precision)]
 
-use super::{add_scaled, DenseSegment, OdeSystem, StepError, Stepper, Stepping, Tolerances, SAFETY};
+use super::{add_scaled, DenseSegment, Goal, OdeSystem, StepError, Stepper, Stepping, Tolerances, SAFETY};
 use nalgebra::SVector;
 
 pub const STAGES: usize = 16;
@@ -436,11 +436,10 @@ impl<const N: usize> Dop853<N> {
 pub(super) fn accepted_step<const N: usize, S: OdeSystem<N>>(
     st: &mut Stepping<N>,
     sys: &S,
-    t_end: f64,
-    land_at: f64,
-    dense_output: bool,
+    goal: Goal,
     fsal: &mut Option<SVector<f64, N>>,
 ) -> Result<f64, StepError> {
+    let Goal { t_end, land_at, dense_output } = goal;
     const FAC1: f64 = 0.333;
     const FAC2: f64 = 6.0;
     let f0 = match fsal.take() {
@@ -481,12 +480,10 @@ impl<const N: usize> Stepper<N> for Dop853<N> {
     fn step<S: OdeSystem<N>>(
         &mut self,
         sys: &S,
-        t_end: f64,
-        land_at: f64,
-        dense_output: bool,
+        goal: Goal,
         fsal: &mut Option<SVector<f64, N>>,
     ) -> Result<(), StepError> {
-        accepted_step(&mut self.stepping, sys, t_end, land_at, dense_output, fsal).map(|_| ())
+        accepted_step(&mut self.stepping, sys, goal, fsal).map(|_| ())
     }
 
     /// dop853.f's controller keeps no error history.

@@ -203,21 +203,30 @@ pub(crate) fn add_scaled<const N: usize>(acc: &mut SVector<f64, N>, a: f64, x: &
     }
 }
 
+/// Where steps go: until `t >= t_end`, shortening a step only to land exactly on `land_at`
+/// (`land_at >= t_end`; infinite: never). With `land_at > t_end` the last step may pass `t_end`,
+/// and the dense output covers it. Without `dense_output` the steps skip the continuous
+/// extension (the dense output stays None): a caller that never interpolates saves it.
+#[derive(Debug, Clone, Copy)]
+pub struct Goal {
+    pub t_end: f64,
+    pub land_at: f64,
+    pub dense_output: bool,
+}
+
 /// One stepping trait: a stepper takes accepted steps from its [`Stepping`]; the loop to an end
 /// time, the rewind to a point of the solution and the restart after an input jump are shared.
 pub trait Stepper<const N: usize> {
     fn stepping(&self) -> &Stepping<N>;
     fn stepping_mut(&mut self) -> &mut Stepping<N>;
 
-    /// One accepted step (after any rejected attempts) toward `t_end`, shortened only to land
-    /// exactly on `land_at`. `fsal` holds f at the current point when the previous step of this
-    /// call computed it (first same as last), and on return f at the new point or None.
+    /// One accepted step (after any rejected attempts) toward the goal. `fsal` holds f at the
+    /// current point when the previous step of this call computed it (first same as last), and
+    /// on return f at the new point or None.
     fn step<S: OdeSystem<N>>(
         &mut self,
         sys: &S,
-        t_end: f64,
-        land_at: f64,
-        dense_output: bool,
+        goal: Goal,
         fsal: &mut Option<SVector<f64, N>>,
     ) -> Result<(), StepError>;
 
@@ -226,30 +235,20 @@ pub trait Stepper<const N: usize> {
 
     /// Integrate to exactly `t_end`. On error the stepper stays at the last accepted point.
     fn advance_to<S: OdeSystem<N>>(&mut self, sys: &S, t_end: f64) -> Result<(), StepError> {
-        self.advance(sys, t_end, t_end, true)
+        self.advance(sys, Goal { t_end, land_at: t_end, dense_output: true })
     }
 
-    /// Take steps until `t >= t_end`, shortening a step only to land exactly on `land_at`
-    /// (`land_at >= t_end`; infinite: never). With `land_at > t_end` the last step may pass
-    /// `t_end`, and the dense output covers it. Without `dense_output` the steps skip the
-    /// continuous extension (the dense output stays None): a caller that never interpolates
-    /// saves it.
-    fn advance<S: OdeSystem<N>>(
-        &mut self,
-        sys: &S,
-        t_end: f64,
-        land_at: f64,
-        dense_output: bool,
-    ) -> Result<(), StepError> {
+    /// Take steps to the goal.
+    fn advance<S: OdeSystem<N>>(&mut self, sys: &S, goal: Goal) -> Result<(), StepError> {
         let mut steps = 0u64;
         // Not kept across calls: the caller may change the state or the inputs between them.
         let mut fsal = None;
-        while self.stepping().t < t_end {
+        while self.stepping().t < goal.t_end {
             if steps >= self.stepping().max_steps_per_call {
                 return Err(StepError::TooManySteps { t: self.stepping().t, steps });
             }
             steps += 1;
-            self.step(sys, t_end, land_at, dense_output, &mut fsal)?;
+            self.step(sys, goal, &mut fsal)?;
         }
         Ok(())
     }
@@ -478,14 +477,12 @@ impl<const N: usize> Stepper<N> for Integrator<N> {
     fn step<S: OdeSystem<N>>(
         &mut self,
         sys: &S,
-        t_end: f64,
-        land_at: f64,
-        dense_output: bool,
+        goal: Goal,
         fsal: &mut Option<SVector<f64, N>>,
     ) -> Result<(), StepError> {
         match self {
-            Integrator::Rosenbrock(r) => r.step(sys, t_end, land_at, dense_output, fsal),
-            Integrator::Auto(a) => a.step(sys, t_end, land_at, dense_output, fsal),
+            Integrator::Rosenbrock(r) => r.step(sys, goal, fsal),
+            Integrator::Auto(a) => a.step(sys, goal, fsal),
         }
     }
 
@@ -499,16 +496,10 @@ impl<const N: usize> Stepper<N> for Integrator<N> {
     /// The stepper's own loop, chosen once per call rather than at every step: each loop then
     /// holds one stepper's code, which the compiler optimises as a whole
     /// (scripts/step_instructions.sh measures the difference).
-    fn advance<S: OdeSystem<N>>(
-        &mut self,
-        sys: &S,
-        t_end: f64,
-        land_at: f64,
-        dense_output: bool,
-    ) -> Result<(), StepError> {
+    fn advance<S: OdeSystem<N>>(&mut self, sys: &S, goal: Goal) -> Result<(), StepError> {
         match self {
-            Integrator::Rosenbrock(r) => r.advance(sys, t_end, land_at, dense_output),
-            Integrator::Auto(a) => a.advance(sys, t_end, land_at, dense_output),
+            Integrator::Rosenbrock(r) => r.advance(sys, goal),
+            Integrator::Auto(a) => a.advance(sys, goal),
         }
     }
 }

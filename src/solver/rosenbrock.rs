@@ -9,8 +9,8 @@
 //! - A rejected step reuses the Jacobian (only W is refactored).
 
 use super::{
-    add_scaled, tableau, DenseSegment, Factorisation, OdeSystem, StepError, Stepper, Stepping, Tableau, Tolerances,
-    DENSE_ROWS, FAC_MAX, FAC_MIN, SAFETY,
+    add_scaled, tableau, DenseSegment, Factorisation, Goal, OdeSystem, StepError, Stepper, Stepping, Tableau,
+    Tolerances, DENSE_ROWS, FAC_MAX, FAC_MIN, SAFETY,
 };
 use nalgebra::{SMatrix, SVector};
 
@@ -104,11 +104,10 @@ impl<const N: usize> Rosenbrock<N> {
     pub(super) fn accepted_step<S: OdeSystem<N>>(
         &mut self,
         sys: &S,
-        t_end: f64,
-        land_at: f64,
-        dense_output: bool,
+        goal: Goal,
         after: impl FnOnce(&Stepping<N>, &SMatrix<f64, N, N>, &SVector<f64, N>),
     ) -> Result<(), StepError> {
+        let Goal { t_end, land_at, dense_output } = goal;
         let q = self.tableau.embedded_order as f64 + 1.0;
         let f0 = self.stepping.f_here(sys)?;
         let st = &mut self.stepping;
@@ -188,13 +187,11 @@ impl<const N: usize> Stepper<N> for Rosenbrock<N> {
     fn step<S: OdeSystem<N>>(
         &mut self,
         sys: &S,
-        t_end: f64,
-        land_at: f64,
-        dense_output: bool,
+        goal: Goal,
         fsal: &mut Option<SVector<f64, N>>,
     ) -> Result<(), StepError> {
         *fsal = None;
-        self.accepted_step(sys, t_end, land_at, dense_output, |_, _, _| {})
+        self.accepted_step(sys, goal, |_, _, _| {})
     }
 
     fn forget_history(&mut self) {

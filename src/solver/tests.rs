@@ -419,7 +419,7 @@ fn auto_divides_a_communication_interval_into_about_equal_steps() {
         let mut sizes = vec![];
         while integ.stepping().t < point {
             let t = integ.stepping().t;
-            integ.advance(&sys, t + 1e-12, point, false).unwrap();
+            integ.advance(&sys, Goal { t_end: t + 1e-12, land_at: point, dense_output: false }).unwrap();
             sizes.push(integ.stepping().t - t);
         }
         assert_eq!(integ.stepping().t, point, "lands exactly on {point}");
