@@ -90,29 +90,11 @@ impl IntegerValue for u64 {
 
 /// A boolean as a boundary passes it: FMI 2.0's fmi2Boolean (a C int) and FMI 3.0's fmi3Boolean
 /// (a C99 bool, read as a byte so that a value other than 0 or 1 is not undefined behaviour);
-/// any non-zero value is true (fmi2TypesPlatform.h, fmi3PlatformTypes.h).
-pub trait BooleanValue: Copy {
-    fn from_bool(b: bool) -> Self;
-    fn is_true(self) -> bool;
-}
+/// true is 1, and any value but 0 (the type's default) reads as true (fmi2TypesPlatform.h,
+/// fmi3PlatformTypes.h).
+pub trait BooleanValue: Copy + From<bool> + PartialEq + Default {}
 
-impl BooleanValue for i32 {
-    fn from_bool(b: bool) -> Self {
-        b as i32
-    }
-    fn is_true(self) -> bool {
-        self != 0
-    }
-}
-
-impl BooleanValue for u8 {
-    fn from_bool(b: bool) -> Self {
-        b as u8
-    }
-    fn is_true(self) -> bool {
-        self != 0
-    }
-}
+impl<T: Copy + From<bool> + PartialEq + Default> BooleanValue for T {}
 
 /// What became of a call that did not succeed, in the core's neutral terms; each boundary
 /// turns it into its standard's status (and, for a failed step, its state).
@@ -440,7 +422,7 @@ impl<M: Model> Instance<M> {
         for (vr, value) in vrs.iter().zip(values.iter_mut()) {
             let var = self.lookup(VarType::Boolean, None, *vr)?;
             match self.now.model.boolean(var.binding) {
-                Some(b) => *value = T::from_bool(b),
+                Some(b) => *value = T::from(b),
                 None => return refuse(format!("{} is not a Boolean", var.name)),
             }
         }
@@ -507,7 +489,7 @@ impl<M: Model> Instance<M> {
         for (vr, &value) in vrs.iter().zip(values) {
             let var = self.lookup(VarType::Boolean, None, *vr)?;
             self.check_settable(var)?;
-            next.set_boolean(var, value.is_true()).or_else(refuse)?;
+            next.set_boolean(var, value != T::default()).or_else(refuse)?;
         }
         self.now.model = next;
         Ok(())
