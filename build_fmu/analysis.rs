@@ -186,13 +186,7 @@ impl Figures {
 
     /// The table as aligned text.
     pub fn render_table(&self) -> String {
-        let fmt = |v: f64| {
-            if v.is_nan() {
-                "-".to_string()
-            } else {
-                format!("{v:.4}")
-            }
-        };
+        let fmt = |v: f64| if v.is_nan() { "-".to_string() } else { format!("{v:.4}") };
         let mut out = format!(
             "{:<32} {:>10} {:>12} {:>12} {:>9}  {}\n",
             "quantity", "paper", "reference", "this FMU", "vs ref", "unit"

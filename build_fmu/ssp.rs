@@ -114,13 +114,14 @@ pub fn packages() -> Vec<Package> {
     ]
 }
 
-/// The variable `name` of model `model` (the table or a companion).
+/// The variables of model `model` (the table or a companion).
+fn variables_of(model: &str) -> &'static [Variable] {
+    Kind::by_identifier(model).map_or(variables::variables(), Kind::variables)
+}
+
+/// The variable `name` of model `model`.
 fn variable(model: &str, name: &str) -> Result<&'static Variable, String> {
-    let vars: &'static [Variable] = match Kind::by_identifier(model) {
-        Some(kind) => kind.variables(),
-        None => variables::variables(),
-    };
-    vars.iter().find(|v| v.name == name).ok_or(format!("{model} has no variable {name}"))
+    variables_of(model).iter().find(|v| v.name == name).ok_or(format!("{model} has no variable {name}"))
 }
 
 /// The ssc type element of a variable: ssc:Real with its unit, ssc:Boolean, ssc:Integer.
@@ -206,10 +207,7 @@ pub fn ssd(package: &Package) -> Result<String, String> {
                 .any(|(a, out, b, inp)| (*a == c.name && *out == v.name) || (*b == c.name && *inp == v.name))
                 || c.values.iter().any(|(n, _)| *n == v.name)
         };
-        let vars: Vec<&Variable> = match Kind::by_identifier(c.model) {
-            Some(kind) => kind.variables().iter().filter(used).collect(),
-            None => variables::variables().iter().filter(used).collect(),
-        };
+        let vars: Vec<&Variable> = variables_of(c.model).iter().filter(used).collect();
         xml.open(
             "ssd:Component",
             &[

@@ -561,17 +561,18 @@ fn saved<M: Saves>(handle: *mut c_void) -> Answer<Snapshot<M>> {
 /// same instance (the importer hands one back for re-use, FMI 2.0.4 section 2.1.8, FMI 3.0.2
 /// section 2.2.6.4), else in a new state whose handle goes to `*slot`. Whatever else the slot held
 /// is never dereferenced.
-fn store(owner: Handle, slot: &mut *mut c_void, snapshot: Saved) {
+fn store<M: Saves>(owner: Handle, slot: &mut *mut c_void, snapshot: Snapshot<M>) {
     states_registry(|r| {
-        if let Some((state_owner, snap)) = r.live.get_mut(&(*slot as usize)) {
-            if *state_owner == owner as usize {
+        if let Some((state_owner, saved)) = r.live.get_mut(&(*slot as usize)) {
+            // The same instance, so the same model type: copied in place, nothing allocated.
+            if let Some(snap) = saved.downcast_mut::<Snapshot<M>>().filter(|_| *state_owner == owner as usize) {
                 *snap = snapshot;
                 return;
             }
         }
         r.next += 1;
         let handle = (HANDLE_BASE + r.next) as usize;
-        r.live.insert(handle, (owner as usize, snapshot));
+        r.live.insert(handle, (owner as usize, Box::new(snapshot)));
         *slot = handle as *mut c_void;
     })
 }
@@ -653,7 +654,7 @@ unsafe fn store_in_slot<M: Saves>(
     c: Handle,
     inst: &Instance<M>,
     slot: *mut *mut c_void,
-    snapshot: Saved,
+    snapshot: Snapshot<M>,
     function: &str,
 ) -> Answer {
     // SAFETY: by the caller's contract; the slot's value is read, never followed.

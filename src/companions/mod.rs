@@ -246,23 +246,15 @@ fn build_variables(model: &dyn Dynamics) -> Vec<Variable> {
 
 /// The start values of a model's parameters and inputs.
 pub fn start_values(model: &dyn Dynamics) -> Values {
-    let mut v = Values { p: [0.0; MAX_PARAMS], u: [0.0; MAX_INPUTS] };
-    for (k, q) in model.interface().parameters.iter().enumerate() {
-        v.p[k] = q.start;
-    }
-    for (k, q) in model.interface().inputs.iter().enumerate() {
-        v.u[k] = q.start;
-    }
+    let (i, mut v) = (model.interface(), Values { p: [0.0; MAX_PARAMS], u: [0.0; MAX_INPUTS] });
+    v.p.iter_mut().zip(i.parameters).for_each(|(p, q)| *p = q.start);
+    v.u.iter_mut().zip(i.inputs).for_each(|(u, q)| *u = q.start);
     v
 }
 
 /// The start values of a model's states.
 pub fn start_state(model: &dyn Dynamics) -> CState {
-    let mut y = CState::zeros();
-    for (i, s) in model.interface().states.iter().enumerate() {
-        y[i] = s.quantity.start;
-    }
-    y
+    CState::from_fn(|i, _| model.interface().states.get(i).map_or(0.0, |s| s.quantity.start))
 }
 
 /// Is `value` within the quantity's range (finite always)? Else the refusal's reason.
@@ -288,16 +280,10 @@ pub(crate) fn check_range(q: &Quantity, value: f64) -> Result<(), String> {
 /// model's `n` carry error (the rest stay zero): the weights are scaled by sqrt(n / MAX_STATES)
 /// so that the norm is the root mean square over the model's own states, as for the table.
 pub fn tolerances(model: &dyn Dynamics, tol: f64) -> Tolerances<MAX_STATES> {
-    let n = model.interface().states.len();
-    let scale = (n as f64 / MAX_STATES as f64).sqrt();
-    let mut rtol = SVector::<f64, MAX_STATES>::from_element(tol * scale);
-    let mut atol = SVector::<f64, MAX_STATES>::from_element(tol * scale);
-    for (i, s) in model.interface().states.iter().enumerate() {
-        atol[i] = tol * s.nominal * scale;
-    }
-    for i in n..MAX_STATES {
-        rtol[i] = 0.0;
-    }
+    let states = model.interface().states;
+    let scale = (states.len() as f64 / MAX_STATES as f64).sqrt();
+    let rtol = SVector::from_fn(|i, _| if i < states.len() { tol * scale } else { 0.0 });
+    let atol = SVector::from_fn(|i, _| states.get(i).map_or(tol * scale, |s| tol * s.nominal * scale));
     Tolerances { rtol, atol }
 }
 

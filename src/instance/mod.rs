@@ -778,8 +778,8 @@ impl<M: Model> Instance<M> {
 
 impl<M: Saves> Instance<M> {
     /// The whole state for fmiXGetFMUState.
-    pub fn save(&self) -> Saved {
-        Box::new(self.now)
+    pub fn save(&self) -> Snapshot<M> {
+        self.now
     }
 
     /// fmiXSetFMUState: refused (nothing changed) when the state cannot be this instance's: made
@@ -798,9 +798,8 @@ impl<M: Saves> Instance<M> {
     }
 
     /// fmiXDeSerializeFMUState's parse, for this instance's model.
-    pub fn deserialize(&self, bytes: &[u8]) -> Answer<Saved> {
-        let snapshot = saved::deserialize(bytes, &self.now.model).or_else(|e| refuse(format!("refused: {e}")))?;
-        Ok(Box::new(snapshot))
+    pub fn deserialize(&self, bytes: &[u8]) -> Answer<Snapshot<M>> {
+        saved::deserialize(bytes, &self.now.model).or_else(|e| refuse(format!("refused: {e}")))
     }
 }
 
