@@ -254,7 +254,8 @@ pub fn start_values(model: &dyn Dynamics) -> Values {
 
 /// The start values of a model's states.
 pub fn start_state(model: &dyn Dynamics) -> CState {
-    CState::from_fn(|i, _| model.interface().states.get(i).map_or(0.0, |s| s.quantity.start))
+    let states = model.interface().states;
+    CState::from_fn(|i, _| states.get(i).map_or(0.0, |s| s.quantity.start))
 }
 
 /// Is `value` within the quantity's range (finite always)? Else the refusal's reason.
