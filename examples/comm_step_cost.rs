@@ -13,8 +13,12 @@
 #[allow(dead_code)]
 #[path = "../build_fmu/importer.rs"]
 mod importer;
+#[allow(dead_code)]
+#[path = "../tests/common/importer_extra.rs"]
+mod importer_extra;
 
-use importer::{built_library_near, Library, Slave};
+use importer::{Library, Slave};
+use importer_extra::built_library_near;
 use std::time::Instant;
 use vibtable::fmi2::types::Fmi2Status;
 use vibtable::table::variables::{by_name, guid};

@@ -36,8 +36,12 @@
 #[allow(dead_code)]
 #[path = "../build_fmu/importer.rs"]
 mod importer;
+#[allow(dead_code)]
+#[path = "../tests/common/importer_extra.rs"]
+mod importer_extra;
 
-use importer::{built_library_near, Library, Slave};
+use importer::{Library, Slave};
+use importer_extra::built_library_near;
 use libloading::Library as Dl;
 use std::ffi::{c_int, c_long, c_void};
 use std::hint::black_box;

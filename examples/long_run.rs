@@ -14,11 +14,15 @@ mod analysis;
 #[path = "../build_fmu/importer.rs"]
 mod importer;
 #[allow(dead_code)]
+#[path = "../tests/common/importer_extra.rs"]
+mod importer_extra;
+#[allow(dead_code)]
 #[path = "../build_fmu/main_job.rs"]
 mod main_job;
 
 use analysis::Figures;
-use importer::{built_library_near, Library};
+use importer::Library;
+use importer_extra::built_library_near;
 use std::fmt::Write as _;
 use std::time::Instant;
 

@@ -17,16 +17,19 @@
 
 #[path = "../build_fmu/importer.rs"]
 mod importer;
+#[path = "../tests/common/importer_extra.rs"]
+mod importer_extra;
 #[macro_use]
 #[path = "../tests/common/fmi3.rs"]
 mod fmi3;
 /// The paths the shared test host expects.
 mod common {
-    pub(crate) use super::{fmi3, importer};
+    pub(crate) use super::{fmi3, importer, importer_extra};
 }
 
 use common::fmi3::{Handle, Instance3};
-use common::importer::{built_library_near, Library, Slave};
+use common::importer::{Library, Slave};
+use common::importer_extra::built_library_near;
 use vibtable::fmi2::types::{Fmi2Status, FMI2_MODEL_EXCHANGE};
 use vibtable::fmi3::types::Fmi3Status;
 use vibtable::model::{Inputs, Params, State, VibrationTable, N_STATES, STATE_NAMES};

@@ -113,19 +113,19 @@ pub fn flux_input_jacobian(p: &Params, supply: &Supply, shaft_speed: f64, x: f64
     [[(dpsi_domega0 + da_domega0 * y) * inv_t, dpsi_du * inv_t], [-da_domega0 * x * inv_t, 0.0]]
 }
 
-/// Static torque at shaft speed `w` (the flux in its steady state): 2 Mmax psi^2 a / (1 + a^2).
-pub fn static_torque(p: &Params, supply: &Supply, shaft_speed: f64) -> f64 {
-    let (a, _, _) = slip(p, supply, shaft_speed);
-    let (psi, _, _) = flux_ratio(p, supply);
-    2.0 * p.Mmax * psi * psi * a / (1.0 + a * a)
-}
-
 #[cfg(test)]
 mod tests {
     // Test problems and references with the platform's own functions (an independent
     // implementation); the FMU's code uses crate::math.
     #![allow(clippy::disallowed_methods)]
     use super::*;
+
+    /// Static torque at shaft speed `w` (the flux in its steady state): 2 Mmax psi^2 a / (1 + a^2).
+    fn static_torque(p: &Params, supply: &Supply, shaft_speed: f64) -> f64 {
+        let (a, _, _) = slip(p, supply, shaft_speed);
+        let (psi, _, _) = flux_ratio(p, supply);
+        2.0 * p.Mmax * psi * psi * a / (1.0 + a * a)
+    }
 
     /// The flux after `duration` with the shaft speed held, by classical RK4 with steps of
     /// T_D/400 (a different method from the stepper; its error here is ~1e-12).

@@ -54,12 +54,6 @@ pub struct Tolerances<const N: usize> {
     pub atol: SVector<f64, N>,
 }
 
-impl<const N: usize> Tolerances<N> {
-    pub fn uniform(rtol: f64, atol: f64) -> Self {
-        Tolerances { rtol: SVector::from_element(rtol), atol: SVector::from_element(atol) }
-    }
-}
-
 /// Work counters, cumulative since construction.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct Stats {

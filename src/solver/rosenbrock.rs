@@ -157,22 +157,6 @@ impl<const N: usize> Rosenbrock<N> {
             rejected_before = true;
         }
     }
-
-    /// Take exactly one step of size h, without error control (for convergence studies).
-    pub fn fixed_step<S: OdeSystem<N>>(&mut self, sys: &S, h: f64) -> Result<f64, StepError> {
-        let (t, y) = (self.stepping.t, self.stepping.y);
-        let f0 = sys.rhs(t, &y);
-        let (jac, dfdt) = sys.jacobian(t, &y, &f0);
-        self.stepping.stats.rhs_evaluations += 1;
-        self.stepping.stats.jacobian_evaluations += 1;
-        let attempt = self.attempt(sys, h, &jac, &dfdt, &f0, true).ok_or(StepError::SingularMatrix { t })?;
-        let st = &mut self.stepping;
-        st.dense = Some(Self::segment(t, h, y, &attempt));
-        st.t += h;
-        st.y = attempt.y1;
-        st.stats.accepted_steps += 1;
-        Ok(attempt.err)
-    }
 }
 
 impl<const N: usize> Stepper<N> for Rosenbrock<N> {
@@ -196,5 +180,28 @@ impl<const N: usize> Stepper<N> for Rosenbrock<N> {
 
     fn forget_history(&mut self) {
         self.last_accepted = None;
+    }
+}
+
+#[cfg(test)]
+mod fixed {
+    use super::*;
+
+    impl<const N: usize> Rosenbrock<N> {
+        /// Take exactly one step of size h, without error control (for convergence studies).
+        pub fn fixed_step<S: OdeSystem<N>>(&mut self, sys: &S, h: f64) -> Result<f64, StepError> {
+            let (t, y) = (self.stepping.t, self.stepping.y);
+            let f0 = sys.rhs(t, &y);
+            let (jac, dfdt) = sys.jacobian(t, &y, &f0);
+            self.stepping.stats.rhs_evaluations += 1;
+            self.stepping.stats.jacobian_evaluations += 1;
+            let attempt = self.attempt(sys, h, &jac, &dfdt, &f0, true).ok_or(StepError::SingularMatrix { t })?;
+            let st = &mut self.stepping;
+            st.dense = Some(Self::segment(t, h, y, &attempt));
+            st.t += h;
+            st.y = attempt.y1;
+            st.stats.accepted_steps += 1;
+            Ok(attempt.err)
+        }
     }
 }

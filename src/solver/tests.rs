@@ -7,6 +7,12 @@
 use super::*;
 use nalgebra::{Matrix2, Vector1, Vector2};
 
+impl<const N: usize> Tolerances<N> {
+    fn uniform(rtol: f64, atol: f64) -> Self {
+        Tolerances { rtol: SVector::from_element(rtol), atol: SVector::from_element(atol) }
+    }
+}
+
 /// u' = -v (u^2 + v^2), v' = u (u^2 + v^2): a nonlinear rotation; from (1, 0) the radius stays 1
 /// and the solution is (cos t, sin t).
 struct NonlinearRotation;

@@ -12,7 +12,8 @@ pub fn library3() -> &'static libloading::Library {
     static LIB: OnceLock<libloading::Library> = OnceLock::new();
     LIB.get_or_init(|| {
         let exe = std::env::current_exe().unwrap();
-        let path = super::importer::built_library_near(&exe).expect("the FMU library next to the test executable");
+        let path =
+            super::importer_extra::built_library_near(&exe).expect("the FMU library next to the test executable");
         // SAFETY: loading runs the library's initialisers; ours has none beyond Rust's std.
         unsafe { libloading::Library::new(path) }.expect("load the FMU library")
     })

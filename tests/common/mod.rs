@@ -10,10 +10,12 @@ pub mod analysis;
 pub mod fmi3;
 #[path = "../../build_fmu/importer.rs"]
 pub mod importer;
+pub mod importer_extra;
 #[path = "../../build_fmu/main_job.rs"]
 pub mod main_job;
 
-use importer::{built_library_near, library_file_name, Library, Slave};
+use importer::{Library, Slave};
+use importer_extra::{built_library_near, library_file_name};
 
 /// The FMU library the tests load: the one cargo built next to the test executable, or the file
 /// `VIBTABLE_LIBRARY` names (a packaged archive's binary, as scripts/cross_tests.sh runs it).

@@ -7,7 +7,7 @@
 //! interpolate (bool) | stop time
 //! ```
 
-use super::{first_failed, frame_with, unknown_format, Parse, Reader, Saves, Writer, MAGIC};
+use super::{first_failed, unknown_format, Parse, Reader, Saves, Writer, MAGIC};
 use crate::instance::Snapshot;
 use crate::model::{Inputs, Params, State, VibrationTable, N_INPUTS, PARAMETERS};
 use crate::simulation::Simulation;
@@ -158,17 +158,17 @@ fn read_legacy(magic: &[u8], version: u32, payload: &[u8]) -> Parse<Snapshot<Tab
     Ok(head.with(table))
 }
 
-/// A format-4 or -5 payload framed (the tests frame older payloads so).
-pub fn frame_as(payload: &[u8], version: u32) -> Vec<u8> {
-    frame_with(MAGIC, payload, version)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::instance::saved::{frame, serialize, FORMAT_VERSION};
+    use crate::instance::saved::{frame, frame_with, serialize, FORMAT_VERSION};
     use crate::instance::{states, Experiment};
     use crate::solver::Stepper;
+
+    /// A format-4 or -5 payload framed (the tests frame older payloads so).
+    fn frame_as(payload: &[u8], version: u32) -> Vec<u8> {
+        frame_with(MAGIC, payload, version)
+    }
 
     fn deserialize(bytes: &[u8]) -> Parse<Snapshot<Table>> {
         crate::instance::saved::deserialize(bytes, &Table::default())
