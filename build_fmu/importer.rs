@@ -269,12 +269,6 @@ impl<'a> Slave<'a> {
         // SAFETY: both slices have vrs.len() elements.
         unsafe { (self.lib.fns.set_real)(self.component, vrs.as_ptr(), vrs.len(), values.as_ptr()) }
     }
-
-    pub fn set_boolean(&self, vrs: &[u32], values: &[bool]) -> Fmi2Status {
-        let ints: Vec<c_int> = values.iter().map(|&b| b as c_int).collect();
-        // SAFETY: both slices have vrs.len() elements.
-        unsafe { (self.lib.fns.set_boolean)(self.component, vrs.as_ptr(), vrs.len(), ints.as_ptr()) }
-    }
 }
 
 impl Drop for Slave<'_> {

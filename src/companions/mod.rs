@@ -14,7 +14,10 @@ pub mod converter;
 pub mod drive;
 pub mod foundation;
 
-use crate::contract::variables::{guid_of, time_variable, Binding, Builder, Causality, VarType, Variability, Variable};
+use crate::contract::variables::{
+    guid_of, named, time_variable, Binding, Builder, Causality, VarType, Variability, Variable,
+};
+pub use crate::contract::variables::{quantity, Quantity};
 use crate::contract::{Model, Seeds, StepFailure, StepperWork};
 use crate::solver::{tableau, FullLu, Goal, OdeSystem, Rosenbrock, Stepper, Tolerances};
 use nalgebra::{SMatrix, SVector};
@@ -33,28 +36,6 @@ pub type CState = SVector<f64, MAX_STATES>;
 /// Default relative tolerance of a companion's stepper: tighter than the table's 1e-6, since a
 /// companion's steps cost little and the coupling error should be the master's alone.
 pub const DEFAULT_TOLERANCE: f64 = 1e-8;
-
-/// A named Real quantity of a model: its unit, meaning, start value and admissible range.
-#[derive(Debug, Clone, Copy)]
-pub struct Quantity {
-    pub name: &'static str,
-    pub unit: &'static str,
-    pub description: &'static str,
-    pub start: f64,
-    pub min: Option<f64>,
-    pub max: Option<f64>,
-}
-
-/// A quantity without an upper bound (all of the companions' are so).
-pub const fn quantity(
-    name: &'static str,
-    unit: &'static str,
-    description: &'static str,
-    start: f64,
-    min: Option<f64>,
-) -> Quantity {
-    Quantity { name, unit, description, start, min, max: None }
-}
 
 /// The companions' anti-windup (conditional integration, Astrom and Hagglund, "Advanced PID
 /// Control", 2006, section 3.5) with its switch spread over a band: the integral runs at the
@@ -217,30 +198,27 @@ fn build_variables(model: &dyn Dynamics) -> Vec<Variable> {
     use Causality::*;
     let mut b = Builder::default();
     for (i, s) in model.interface().states.iter().enumerate() {
-        let q = s.quantity;
-        let causality = if s.output { Output } else { Local };
-        b.state(q.name, i, causality, q.unit, q.description, q.start).within(q.min, q.max);
+        b.state(s.quantity, i, if s.output { Output } else { Local });
     }
     for (k, q) in model.interface().outputs.iter().enumerate() {
-        b.computed(q.name, Binding::ComponentOutput(k), Output, q.unit, q.description).within(q.min, q.max);
+        b.computed(*q, Binding::ComponentOutput(k), Output);
     }
     for (i, s) in model.interface().states.iter().enumerate() {
         let name: &'static str = Box::leak(format!("der_{}", s.quantity.name).into_boxed_str());
         let description: &'static str = Box::leak(format!("Time derivative of {}", s.quantity.name).into_boxed_str());
-        b.computed(name, Binding::ComponentDerivative(i), Local, s.rate_unit, description);
+        b.computed(named(name, s.rate_unit, description), Binding::ComponentDerivative(i), Local);
     }
     for (k, q) in model.interface().inputs.iter().enumerate() {
-        b.input(q.name, Binding::ComponentInput(k), q.unit, q.description, q.start).within(q.min, q.max);
+        b.input(*q, Binding::ComponentInput(k));
     }
     let (real, fixed) = (VarType::Real, Variability::Fixed);
     for (k, q) in model.interface().parameters.iter().enumerate() {
-        let binding = Binding::ComponentParam(k);
-        b.parameter(q.name, real, fixed, binding, q.unit, q.description, q.start).within(q.min, q.max);
+        b.parameter(*q, real, fixed, Binding::ComponentParam(k));
     }
     let (lo, hi) = crate::simulation::TOLERANCE_RANGE;
     let description = "Relative tolerance of the built-in Rodas5P stepper, used when the master defines none";
-    b.parameter("tolerance", real, fixed, Binding::Tolerance, "1", description, DEFAULT_TOLERANCE)
-        .within(Some(lo), Some(hi));
+    let q = quantity("tolerance", "1", description, DEFAULT_TOLERANCE, Some(lo)).up_to(Some(hi));
+    b.parameter(q, real, fixed, Binding::Tolerance);
     b.vars
 }
 

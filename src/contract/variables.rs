@@ -122,6 +122,41 @@ pub struct Variable {
     pub max: Option<f64>,
 }
 
+/// A named quantity of a model: its unit, meaning, start value and admissible range (the start
+/// is not used where the variable is calculated).
+#[derive(Debug, Clone, Copy)]
+pub struct Quantity {
+    pub name: &'static str,
+    pub unit: &'static str,
+    pub description: &'static str,
+    pub start: f64,
+    pub min: Option<f64>,
+    pub max: Option<f64>,
+}
+
+/// A quantity without an upper bound (all of the companions' are so).
+pub const fn quantity(
+    name: &'static str,
+    unit: &'static str,
+    description: &'static str,
+    start: f64,
+    min: Option<f64>,
+) -> Quantity {
+    Quantity { name, unit, description, start, min, max: None }
+}
+
+impl Quantity {
+    /// The same quantity with an upper bound.
+    pub const fn up_to(self, max: Option<f64>) -> Quantity {
+        Quantity { max, ..self }
+    }
+}
+
+/// A quantity with neither a start value nor bounds (the table's states start at 0).
+pub const fn named(name: &'static str, unit: &'static str, description: &'static str) -> Quantity {
+    quantity(name, unit, description, 0.0, None)
+}
+
 /// The one builder of a model's variable table (the table's and every companion's): each
 /// variable takes the next value reference, its 1-based position, which is also its position in
 /// both XMLs' ModelVariables (since release 0.2.0; tests/value_references-0.2.0.csv pins them).
@@ -131,90 +166,46 @@ pub struct Builder {
 }
 
 impl Builder {
-    /// Any variable, without bounds (set `min` and `max` on the answer, or [`Variable::within`]).
-    #[allow(clippy::too_many_arguments)]
+    /// Any variable of the quantity `q`, with its bounds; a calculated one has no start value
+    /// (FMI 2.0.4 section 2.2.7 and FMI 3.0.2 section 2.4.7.5: `start` is not allowed then).
     pub fn push(
         &mut self,
-        name: &'static str,
+        q: Quantity,
         ty: VarType,
         causality: Causality,
         variability: Variability,
         initial: Option<Initial>,
         binding: Binding,
-        unit: &'static str,
-        description: &'static str,
-        start: Option<f64>,
     ) -> &mut Variable {
-        let vr = self.vars.len() as u32 + 1;
-        let (min, max) = (None, None);
+        let (vr, start) = (self.vars.len() as u32 + 1, (initial != Some(Initial::Calculated)).then_some(q.start));
+        let Quantity { name, unit, description, min, max, .. } = q;
         let v = Variable { name, vr, ty, causality, variability, initial, binding, unit, description, start, min, max };
         self.vars.push(v);
         self.vars.last_mut().unwrap()
     }
 
     /// A continuous state (an output or a local): its start value is the initial condition.
-    pub fn state(
-        &mut self,
-        name: &'static str,
-        i: usize,
-        causality: Causality,
-        unit: &'static str,
-        description: &'static str,
-        start: f64,
-    ) -> &mut Variable {
-        let (real, cont, exact) = (VarType::Real, Variability::Continuous, Some(Initial::Exact));
-        self.push(name, real, causality, cont, exact, Binding::State(i), unit, description, Some(start))
+    pub fn state(&mut self, q: Quantity, i: usize, causality: Causality) -> &mut Variable {
+        self.push(q, VarType::Real, causality, Variability::Continuous, Some(Initial::Exact), Binding::State(i))
     }
 
     /// A Real the model computes (an output, a local, a state derivative).
-    pub fn computed(
-        &mut self,
-        name: &'static str,
-        binding: Binding,
-        causality: Causality,
-        unit: &'static str,
-        description: &'static str,
-    ) -> &mut Variable {
-        let (real, cont, calculated) = (VarType::Real, Variability::Continuous, Some(Initial::Calculated));
-        self.push(name, real, causality, cont, calculated, binding, unit, description, None)
+    pub fn computed(&mut self, q: Quantity, binding: Binding, causality: Causality) -> &mut Variable {
+        self.push(q, VarType::Real, causality, Variability::Continuous, Some(Initial::Calculated), binding)
     }
 
     /// A continuous Real input.
-    pub fn input(
-        &mut self,
-        name: &'static str,
-        binding: Binding,
-        unit: &'static str,
-        description: &'static str,
-        start: f64,
-    ) -> &mut Variable {
-        let (real, cont) = (VarType::Real, Variability::Continuous);
-        self.push(name, real, Causality::Input, cont, None, binding, unit, description, Some(start))
+    pub fn input(&mut self, q: Quantity, binding: Binding) -> &mut Variable {
+        self.push(q, VarType::Real, Causality::Input, Variability::Continuous, None, binding)
     }
 
     /// A parameter with its start value.
-    #[allow(clippy::too_many_arguments)]
-    pub fn parameter(
-        &mut self,
-        name: &'static str,
-        ty: VarType,
-        variability: Variability,
-        binding: Binding,
-        unit: &'static str,
-        description: &'static str,
-        start: f64,
-    ) -> &mut Variable {
-        let exact = Some(Initial::Exact);
-        self.push(name, ty, Causality::Parameter, variability, exact, binding, unit, description, Some(start))
+    pub fn parameter(&mut self, q: Quantity, ty: VarType, variability: Variability, binding: Binding) -> &mut Variable {
+        self.push(q, ty, Causality::Parameter, variability, Some(Initial::Exact), binding)
     }
 }
 
 impl Variable {
-    /// Its admissible range.
-    pub fn within(&mut self, min: Option<f64>, max: Option<f64>) {
-        (self.min, self.max) = (min, max);
-    }
-
     /// Is it a count that needs 64 bits without sign (the stepper's counters), rather than an
     /// index or a small integer? A standard with typed integers gives it its unsigned 64-bit type.
     pub fn is_count(&self) -> bool {

@@ -45,7 +45,7 @@ fn build() -> Vec<Variable> {
         ("phi3_dot", "rad/s", "Swing rate of the pendulum"),
     ];
     for (i, (name, unit, description)) in states.into_iter().enumerate() {
-        b.state(name, idx::X1 + i, Output, unit, description, 0.0);
+        b.state(named(name, unit, description), idx::X1 + i, Output);
     }
     let derived = [
         ("M", Derived::Torque, Output, "N.m", "Torque on the shaft (motor's, or M_ext)"),
@@ -68,18 +68,14 @@ fn build() -> Vec<Variable> {
         ("E_mech", Derived::Energy, Local, "J", "Kinetic plus potential energy (consistent gravity)"),
     ];
     for (name, d, causality, unit, description) in derived {
-        b.computed(name, Binding::Derived(d), causality, unit, description);
+        b.computed(named(name, unit, description), Binding::Derived(d), causality);
     }
-    b.state("flux_X", idx::FLUX_X, Local, "1", "Motor rotor flux, real part (normalised)", 0.0);
+    b.state(named("flux_X", "1", "Motor rotor flux, real part (normalised)"), idx::FLUX_X, Local);
     let flux_y = "Motor rotor flux, imaginary part (normalised); M = -2 Mmax psi flux_Y with psi = \
                   u_supply*omega_nom/omega0";
-    b.state("flux_Y", idx::FLUX_Y, Local, "1", flux_y, 0.0);
-    b.computed("der_flux_X", Binding::Derived(Derived::FluxRate(0)), Local, "1/s", "Time derivative of flux_X");
-    b.computed("der_flux_Y", Binding::Derived(Derived::FluxRate(1)), Local, "1/s", "Time derivative of flux_Y");
-
-    // The supply and the drive, then the foundation's motion under the isolators (model-notes
-    // 3b): a foundation or building model outputs its displacement and its rate; the isolators
-    // act on the relative motion.
+    b.state(named("flux_Y", "1", flux_y), idx::FLUX_Y, Local);
+    b.computed(named("der_flux_X", "1/s", "Time derivative of flux_X"), Binding::Derived(Derived::FluxRate(0)), Local);
+    b.computed(named("der_flux_Y", "1/s", "Time derivative of flux_Y"), Binding::Derived(Derived::FluxRate(1)), Local);
     let inputs = [
         (
             "omega0",
@@ -127,25 +123,25 @@ fn build() -> Vec<Variable> {
         ),
     ];
     for (name, id, unit, description, start) in inputs {
-        b.input(name, Binding::Input(id), unit, description, start);
+        b.input(quantity(name, unit, description, start, None), Binding::Input(id));
     }
 
     let real = VarType::Real;
     for info in PARAMETERS {
         let variability = if TUNABLE.contains(&info.name) { Tunable } else { Fixed };
         let upper = (info.range.upper < f64::MAX).then_some(info.range.upper);
-        b.parameter(info.name, real, variability, Binding::Param(info), info.unit, info.description, info.default)
-            .within(Some(info.range.lower), upper);
+        let q = quantity(info.name, info.unit, info.description, info.default, Some(info.range.lower)).up_to(upper);
+        b.parameter(q, real, variability, Binding::Param(info));
     }
     let (lo, hi) = crate::simulation::TOLERANCE_RANGE;
     let tolerance = "Relative tolerance of the built-in Rosenbrock stepper, used when the master defines none";
-    b.parameter("tolerance", real, Fixed, Binding::Tolerance, "1", tolerance, crate::simulation::DEFAULT_TOLERANCE)
-        .within(Some(lo), Some(hi));
+    let q = quantity("tolerance", "1", tolerance, crate::simulation::DEFAULT_TOLERANCE, Some(lo)).up_to(Some(hi));
+    b.parameter(q, real, Fixed, Binding::Tolerance);
     let method = "Stepper: 0 Rodas5P (default), 1 Rodas4, 2 Rodas4P (Rosenbrock methods), 3 auto: the explicit \
                   DOP853 where the problem is not stiff, switching to Rodas5P where it is (faster at the paper's \
                   parameters)";
-    b.parameter("solver_method", VarType::Integer, Fixed, Binding::SolverMethod, "", method, 0.0)
-        .within(Some(0.0), Some((crate::simulation::METHODS - 1) as f64));
+    let q = quantity("solver_method", "", method, 0.0, Some(0.0)).up_to(Some((crate::simulation::METHODS - 1) as f64));
+    b.parameter(q, VarType::Integer, Fixed, Binding::SolverMethod);
     let flags = [
         (
             "gravity_as_printed",
@@ -172,7 +168,7 @@ fn build() -> Vec<Variable> {
         ),
     ];
     for (name, binding, description) in flags {
-        b.parameter(name, VarType::Boolean, Fixed, binding, "", description, 0.0);
+        b.parameter(named(name, "", description), VarType::Boolean, Fixed, binding);
     }
     let counters = [
         ("solver_steps", "Accepted steps of the stepper since initialization"),
@@ -183,7 +179,7 @@ fn build() -> Vec<Variable> {
     ];
     for (k, (name, description)) in counters.into_iter().enumerate() {
         let (int, discrete, calculated) = (VarType::Integer, Variability::Discrete, Some(Initial::Calculated));
-        b.push(name, int, Local, discrete, calculated, Binding::SolverStat(k), "", description, None);
+        b.push(named(name, "", description), int, Local, discrete, calculated, Binding::SolverStat(k));
     }
     b.vars
 }

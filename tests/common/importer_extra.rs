@@ -4,10 +4,17 @@
 //! `importer` wherever that is included (tests/common, the examples).
 
 use super::importer::Slave;
+use std::ffi::c_int;
 use std::path::{Path, PathBuf};
 use vibtable::fmi2::types::*;
 
 impl Slave<'_> {
+    pub fn set_boolean(&self, vrs: &[u32], values: &[bool]) -> Fmi2Status {
+        let ints: Vec<c_int> = values.iter().map(|&b| b as c_int).collect();
+        // SAFETY: both slices have vrs.len() elements.
+        unsafe { (self.lib.fns.set_boolean)(self.component, vrs.as_ptr(), vrs.len(), ints.as_ptr()) }
+    }
+
     pub fn reset(&self) -> Fmi2Status {
         // SAFETY: live instance.
         unsafe { (self.lib.fns.reset)(self.component) }
