@@ -59,33 +59,22 @@ pub mod states {
 
 /// An integer type of a getter or setter: FMI 2.0's Integer and FMI 3.0's Int32 (i32), FMI 3.0's
 /// UInt64 (u64).
-pub trait IntegerValue: Copy {
+pub trait IntegerValue: Copy + Into<i128> + TryFrom<u64> {
     /// The name of this type where the standard's accessors are typed (`Dialect::typed_accessors`):
     /// a variable must have it to be read or written as this type.
     const TYPE_NAME: &'static str;
-    /// A count or an index, saturated where the type is too narrow.
-    fn from_count(count: u64) -> Self;
-    fn as_i128(self) -> i128;
+    /// What a count too large for the type reads as (saturated).
+    const MAX: Self;
 }
 
 impl IntegerValue for i32 {
     const TYPE_NAME: &'static str = "Int32";
-    fn from_count(count: u64) -> Self {
-        count.min(i32::MAX as u64) as i32
-    }
-    fn as_i128(self) -> i128 {
-        self as i128
-    }
+    const MAX: i32 = i32::MAX;
 }
 
 impl IntegerValue for u64 {
     const TYPE_NAME: &'static str = "UInt64";
-    fn from_count(count: u64) -> Self {
-        count
-    }
-    fn as_i128(self) -> i128 {
-        self as i128
-    }
+    const MAX: u64 = u64::MAX;
 }
 
 /// A boolean as a boundary passes it: FMI 2.0's fmi2Boolean (a C int) and FMI 3.0's fmi3Boolean
@@ -411,7 +400,7 @@ impl<M: Model> Instance<M> {
         for (vr, value) in vrs.iter().zip(values.iter_mut()) {
             let var = self.lookup(VarType::Integer, Some(T::TYPE_NAME), *vr)?;
             match self.now.model.integer(var.binding) {
-                Some(v) => *value = T::from_count(v),
+                Some(v) => *value = T::try_from(v).unwrap_or(T::MAX),
                 None => return refuse(format!("{} is not an Integer", var.name)),
             }
         }
@@ -478,7 +467,7 @@ impl<M: Model> Instance<M> {
         for (vr, value) in vrs.iter().zip(values) {
             let var = self.lookup(VarType::Integer, Some(T::TYPE_NAME), *vr)?;
             self.check_settable(var)?;
-            next.set_integer(var, value.as_i128()).or_else(refuse)?;
+            next.set_integer(var, (*value).into()).or_else(refuse)?;
         }
         self.now.model = next;
         Ok(())

@@ -6,7 +6,7 @@
 //! Jacobian the Rosenbrock step computes anyway, would let DOP853 take the Rosenbrock step size
 //! with a margin of two on 6 steps in a row (the hysteresis of LSODA's switch, Petzold 1983).
 
-use super::{explicit, Goal, OdeSystem, Rosenbrock, StepError, Stepper, Stepping};
+use super::{explicit, Fsal, Goal, OdeSystem, Rosenbrock, StepError, Stepper, Stepping};
 use nalgebra::{SMatrix, SVector};
 
 /// Stiff tests (|h lambda| > 6.1 after an accepted DOP853 step) before the hand-over to the
@@ -115,12 +115,7 @@ impl<const N: usize> Stepper<N> for Auto<N> {
         &mut self.rosenbrock.stepping
     }
 
-    fn step<S: OdeSystem<N>>(
-        &mut self,
-        sys: &S,
-        goal: Goal,
-        fsal: &mut Option<SVector<f64, N>>,
-    ) -> Result<(), StepError> {
+    fn step<S: OdeSystem<N>>(&mut self, sys: &S, goal: Goal, fsal: &mut Fsal<N>) -> Result<(), StepError> {
         if self.switch.explicit {
             let h_lambda = explicit::accepted_step(&mut self.rosenbrock.stepping, sys, goal, fsal)?;
             // The Rosenbrock controller's memory belongs to its own steps.

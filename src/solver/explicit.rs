@@ -17,7 +17,7 @@
 // against it digit for digit; the compiler rounds each to the nearest double.
 #![allow(clippy::excessive_precision)]
 
-use super::{add_scaled, DenseSegment, Goal, OdeSystem, StepError, Stepper, Stepping, Tolerances, SAFETY};
+use super::{add_scaled, DenseSegment, Fsal, Goal, OdeSystem, StepError, Stepper, Stepping, Tolerances, SAFETY};
 use nalgebra::SVector;
 
 pub const STAGES: usize = 16;
@@ -437,7 +437,7 @@ pub(super) fn accepted_step<const N: usize, S: OdeSystem<N>>(
     st: &mut Stepping<N>,
     sys: &S,
     goal: Goal,
-    fsal: &mut Option<SVector<f64, N>>,
+    fsal: &mut Fsal<N>,
 ) -> Result<f64, StepError> {
     let Goal { t_end, land_at, dense_output } = goal;
     const FAC1: f64 = 0.333;
@@ -477,12 +477,7 @@ impl<const N: usize> Stepper<N> for Dop853<N> {
         &mut self.stepping
     }
 
-    fn step<S: OdeSystem<N>>(
-        &mut self,
-        sys: &S,
-        goal: Goal,
-        fsal: &mut Option<SVector<f64, N>>,
-    ) -> Result<(), StepError> {
+    fn step<S: OdeSystem<N>>(&mut self, sys: &S, goal: Goal, fsal: &mut Fsal<N>) -> Result<(), StepError> {
         accepted_step(&mut self.stepping, sys, goal, fsal).map(|_| ())
     }
 

@@ -208,6 +208,10 @@ pub struct Goal {
     pub dense_output: bool,
 }
 
+/// f at the current point, carried from one step to the next where the method's last stage is
+/// the next step's first (first same as last), else None.
+pub type Fsal<const N: usize> = Option<SVector<f64, N>>;
+
 /// One stepping trait: a stepper takes accepted steps from its [`Stepping`]; the loop to an end
 /// time, the rewind to a point of the solution and the restart after an input jump are shared.
 pub trait Stepper<const N: usize> {
@@ -217,12 +221,7 @@ pub trait Stepper<const N: usize> {
     /// One accepted step (after any rejected attempts) toward the goal. `fsal` holds f at the
     /// current point when the previous step of this call computed it (first same as last), and
     /// on return f at the new point or None.
-    fn step<S: OdeSystem<N>>(
-        &mut self,
-        sys: &S,
-        goal: Goal,
-        fsal: &mut Option<SVector<f64, N>>,
-    ) -> Result<(), StepError>;
+    fn step<S: OdeSystem<N>>(&mut self, sys: &S, goal: Goal, fsal: &mut Fsal<N>) -> Result<(), StepError>;
 
     /// Forget the step-size controller's error history (it describes the old solution).
     fn forget_history(&mut self);
@@ -468,12 +467,7 @@ impl<const N: usize> Stepper<N> for Integrator<N> {
         }
     }
 
-    fn step<S: OdeSystem<N>>(
-        &mut self,
-        sys: &S,
-        goal: Goal,
-        fsal: &mut Option<SVector<f64, N>>,
-    ) -> Result<(), StepError> {
+    fn step<S: OdeSystem<N>>(&mut self, sys: &S, goal: Goal, fsal: &mut Fsal<N>) -> Result<(), StepError> {
         match self {
             Integrator::Rosenbrock(r) => r.step(sys, goal, fsal),
             Integrator::Auto(a) => a.step(sys, goal, fsal),

@@ -9,7 +9,7 @@
 //! - A rejected step reuses the Jacobian (only W is refactored).
 
 use super::{
-    add_scaled, tableau, DenseSegment, Factorisation, Goal, OdeSystem, StepError, Stepper, Stepping, Tableau,
+    add_scaled, tableau, DenseSegment, Factorisation, Fsal, Goal, OdeSystem, StepError, Stepper, Stepping, Tableau,
     Tolerances, DENSE_ROWS, FAC_MAX, FAC_MIN, SAFETY,
 };
 use nalgebra::{SMatrix, SVector};
@@ -168,12 +168,7 @@ impl<const N: usize> Stepper<N> for Rosenbrock<N> {
         &mut self.stepping
     }
 
-    fn step<S: OdeSystem<N>>(
-        &mut self,
-        sys: &S,
-        goal: Goal,
-        fsal: &mut Option<SVector<f64, N>>,
-    ) -> Result<(), StepError> {
+    fn step<S: OdeSystem<N>>(&mut self, sys: &S, goal: Goal, fsal: &mut Fsal<N>) -> Result<(), StepError> {
         *fsal = None;
         self.accepted_step(sys, goal, |_, _, _| {})
     }

@@ -218,16 +218,8 @@ struct Table {
 fn table() -> &'static Table {
     static TABLE: OnceLock<Table> = OnceLock::new();
     TABLE.get_or_init(|| {
-        let mut vars = build();
-        vars.sort_by_key(|v| v.vr);
-        for (i, v) in vars.iter().enumerate() {
-            assert_eq!(
-                v.vr as usize,
-                i + 1,
-                "value references must run 1, 2, ... without gaps or repeats ({})",
-                v.name
-            );
-        }
+        // The builder numbers the variables 1, 2, ... in order (tests/value_references-0.2.0.csv pins them).
+        let vars = build();
         assert_eq!(vars.len() + 1, FMI3_TIME_VR as usize, "time takes the number after the last variable");
         let guid = guid_of(&vars);
         Table { vars, guid }
