@@ -549,6 +549,43 @@ fn reals(s: &Slave, vrs: &[u32]) -> Vec<f64> {
     values
 }
 
+/// In Initialization Mode a companion's parameters are knowns of its directional derivatives
+/// (FMI 2.0.4 section 2.1.9: the knowns of <InitialUnknowns>), as the table's are. The drive's
+/// torque M = M_motor = -2 Mmax psi flux_Y with psi = u_supply omega_nom / omega0 (model-notes
+/// 4b; no load) gives them in closed form: dM/dMmax = -2 psi flux_Y, dM/domega_nom = -2 Mmax
+/// (u_supply / omega0) flux_Y.
+#[test]
+fn a_companions_parameters_are_knowns_in_initialization_mode() {
+    let k = Kind::Drive;
+    let (mmax, omega_nom, omega0, u, flux_y) = (20.0, 320.0, 300.0, 0.9, -0.4);
+    let s = Slave::instantiate(library(), "drive", k.guid(), false).expect("instantiate");
+    let start = [("Mmax", mmax), ("omega_nom", omega_nom), ("omega0", omega0), ("u_supply", u), ("flux_Y", flux_y)];
+    for (name, value) in start {
+        assert_eq!(s.set_real(&[vr(k, name)], &[value]), Fmi2Status::Ok, "{name}: {}", s.last_message());
+    }
+    assert_eq!(s.setup_experiment(None, 0.0, None), Fmi2Status::Ok);
+    assert_eq!(s.enter_initialization_mode(), Fmi2Status::Ok);
+    let psi = u * omega_nom / omega0;
+    for (known, expected) in [("Mmax", -2.0 * psi * flux_y), ("omega_nom", -2.0 * mmax * u / omega0 * flux_y)] {
+        let mut out = [f64::NAN];
+        // SAFETY: one unknown, one known, one seed, one result.
+        let status = unsafe {
+            (library().fns.get_directional_derivative)(
+                s.component,
+                &vr(k, "M"),
+                1,
+                &vr(k, known),
+                1,
+                &1.0,
+                out.as_mut_ptr(),
+            )
+        };
+        assert_eq!(status, Fmi2Status::Ok, "{}", s.last_message());
+        // Richardson-extrapolated differences in the parameter: ~1e-12 relative.
+        assert!((out[0] - expected).abs() < 1e-9 * expected.abs(), "dM/d{known} = {}, expected {expected}", out[0]);
+    }
+}
+
 /// The companions' output derivatives (maxOutputDerivativeOrder = 1) against time derivatives
 /// derived from their equations: the foundation's energy balance dE/dt = F_x x' + F_y y' + M
 /// phi' - P_soil (the soil springs store, the dampers dissipate), and the drive's torque

@@ -18,7 +18,7 @@ use crate::contract::variables::{
     guid_of, named, time_variable, Binding, Builder, Causality, VarType, Variability, Variable,
 };
 pub use crate::contract::variables::{quantity, Quantity};
-use crate::contract::{Model, Seeds, StepFailure, StepperWork};
+use crate::contract::{Linear, Model, Seeds, StepFailure, StepperWork};
 use crate::solver::{tableau, FullLu, Goal, OdeSystem, Rosenbrock, Stepper, Tolerances};
 use nalgebra::{SMatrix, SVector};
 use std::sync::OnceLock;
@@ -316,33 +316,12 @@ impl Companion {
     pub fn dynamics(&self) -> &'static dyn Dynamics {
         self.kind.model()
     }
-
-    /// The change of every computed value with parameter `k`, times `seed`: central differences
-    /// in the parameter, Richardson-extrapolated (error O(h^4) with h = 1e-4 of the parameter's
-    /// size), as the table's parameter derivatives; the states and inputs stay.
-    fn parameter_derivative(&self, k: usize, seed: f64) -> Evaluation {
-        let value = self.values.p[k];
-        let start = self.dynamics().interface().parameters[k].start;
-        let h = 1e-4 * value.abs().max(1e-3 * start.abs()).max(1e-6);
-        let at = |dh: f64| {
-            let mut c = *self;
-            c.values.p[k] = value + dh;
-            c.evaluate()
-        };
-        let central = |h: f64| at(h).scaled(0.5 * seed / h).plus(&at(-h).scaled(-0.5 * seed / h));
-        central(h / 2.0).scaled(4.0 / 3.0).plus(&central(h).scaled(-1.0 / 3.0))
-    }
 }
 
-impl Evaluation {
-    fn plus(&self, other: &Evaluation) -> Evaluation {
-        let mut outputs = self.outputs;
-        outputs.iter_mut().zip(other.outputs).for_each(|(a, b)| *a += b);
-        Evaluation { derivatives: self.derivatives + other.derivatives, outputs }
-    }
-
-    fn scaled(&self, factor: f64) -> Evaluation {
-        Evaluation { derivatives: self.derivatives * factor, outputs: self.outputs.map(|o| o * factor) }
+impl Linear for Evaluation {
+    fn combine(&self, a: f64, other: &Evaluation, b: f64) -> Evaluation {
+        let outputs = std::array::from_fn(|k| a * self.outputs[k] + b * other.outputs[k]);
+        Evaluation { derivatives: self.derivatives * a + other.derivatives * b, outputs }
     }
 }
 
@@ -488,16 +467,18 @@ impl Model for Companion {
         let mut du = SVector::<f64, MAX_INPUTS>::zeros();
         du.as_mut_slice()[..m].copy_from_slice(&seeds.inputs[..m]);
         let s = model.sensitivities(t, v, y);
-        let mut e = Evaluation {
+        Evaluation {
             derivatives: model.jacobian(v, y) * dy + s.f_u * du,
             outputs: (s.out_y * dy + s.out_u * du).into(),
-        };
-        for &(binding, seed) in &seeds.parameters {
-            if let Binding::ComponentParam(k) = binding {
-                e = e.plus(&self.parameter_derivative(k, seed));
-            }
         }
-        e
+    }
+
+    fn with_parameter(&self, binding: Binding, value: f64) -> Self {
+        let mut c = *self;
+        if let Binding::ComponentParam(k) = binding {
+            c.values.p[k] = value;
+        }
+        c
     }
 
     fn rates(&self) -> Evaluation {

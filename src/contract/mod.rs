@@ -19,13 +19,17 @@ use variables::{Binding, Variable};
 pub const MAX_STATES: usize = 12;
 pub const MAX_INPUTS: usize = 9;
 
-/// Changes of the knowns of a directional derivative: of the states and the inputs (by
-/// position), and, in Initialization Mode, of Real parameters (by binding).
+/// Changes of the knowns of a directional derivative: of the states and the inputs, by
+/// position (a parameter's is the instance's, by differences: [`Model::with_parameter`]).
 #[derive(Debug, Clone, Default)]
 pub struct Seeds {
     pub states: [f64; MAX_STATES],
     pub inputs: [f64; MAX_INPUTS],
-    pub parameters: Vec<(Binding, f64)>,
+}
+
+/// Values that combine linearly, `a * self + b * other`: an evaluation, and a change of one.
+pub trait Linear {
+    fn combine(&self, a: f64, other: &Self, b: f64) -> Self;
 }
 
 /// What a stepper did so far, for the log categories logSolver and logStepperSwitch.
@@ -56,7 +60,7 @@ pub trait Model: Copy + PartialEq + std::fmt::Debug + 'static {
     /// The values the model computes at a point (outputs, state derivatives): what GetReal
     /// reads computed variables from. The directional derivatives and the output derivatives
     /// are values of the same type (the change of each computed value), read the same way.
-    type Evaluation: Copy;
+    type Evaluation: Copy + Linear;
 
     // ---- what it is --------------------------------------------------------------------------
 
@@ -146,6 +150,9 @@ pub trait Model: Copy + PartialEq + std::fmt::Debug + 'static {
 
     /// The directional derivative of every computed value along `seeds`, exactly.
     fn directional(&self, seeds: &Seeds) -> Self::Evaluation;
+    /// The same model with the Real parameter `binding` at `value`, unchecked: a probe of a
+    /// parameter derivative, nothing else changed.
+    fn with_parameter(&self, binding: Binding, value: f64) -> Self;
     /// The time derivative of every computed value along the solution at the communication
     /// point, inputs as the master set them (held or ramped).
     fn rates(&self) -> Self::Evaluation;

@@ -14,7 +14,7 @@ pub mod saved;
 pub use self::core::{category, Core, Dialect, LOG_CATEGORIES};
 
 use crate::contract::variables::{Binding, Causality, VarType, Variability, Variable};
-use crate::contract::{Model, Seeds, StepFailure, MAX_STATES};
+use crate::contract::{Linear, Model, Seeds, StepFailure, MAX_STATES};
 pub use saved::{Saved, Saves};
 
 /// The status of a call. fmi2Status and fmi3Status give these five the same numbers
@@ -703,7 +703,7 @@ impl<M: Model> Instance<M> {
     /// Directional derivative of Real unknowns (states, derivatives, outputs) with respect to
     /// states and inputs (in Initialization Mode also parameters), exactly ([`Model::directional`]).
     pub fn directional_derivative(&self, unknowns: &[u32], knowns: &[u32], seed: &[f64], out: &mut [f64]) -> Answer {
-        let mut seeds = Seeds::default();
+        let (mut seeds, mut parameters) = (Seeds::default(), vec![]);
         // FMI 2.0.4 section 2.1.9: in Initialization Mode the knowns are those of
         // <InitialUnknowns>, which include the parameters; afterwards states and inputs.
         let initializing = self.now.state == states::INITIALIZATION_MODE;
@@ -715,9 +715,7 @@ impl<M: Model> Instance<M> {
             match (var.binding, var.binding.input_index()) {
                 (Binding::State(i), _) => seeds.states[i] += dv,
                 (_, Some(k)) => seeds.inputs[k] += dv,
-                (binding, _) if var.causality == Causality::Parameter && initializing => {
-                    seeds.parameters.push((binding, dv))
-                }
+                _ if var.causality == Causality::Parameter && initializing => parameters.push((var, dv)),
                 _ if var.causality == Causality::Parameter => {
                     return refuse(format!(
                         "{} is a parameter: a known only in Initialization Mode (<InitialUnknowns>)",
@@ -730,7 +728,9 @@ impl<M: Model> Instance<M> {
             }
         }
         let model = &self.now.model;
-        let derivative = model.directional(&seeds);
+        let derivative = parameters.iter().fold(model.directional(&seeds), |d, &(var, seed)| {
+            d.combine(1.0, &parameter_derivative(model, var, seed), 1.0)
+        });
         for (vr, value) in unknowns.iter().zip(out.iter_mut()) {
             let var = self.lookup(VarType::Real, None, *vr)?;
             *value = match var.binding {
@@ -790,6 +790,18 @@ impl<M: Saves> Instance<M> {
     pub fn deserialize(&self, bytes: &[u8]) -> Answer<Snapshot<M>> {
         saved::deserialize(bytes, &self.now.model).or_else(|e| refuse(format!("refused: {e}")))
     }
+}
+
+/// The change of every computed value with the Real parameter `var`, times `seed`: central
+/// differences in the parameter, Richardson-extrapolated (error O(h^4) with h = 1e-4 of the
+/// parameter's size: ~1e-12 relative, round-off included); states and inputs stay. The models
+/// are smooth in their parameters, and a parameter without a model value (tolerance) moves nothing.
+fn parameter_derivative<M: Model>(model: &M, var: &Variable, seed: f64) -> M::Evaluation {
+    let value = model.stored(var.binding).unwrap_or(0.0);
+    let h = 1e-4 * value.abs().max(1e-3 * var.start.unwrap_or(0.0).abs()).max(1e-6);
+    let at = |x: f64| model.with_parameter(var.binding, x).evaluate();
+    let central = |h: f64| at(value + h).combine(0.5 * seed / h, &at(value - h), -0.5 * seed / h);
+    central(h / 2.0).combine(4.0 / 3.0, &central(h), -1.0 / 3.0)
 }
 
 /// Are all of `x` finite? Their sum is finite when they are, and NaN or infinite when one is

@@ -134,23 +134,6 @@ pub struct Outputs {
     pub flux_rate: [f64; 2],
 }
 
-impl Outputs {
-    /// a * self + b * other, field by field (every output is a plain number).
-    pub fn combine(&self, a: f64, other: &Outputs, b: f64) -> Outputs {
-        let mix = |x: f64, y: f64| a * x + b * y;
-        let arr = |x: &[f64], y: &[f64]| -> Vec<f64> { x.iter().zip(y).map(|(p, q)| mix(*p, *q)).collect() };
-        Outputs {
-            torque: mix(self.torque, other.torque),
-            accel: arr(&self.accel, &other.accel).try_into().unwrap(),
-            foundation: arr(&self.foundation, &other.foundation).try_into().unwrap(),
-            drive_power: mix(self.drive_power, other.drive_power),
-            dissipation: arr(&self.dissipation, &other.dissipation).try_into().unwrap(),
-            energy: mix(self.energy, other.energy),
-            flux_rate: arr(&self.flux_rate, &other.flux_rate).try_into().unwrap(),
-        }
-    }
-}
-
 fn split(y: &State) -> (Vec5, Vec5) {
     (y.fixed_rows::<5>(0).into_owned(), y.fixed_rows::<5>(5).into_owned())
 }
@@ -368,22 +351,6 @@ impl VibrationTable {
                     .sum::<f64>(),
             flux_rate: [df[idx::FLUX_X], df[idx::FLUX_Y]],
         }
-    }
-
-    /// Derivative of every derived quantity (state derivatives included) at (y, inputs) by a
-    /// Real parameter, times `seed`: central differences in the parameter, Richardson-
-    /// extrapolated (error O(h^4) with h = 1e-4 of the parameter's size: ~1e-12 relative,
-    /// round-off included). The model is smooth in its parameters; the state and inputs stay.
-    pub fn parameter_derivative(&self, y: &State, inputs: &Inputs, param: &params::ParamInfo, seed: f64) -> Outputs {
-        let value = (param.get)(&self.params);
-        let h = 1e-4 * value.abs().max(1e-3 * param.default.abs()).max(1e-6);
-        let at = |dh: f64| {
-            let mut p = self.params;
-            (param.set)(&mut p, value + dh);
-            VibrationTable::new(p).outputs(y, inputs)
-        };
-        let central = |h: f64| at(h).combine(0.5 * seed / h, &at(-h), -0.5 * seed / h);
-        central(h / 2.0).combine(4.0 / 3.0, &central(h), -1.0 / 3.0)
     }
 
     /// Derived quantities at state `y`.

@@ -4,7 +4,7 @@
 pub mod variables;
 
 use crate::contract::variables::{Binding, Variable};
-use crate::contract::{Model, Seeds, StepFailure, StepperWork, MAX_STATES};
+use crate::contract::{Linear, Model, Seeds, StepFailure, StepperWork, MAX_STATES};
 use crate::model::{Inputs, Outputs, State, VibrationTable, N_INPUTS, N_STATES, STATE_NAMES};
 use crate::simulation::{Simulation, SolverSettings, DEFAULT_TOLERANCE, NOMINALS};
 use crate::solver::Stepper;
@@ -29,6 +29,25 @@ impl Default for Table {
                 State::zeros(),
             ),
             method: 0,
+        }
+    }
+}
+
+/// Every output is a plain number: combined field by field.
+impl Linear for Outputs {
+    fn combine(&self, a: f64, other: &Outputs, b: f64) -> Outputs {
+        let mix = |x: f64, y: f64| a * x + b * y;
+        fn arr<const K: usize>(x: &[f64; K], y: &[f64; K], mix: impl Fn(f64, f64) -> f64) -> [f64; K] {
+            std::array::from_fn(|i| mix(x[i], y[i]))
+        }
+        Outputs {
+            torque: mix(self.torque, other.torque),
+            accel: arr(&self.accel, &other.accel, mix),
+            foundation: arr(&self.foundation, &other.foundation, mix),
+            drive_power: mix(self.drive_power, other.drive_power),
+            dissipation: arr(&self.dissipation, &other.dissipation, mix),
+            energy: mix(self.energy, other.energy),
+            flux_rate: arr(&self.flux_rate, &other.flux_rate, mix),
         }
     }
 }
@@ -246,14 +265,15 @@ impl Model for Table {
     fn directional(&self, seeds: &Seeds) -> Outputs {
         let dy = State::from_column_slice(&seeds.states[..N_STATES]);
         let du: [f64; N_INPUTS] = seeds.inputs;
-        let (y, inputs, model) = (self.sim.state(), &self.sim.inputs, &self.sim.model);
-        let mut derivative = model.outputs_directional(y, inputs, &dy, &du);
-        for &(binding, dv) in &seeds.parameters {
-            if let Binding::Param(info) = binding {
-                derivative = derivative.combine(1.0, &model.parameter_derivative(y, inputs, info, dv), 1.0);
-            }
+        self.sim.model.outputs_directional(self.sim.state(), &self.sim.inputs, &dy, &du)
+    }
+
+    fn with_parameter(&self, binding: Binding, value: f64) -> Self {
+        let mut t = *self;
+        if let Binding::Param(info) = binding {
+            t.sim.model.update_params(|p| (info.set)(p, value));
         }
-        derivative
+        t
     }
 
     fn rates(&self) -> Outputs {
