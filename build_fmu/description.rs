@@ -471,23 +471,13 @@ fn render_fmi2(doc: &Doc, opts: &RenderOptions) -> String {
         let mut type_attrs = vec![];
         if v.ty == VarType::Real {
             type_attrs.push(("unit", v.unit.to_string()));
-            if let Some(state) = doc.derivative_of[k] {
-                type_attrs.push(("derivative", index_of(state).to_string()));
-            }
+            type_attrs.extend(doc.derivative_of[k].map(|state| ("derivative", index_of(state).to_string())));
         }
-        if let Some(min) = v.min {
-            type_attrs.push(("min", num(min)));
-        }
-        if let Some(max) = v.max {
-            type_attrs.push(("max", num(max)));
-        }
-        if let Some(nominal) = doc.nominal[k] {
-            // The same nominals as fmi2GetNominalsOfContinuousStates and the stepper's weights.
-            type_attrs.push(("nominal", num(nominal)));
-        }
-        if let Some(start) = v.start_text() {
-            type_attrs.push(("start", start));
-        }
+        type_attrs.extend(v.min.map(|min| ("min", num(min))));
+        type_attrs.extend(v.max.map(|max| ("max", num(max))));
+        // The same nominals as fmi2GetNominalsOfContinuousStates and the stepper's weights.
+        type_attrs.extend(doc.nominal[k].map(|nominal| ("nominal", num(nominal))));
+        type_attrs.extend(v.start_text().map(|start| ("start", start)));
         xml.empty(v.ty.name(), &type_attrs);
         xml.close("ScalarVariable");
     }
@@ -553,22 +543,12 @@ fn render_fmi3(doc: &Doc, opts: &RenderOptions) -> String {
             if let Some((_, display, _)) = DISPLAY_UNITS.iter().find(|(u, _, _)| *u == v.unit) {
                 attrs.push(("displayUnit", display.to_string()));
             }
-            if let Some(state) = doc.derivative_of[k] {
-                attrs.push(("derivative", state.vr.to_string()));
-            }
-            if let Some(nominal) = doc.nominal[k] {
-                attrs.push(("nominal", num(nominal)));
-            }
+            attrs.extend(doc.derivative_of[k].map(|state| ("derivative", state.vr.to_string())));
+            attrs.extend(doc.nominal[k].map(|nominal| ("nominal", num(nominal))));
         }
-        if let Some(min) = v.min {
-            attrs.push(("min", num(min)));
-        }
-        if let Some(max) = v.max {
-            attrs.push(("max", num(max)));
-        }
-        if let Some(start) = v.start_text() {
-            attrs.push(("start", start));
-        }
+        attrs.extend(v.min.map(|min| ("min", num(min))));
+        attrs.extend(v.max.map(|max| ("max", num(max))));
+        attrs.extend(v.start_text().map(|start| ("start", start)));
         xml.empty(vibtable::fmi3::type_name(v), &attrs);
     }
     // The independent variable last: its value reference is the number after the last FMI 2.0

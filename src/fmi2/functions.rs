@@ -137,17 +137,12 @@ pub unsafe extern "C" fn fmi2SetDebugLogging(
     n_categories: usize,
     categories: *const Fmi2String,
 ) -> Fmi2Status {
-    with_instance!(
-        c,
-        "fmi2SetDebugLogging",
-        masks::SET_DEBUG_LOGGING,
-        format_args!("loggingOn = {logging_on}, nCategories = {n_categories}"),
-        |inst| {
-            // SAFETY: n_categories entries by the standard's contract.
-            let names = unsafe { boundary::categories(categories, n_categories) }?;
-            inst.set_debug_logging(logging_on != FMI2_FALSE, &names)
-        },
-    )
+    let args = format_args!("loggingOn = {logging_on}, nCategories = {n_categories}");
+    with_instance!(c, "fmi2SetDebugLogging", masks::SET_DEBUG_LOGGING, args, |inst| {
+        // SAFETY: n_categories entries by the standard's contract.
+        let names = unsafe { boundary::categories(categories, n_categories) }?;
+        inst.set_debug_logging(logging_on != FMI2_FALSE, &names)
+    })
 }
 
 #[no_mangle]
@@ -159,14 +154,11 @@ pub extern "C" fn fmi2SetupExperiment(
     stop_time_defined: Fmi2Boolean,
     stop_time: Fmi2Real,
 ) -> Fmi2Status {
-    with_instance!(
-        c,
-        "fmi2SetupExperiment",
-        masks::SETUP_EXPERIMENT,
-        format_args!(
-            "toleranceDefined = {tolerance_defined}, tolerance = {tolerance}, startTime = {start_time}, stopTimeDefined = {stop_time_defined}, stopTime = {stop_time}"
-        ),
-        |inst| {
+    let args = format_args!(
+        "toleranceDefined = {tolerance_defined}, tolerance = {tolerance}, startTime = {start_time}, \
+         stopTimeDefined = {stop_time_defined}, stopTime = {stop_time}"
+    );
+    with_instance!(c, "fmi2SetupExperiment", masks::SETUP_EXPERIMENT, args, |inst| {
         inst.setup_experiment(
             (tolerance_defined != FMI2_FALSE).then_some(tolerance),
             start_time,
@@ -212,18 +204,13 @@ macro_rules! getter {
             nvr: usize,
             value: *mut $ty,
         ) -> Fmi2Status {
-            with_instance_checked_first!(
-                c,
-                stringify!($fname),
-                masks::GET_VALUES,
-                format_args!("vr = {}, nvr = {nvr}", Shown(unsafe { slice(vr, nvr) })),
-                |inst| {
-                    // SAFETY: nvr elements each, by the standard's contract.
-                    let vrs = unsafe { arg(vr, nvr, "vr") }?;
-                    let values = unsafe { arg_mut(value, nvr, "value") }?;
-                    inst.$method(vrs, values)
-                },
-            )
+            // SAFETY (the log's view and the body's): nvr elements each, by the standard's contract.
+            let args = format_args!("vr = {}, nvr = {nvr}", Shown(unsafe { slice(vr, nvr) }));
+            with_instance_checked_first!(c, stringify!($fname), masks::GET_VALUES, args, |inst| {
+                let vrs = unsafe { arg(vr, nvr, "vr") }?;
+                let values = unsafe { arg_mut(value, nvr, "value") }?;
+                inst.$method(vrs, values)
+            })
         }
     };
 }

@@ -104,22 +104,17 @@ fn log_sink(environment: Fmi3InstanceEnvironment, log_message: Option<Fmi3LogMes
     }))
 }
 
+/// The arguments both instantiate functions take and use: instanceName, instantiationToken,
+/// loggingOn, instanceEnvironment, logMessage.
+type Common = (Fmi3String, Fmi3String, Fmi3Boolean, Fmi3InstanceEnvironment, Option<Fmi3LogMessageCallback>);
+
 /// What the instantiate functions share: name and token checks, then the instance. `refusal`
 /// is the interface's own reason to refuse (checked after the common ones).
 ///
 /// # Safety
 /// Strings null or NUL-terminated.
-#[allow(clippy::too_many_arguments)]
-unsafe fn instantiate(
-    function: &str,
-    instance_name: Fmi3String,
-    instantiation_token: Fmi3String,
-    logging_on: Fmi3Boolean,
-    environment: Fmi3InstanceEnvironment,
-    log_message: Option<Fmi3LogMessageCallback>,
-    model_exchange: bool,
-    refusal: Option<String>,
-) -> Fmi3Instance {
+unsafe fn instantiate(function: &str, common: Common, model_exchange: bool, refusal: Option<String>) -> Fmi3Instance {
+    let (instance_name, instantiation_token, logging_on, environment, log_message) = common;
     boundary::instantiating(|| {
         // SAFETY: null or NUL-terminated strings from the importer.
         let (name, token) = unsafe { (string(instance_name), string(instantiation_token)) };
@@ -147,19 +142,9 @@ pub unsafe extern "C" fn fmi3InstantiateModelExchange(
     instance_environment: Fmi3InstanceEnvironment,
     log_message: Option<Fmi3LogMessageCallback>,
 ) -> Fmi3Instance {
+    let common = (instance_name, instantiation_token, logging_on, instance_environment, log_message);
     // SAFETY: as the importer gave them.
-    unsafe {
-        instantiate(
-            "fmi3InstantiateModelExchange",
-            instance_name,
-            instantiation_token,
-            logging_on,
-            instance_environment,
-            log_message,
-            true,
-            None,
-        )
-    }
+    unsafe { instantiate("fmi3InstantiateModelExchange", common, true, None) }
 }
 
 /// # Safety
@@ -191,19 +176,9 @@ pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
     } else {
         None
     };
+    let common = (instance_name, instantiation_token, logging_on, instance_environment, log_message);
     // SAFETY: as the importer gave them.
-    unsafe {
-        instantiate(
-            "fmi3InstantiateCoSimulation",
-            instance_name,
-            instantiation_token,
-            logging_on,
-            instance_environment,
-            log_message,
-            false,
-            refusal,
-        )
-    }
+    unsafe { instantiate("fmi3InstantiateCoSimulation", common, false, refusal) }
 }
 
 /// Scheduled Execution is not offered (no `<ScheduledExecution>` in modelDescription.xml):
