@@ -644,8 +644,8 @@ mod tests {
             };
             let n = model.interface().states.len();
             for (v, y) in vibtable::companions::points_around(model) {
-                let base_d = model.derivatives(&v, &y);
-                let base_o = model.output_values(0.5, &v, &y);
+                let base = model.at(0.5, &v, &y);
+                let (base_d, base_o) = (base.derivatives(), base.outputs());
                 for known in kind.variables() {
                     let (mut w, mut z) = (v, y);
                     match known.binding {
@@ -653,7 +653,8 @@ mod tests {
                         Binding::ComponentInput(k) => w.u[k] += 1e-6 * w.u[k].abs().max(1e-3),
                         _ => continue,
                     }
-                    let (d, o) = (model.derivatives(&w, &z), model.output_values(0.5, &w, &z));
+                    let point = model.at(0.5, &w, &z);
+                    let (d, o) = (point.derivatives(), point.outputs());
                     for unknown in kind.variables() {
                         let moved = match unknown.binding {
                             Binding::ComponentDerivative(i) => d[i] != base_d[i],

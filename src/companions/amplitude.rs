@@ -14,10 +14,9 @@
 //! over without a windup transient once the table vibrates.
 
 use super::{
-    quantity as q, state_info as s, CState, Dynamics, Interface, Quantity, Sensitivities, StateInfo, Values,
-    MAX_OUTPUTS, MAX_STATES,
+    padded, quantity as q, state_info as s, CState, Dynamics, Equations, Interface, Quantity, StateInfo, Values, D,
+    MAX_INPUTS, MAX_PARAMS, MAX_STATES,
 };
-use nalgebra::SMatrix;
 
 pub struct Amplitude;
 
@@ -49,23 +48,6 @@ const OUTPUTS: [Quantity; 2] = [
 /// The anti-windup band: 1 rad/s past the setpoint's range.
 pub const BAND: f64 = 1.0;
 
-/// (amplitude, clamped setpoint, z', d z'/d mean_square, d z'/d z) at a point.
-fn law(v: &Values, y: &CState) -> (f64, f64, f64, f64, f64) {
-    let [target, kp, ki, _, nominal, lo, hi, ..] = v.p;
-    let amplitude = (2.0 * y[0].max(0.0)).sqrt();
-    let e = target - amplitude;
-    // d e / d mean_square (none where the estimate is 0).
-    let de = if y[0] > 0.0 { -1.0 / amplitude } else { 0.0 };
-    let c = nominal + kp * e + ki * y[1];
-    let (excess, d) = if e >= 0.0 { (c - hi, 1.0) } else { (lo - c, -1.0) };
-    let (share, ds) = super::windup_share(excess, BAND);
-    let d_z = e * (1.0 - share);
-    // d share / d mean_square = ds * d * kp * de; / d z = ds * d * ki.
-    let d_ms = de * (1.0 - share) - e * ds * d * kp * de;
-    let d_zz = -e * ds * d * ki;
-    (amplitude, c.clamp(lo, hi), d_z, d_ms, d_zz)
-}
-
 const INTERFACE: Interface = Interface {
     identifier: "AmplitudeController",
     description:
@@ -82,44 +64,14 @@ impl Dynamics for Amplitude {
         &INTERFACE
     }
 
-    fn derivatives(&self, v: &Values, y: &CState) -> CState {
-        let tau = v.p[3];
-        let mut d = CState::zeros();
-        d[0] = (v.u[0] * v.u[0] - y[0]) / tau;
-        d[1] = law(v, y).2;
-        d
-    }
-
-    fn jacobian(&self, v: &Values, y: &CState) -> SMatrix<f64, MAX_STATES, MAX_STATES> {
-        let (_, _, _, d_ms, d_zz) = law(v, y);
-        let mut jac = SMatrix::zeros();
-        jac[(0, 0)] = -1.0 / v.p[3];
-        jac[(1, 0)] = d_ms;
-        jac[(1, 1)] = d_zz;
-        jac
-    }
-
-    fn sensitivities(&self, _t: f64, v: &Values, y: &CState) -> Sensitivities {
-        let [target, kp, ki, tau, nominal, lo, hi, ..] = v.p;
-        let mut s = Sensitivities::default();
-        // mean_square' = (a^2 - mean_square)/tau; z' does not see the input directly.
-        s.f_u[(0, 0)] = 2.0 * v.u[0] / tau;
-        // amplitude = sqrt(2 mean_square) (0 where the estimate is not positive); the setpoint
-        // follows c = nominal + kp (target - amplitude) + ki z inside its range.
+    fn equations(&self, p: &[f64; MAX_PARAMS], _t: D, u: &[D; MAX_INPUTS], y: &[D; MAX_STATES]) -> Equations {
+        let [target, kp, ki, tau, nominal, lo, hi, ..] = *p;
         let amplitude = (2.0 * y[0].max(0.0)).sqrt();
-        let d_amplitude = if y[0] > 0.0 { 1.0 / amplitude } else { 0.0 };
-        let c = nominal + kp * (target - amplitude) + ki * y[1];
-        s.out_y[(1, 0)] = d_amplitude;
-        if (lo..=hi).contains(&c) {
-            s.out_y[(0, 0)] = -kp * d_amplitude;
-            s.out_y[(0, 1)] = ki;
-        }
-        s
-    }
-
-    fn output_values(&self, _t: f64, v: &Values, y: &CState) -> [f64; MAX_OUTPUTS] {
-        let (amplitude, setpoint, ..) = law(v, y);
-        [setpoint, amplitude, 0.0, 0.0]
+        let e = target - amplitude;
+        let c = nominal + kp * e + ki * y[1];
+        let excess = if e.value >= 0.0 { c - hi } else { lo - c };
+        let d_z = e * (1.0 - super::windup_share(excess, BAND));
+        (padded([(u[0] * u[0] - y[0]) / tau, d_z]), padded([c.clamp(lo, hi), amplitude]))
     }
 
     fn check(&self, v: &Values) -> Result<(), String> {

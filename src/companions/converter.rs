@@ -24,10 +24,9 @@
 //! frequency) and holds the voltage at rated above it (field weakening).
 
 use super::{
-    quantity as q, state_info as s, CState, Dynamics, Interface, Quantity, Sensitivities, StateInfo, Values,
-    MAX_OUTPUTS, MAX_STATES,
+    padded, quantity as q, state_info as s, CState, Dynamics, Equations, Interface, Quantity, StateInfo, Values, D,
+    MAX_INPUTS, MAX_PARAMS, MAX_STATES,
 };
-use nalgebra::SMatrix;
 
 pub struct Converter;
 
@@ -79,72 +78,6 @@ const OUTPUTS: [Quantity; 2] = [
 pub const RANGE_BAND: f64 = 1.0;
 pub const RAMP_BAND_SHARE: f64 = 0.05;
 
-/// The converter's law at one point, with the partial derivatives the Jacobian needs.
-struct Law {
-    d_omega0: f64,
-    d_z: f64,
-    u_supply: f64,
-    command: f64,
-    /// d omega0' / d omega0 and / d z.
-    d_omega0_d: [f64; 2],
-    /// d z' / d omega0 and / d z.
-    d_z_d: [f64; 2],
-    /// d omega0' and d z' by the inputs (speed_setpoint, speed).
-    d_omega0_du: [f64; 2],
-    d_z_du: [f64; 2],
-    /// d command / d z and by the inputs; d u_supply / d omega0.
-    command_dz: f64,
-    command_du: [f64; 2],
-    u_supply_d: f64,
-}
-
-fn law(v: &Values, y: &CState) -> Law {
-    let [kp, ki, t_f, ramp, omega_min, omega_max, omega_nom, ..] = v.p;
-    let (setpoint, speed) = (v.u[0], v.u[1]);
-    let (omega0, z) = (y[0], y[1]);
-    let e = setpoint - speed;
-    let c = setpoint + kp * e + ki * z;
-    let r = c.clamp(omega_min, omega_max);
-    let in_range = (omega_min..=omega_max).contains(&c);
-    let dr_dz = if in_range { ki } else { 0.0 };
-    // d e and d c by (speed_setpoint, speed); the command follows c inside the range.
-    let (de_du, dc_du) = ([1.0, -1.0], [1.0 + kp, -kp]);
-    let dr_du = if in_range { dc_du } else { [0.0, 0.0] };
-    let rate = (r - omega0) / t_f;
-    let d_omega0 = rate.clamp(-ramp, ramp);
-    let ramp_free = rate.abs() < ramp;
-    // How far the command passes the range and the ramp in the direction e drives it.
-    let sign = e.signum();
-    let (range_excess, range_d) = if e >= 0.0 { (c - omega_max, 1.0) } else { (omega_min - c, -1.0) };
-    let (ramp_excess, ramp_d) = (sign * rate - ramp, sign);
-    let (s_c, ds_c) = super::windup_share(range_excess, RANGE_BAND);
-    let (s_r, ds_r) = super::windup_share(ramp_excess, RAMP_BAND_SHARE * ramp);
-    let d_z = e * (1.0 - s_c) * (1.0 - s_r);
-    // d s_c/d z = ds_c * range_d * ki; d s_r/d omega0 = ds_r * ramp_d * (-1/T_f),
-    // d s_r/d z = ds_r * ramp_d * dr_dz / T_f; by an input k, d s_c = ds_c * range_d * dc_du[k]
-    // and d s_r = ds_r * ramp_d * dr_du[k] / T_f.
-    let ds_c_dz = ds_c * range_d * ki;
-    let d_z_du = [0, 1].map(|k| {
-        let (ds_c_k, ds_r_k) = (ds_c * range_d * dc_du[k], ds_r * ramp_d * dr_du[k] / t_f);
-        de_du[k] * (1.0 - s_c) * (1.0 - s_r) - e * ds_c_k * (1.0 - s_r) - e * (1.0 - s_c) * ds_r_k
-    });
-    let ds_r = [ds_r * ramp_d * (-1.0 / t_f), ds_r * ramp_d * dr_dz / t_f];
-    let ratio = omega0 / omega_nom;
-    Law {
-        d_omega0,
-        d_z,
-        u_supply: ratio.clamp(0.0, 1.0),
-        command: r,
-        d_omega0_d: if ramp_free { [-1.0 / t_f, dr_dz / t_f] } else { [0.0, 0.0] },
-        d_z_d: [-e * (1.0 - s_c) * ds_r[0], -e * (ds_c_dz * (1.0 - s_r) + (1.0 - s_c) * ds_r[1])],
-        d_omega0_du: if ramp_free { dr_du.map(|d| d / t_f) } else { [0.0, 0.0] },
-        d_z_du,
-        command_dz: dr_dz,
-        command_du: dr_du,
-        u_supply_d: if (0.0..=1.0).contains(&ratio) { 1.0 / omega_nom } else { 0.0 },
-    }
-}
-
 const INTERFACE: Interface = Interface {
     identifier: "FrequencyConverter",
     description:
@@ -161,40 +94,20 @@ impl Dynamics for Converter {
         &INTERFACE
     }
 
-    fn derivatives(&self, v: &Values, y: &CState) -> CState {
-        let l = law(v, y);
-        let mut d = CState::zeros();
-        d[0] = l.d_omega0;
-        d[1] = l.d_z;
-        d
-    }
-
-    fn jacobian(&self, v: &Values, y: &CState) -> SMatrix<f64, MAX_STATES, MAX_STATES> {
-        let l = law(v, y);
-        let mut jac = SMatrix::zeros();
-        jac[(0, 0)] = l.d_omega0_d[0];
-        jac[(0, 1)] = l.d_omega0_d[1];
-        jac[(1, 0)] = l.d_z_d[0];
-        jac[(1, 1)] = l.d_z_d[1];
-        jac
-    }
-
-    fn sensitivities(&self, _t: f64, v: &Values, y: &CState) -> Sensitivities {
-        let l = law(v, y);
-        let mut s = Sensitivities::default();
-        for k in 0..2 {
-            s.f_u[(0, k)] = l.d_omega0_du[k];
-            s.f_u[(1, k)] = l.d_z_du[k];
-            s.out_u[(1, k)] = l.command_du[k];
-        }
-        s.out_y[(0, 0)] = l.u_supply_d;
-        s.out_y[(1, 1)] = l.command_dz;
-        s
-    }
-
-    fn output_values(&self, _t: f64, v: &Values, y: &CState) -> [f64; MAX_OUTPUTS] {
-        let l = law(v, y);
-        [l.u_supply, l.command, 0.0, 0.0]
+    fn equations(&self, p: &[f64; MAX_PARAMS], _t: D, u: &[D; MAX_INPUTS], y: &[D; MAX_STATES]) -> Equations {
+        let [kp, ki, t_f, ramp, omega_min, omega_max, omega_nom, ..] = *p;
+        let (setpoint, speed, omega0, z) = (u[0], u[1], y[0], y[1]);
+        let e = setpoint - speed;
+        let c = setpoint + kp * e + ki * z;
+        let r = c.clamp(omega_min, omega_max);
+        let rate = (r - omega0) / t_f;
+        // How far the command passes the range and the ramp in the direction e drives it.
+        let range_excess = if e.value >= 0.0 { c - omega_max } else { omega_min - c };
+        let ramp_excess = e.value.signum() * rate - ramp;
+        let s_c = super::windup_share(range_excess, RANGE_BAND);
+        let s_r = super::windup_share(ramp_excess, RAMP_BAND_SHARE * ramp);
+        let d_z = e * (1.0 - s_c) * (1.0 - s_r);
+        (padded([rate.clamp(-ramp, ramp), d_z]), padded([(omega0 / omega_nom).clamp(0.0, 1.0), r]))
     }
 
     fn check(&self, v: &Values) -> Result<(), String> {

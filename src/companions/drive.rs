@@ -15,11 +15,10 @@
 //! needs no time event.
 
 use super::{
-    quantity as q, state_info as s, CState, Dynamics, Interface, Quantity, Sensitivities, StateInfo, Values,
-    MAX_OUTPUTS, MAX_STATES,
+    padded, quantity as q, state_info as s, Dynamics, Equations, Interface, Quantity, StateInfo, Values, D, MAX_INPUTS,
+    MAX_PARAMS, MAX_STATES,
 };
 use crate::model::{motor, Params};
-use nalgebra::SMatrix;
 use std::sync::LazyLock;
 
 pub struct Drive;
@@ -92,17 +91,13 @@ static MOTOR_PARAMS: LazyLock<[&'static crate::model::ParamInfo; 4]> =
     LazyLock::new(|| PARAMETER_NAMES.map(|name| Params::find(name).expect("a motor parameter of the table")));
 
 impl Drive {
-    /// The table's parameter set with the motor's four from `v` (the rest unused here).
-    fn params(v: &Values) -> Params {
-        let mut p = Params::default();
+    /// The table's parameter set with the motor's four from `p` (the rest unused here).
+    fn params(p: &[f64; MAX_PARAMS]) -> Params {
+        let mut params = Params::default();
         for (k, info) in MOTOR_PARAMS.iter().enumerate() {
-            (info.set)(&mut p, v.p[k]);
+            (info.set)(&mut params, p[k]);
         }
-        p
-    }
-
-    fn supply(v: &Values) -> motor::Supply {
-        motor::Supply { omega0: v.u[1], u_supply: v.u[2] }
+        params
     }
 }
 
@@ -122,57 +117,13 @@ impl Dynamics for Drive {
         &INTERFACE
     }
 
-    fn derivatives(&self, v: &Values, y: &CState) -> CState {
-        let [dx, dy] = motor::flux_derivative(&Self::params(v), &Self::supply(v), v.u[0], y[0], y[1]);
-        let mut d = CState::zeros();
-        d[0] = dx;
-        d[1] = dy;
-        d
-    }
-
-    fn jacobian(&self, v: &Values, y: &CState) -> SMatrix<f64, MAX_STATES, MAX_STATES> {
-        // Rows [d/dw, d/dX, d/dY] of (X', Y').
-        let rows = motor::flux_jacobian(&Self::params(v), &Self::supply(v), v.u[0], y[0], y[1]);
-        let mut jac = SMatrix::zeros();
-        for (i, row) in rows.iter().enumerate() {
-            jac[(i, 0)] = row[1];
-            jac[(i, 1)] = row[2];
-        }
-        jac
-    }
-
-    fn sensitivities(&self, t: f64, v: &Values, y: &CState) -> Sensitivities {
-        let (p, supply, w) = (Self::params(v), Self::supply(v), v.u[0]);
-        let mut s = Sensitivities::default();
-        // Inputs (w, omega0, u_supply): the flux by w from the state Jacobian's first column.
-        let by_w = motor::flux_jacobian(&p, &supply, w, y[0], y[1]);
-        let by_supply = motor::flux_input_jacobian(&p, &supply, w, y[0], y[1]);
-        for i in 0..2 {
-            s.f_u[(i, 0)] = by_w[i][0];
-            s.f_u[(i, 1)] = by_supply[i][0];
-            s.f_u[(i, 2)] = by_supply[i][1];
-        }
-        // M_motor = torque_dy(omega0, u) Y; M = M_motor - M_load r(t); P_shaft = M_motor w.
-        let (torque_dy, torque) = (motor::torque_dy(&p, &supply), motor::torque(&p, &supply, y[1]));
-        let [d_omega0, d_u] = motor::torque_input_derivative(&p, &supply, y[1]);
-        for (row, scale) in [(0, 1.0), (1, 1.0), (2, w)] {
-            s.out_y[(row, 1)] = torque_dy * scale;
-            s.out_u[(row, 1)] = d_omega0 * scale;
-            s.out_u[(row, 2)] = d_u * scale;
-        }
-        s.out_u[(2, 0)] = torque;
-        let (m_load, t_load, t_rise) = (v.p[4], v.p[5], v.p[6]);
-        if t > t_load && t < t_load + t_rise {
-            s.out_t[0] = -m_load / t_rise;
-        }
-        s
-    }
-
-    fn output_values(&self, t: f64, v: &Values, y: &CState) -> [f64; MAX_OUTPUTS] {
-        let torque = motor::torque(&Self::params(v), &Self::supply(v), y[1]);
-        let (m_load, t_load, t_rise) = (v.p[4], v.p[5], v.p[6]);
+    fn equations(&self, p: &[f64; MAX_PARAMS], t: D, u: &[D; MAX_INPUTS], y: &[D; MAX_STATES]) -> Equations {
+        let (params, supply) = (Self::params(p), motor::Supply { omega0: u[1], u_supply: u[2] });
+        let flux = motor::flux_derivative(&params, &supply, u[0], y[0], y[1]);
+        let torque = motor::torque(&params, &supply, y[1]);
+        let (m_load, t_load, t_rise) = (p[4], p[5], p[6]);
         let rise = ((t - t_load) / t_rise).clamp(0.0, 1.0);
-        [torque - m_load * rise, torque, torque * v.u[0], 0.0]
+        (padded(flux), padded([torque - rise * m_load, torque, torque * u[0]]))
     }
 
     fn check(&self, v: &Values) -> Result<(), String> {
@@ -182,23 +133,23 @@ impl Dynamics for Drive {
                 return Err(format!("{name} = {} is outside its admissible range {}", v.p[k], info.range.describe()));
             }
         }
-        let supply = Self::supply(v);
+        let supply = motor::Supply { omega0: v.u[1], u_supply: v.u[2] };
         if supply.omega0.is_nan() || supply.omega0 <= 0.0 {
             return Err(format!(
                 "omega0 = {} rad/s: the synchronous speed must be positive (switch the motor off with u_supply = 0)",
                 supply.omega0
             ));
         }
-        motor::check_supply(&Self::params(v), &supply)
+        motor::check_supply(&Self::params(&v.p), &supply)
     }
 
-    fn generic_points(&self) -> Vec<(Values, CState)> {
+    fn generic_points(&self) -> Vec<(Values, super::CState)> {
         let mut v = super::start_values(self);
         v.u = [250.0, 300.0, 0.95, 0.0];
         // The structure is probed at t = 0.5 (description.rs): inside the load's rise.
         v.p[4] = 2.0;
         v.p[5] = 0.495;
-        let mut y = CState::zeros();
+        let mut y = super::CState::zeros();
         y[0] = 0.5;
         y[1] = -0.3;
         vec![(v, y)]

@@ -11,9 +11,9 @@
 //! with k = k_soil, and rocking_arm2 = L^2/12 for springs spread evenly under a base of length L.
 
 use super::{
-    quantity as q, CState, Dynamics, Interface, Quantity, Sensitivities, StateInfo, Values, MAX_OUTPUTS, MAX_STATES,
+    padded, quantity as q, CState, Dynamics, Equations, Interface, Quantity, StateInfo, Values, D, MAX_INPUTS,
+    MAX_PARAMS, MAX_STATES,
 };
-use nalgebra::SMatrix;
 
 pub struct Foundation;
 
@@ -72,8 +72,8 @@ const OUTPUTS: [Quantity; 2] = [
 ];
 
 /// (inertia, stiffness, damping) of the three axes.
-fn axes(v: &Values) -> [(f64, f64, f64); 3] {
-    let [m_f, j_f, k, zeta, arm2, ..] = v.p;
+fn axes(p: &[f64; MAX_PARAMS]) -> [(f64, f64, f64); 3] {
+    let [m_f, j_f, k, zeta, arm2, ..] = *p;
     let k_phi = k * arm2;
     let damping = |inertia: f64, stiffness: f64| 2.0 * zeta * (stiffness * inertia).sqrt();
     [(m_f, k, damping(m_f, k)), (m_f, k, damping(m_f, k)), (j_f, k_phi, damping(j_f, k_phi))]
@@ -95,45 +95,16 @@ impl Dynamics for Foundation {
         &INTERFACE
     }
 
-    fn derivatives(&self, v: &Values, y: &CState) -> CState {
-        let mut d = CState::zeros();
-        for (i, (inertia, stiffness, damping)) in axes(v).into_iter().enumerate() {
-            d[i] = y[3 + i];
-            d[3 + i] = (v.u[i] - stiffness * y[i] - damping * y[3 + i]) / inertia;
-        }
-        d
-    }
-
-    fn jacobian(&self, v: &Values, _y: &CState) -> SMatrix<f64, MAX_STATES, MAX_STATES> {
-        let mut jac = SMatrix::zeros();
-        for (i, (inertia, stiffness, damping)) in axes(v).into_iter().enumerate() {
-            jac[(i, 3 + i)] = 1.0;
-            jac[(3 + i, i)] = -stiffness / inertia;
-            jac[(3 + i, 3 + i)] = -damping / inertia;
-        }
-        jac
-    }
-
-    fn sensitivities(&self, _t: f64, v: &Values, y: &CState) -> Sensitivities {
-        let mut s = Sensitivities::default();
-        for (i, (inertia, stiffness, damping)) in axes(v).into_iter().enumerate() {
-            s.f_u[(3 + i, i)] = 1.0 / inertia;
-            // E = sum 1/2 I rate^2 + 1/2 k q^2, P_soil = sum c rate^2.
-            s.out_y[(0, i)] = stiffness * y[i];
-            s.out_y[(0, 3 + i)] = inertia * y[3 + i];
-            s.out_y[(1, 3 + i)] = 2.0 * damping * y[3 + i];
-        }
-        s
-    }
-
-    fn output_values(&self, _t: f64, v: &Values, y: &CState) -> [f64; MAX_OUTPUTS] {
-        let (mut energy, mut power) = (0.0, 0.0);
-        for (i, (inertia, stiffness, damping)) in axes(v).into_iter().enumerate() {
+    fn equations(&self, p: &[f64; MAX_PARAMS], _t: D, u: &[D; MAX_INPUTS], y: &[D; MAX_STATES]) -> Equations {
+        let (mut f, mut energy, mut power) = ([D::constant(0.0); MAX_STATES], D::constant(0.0), D::constant(0.0));
+        for (i, (inertia, stiffness, damping)) in axes(p).into_iter().enumerate() {
             let (q, rate) = (y[i], y[3 + i]);
-            energy += 0.5 * inertia * rate * rate + 0.5 * stiffness * q * q;
-            power += damping * rate * rate;
+            f[i] = rate;
+            f[3 + i] = (u[i] - stiffness * q - damping * rate) / inertia;
+            energy = energy + (0.5 * inertia * rate * rate + 0.5 * stiffness * q * q);
+            power = power + damping * rate * rate;
         }
-        [energy, power, 0.0, 0.0]
+        (f, padded([energy, power]))
     }
 
     fn check(&self, _v: &Values) -> Result<(), String> {

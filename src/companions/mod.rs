@@ -19,6 +19,7 @@ use crate::contract::variables::{
 };
 pub use crate::contract::variables::{quantity, Quantity};
 use crate::contract::{Linear, Model, Seeds, StepFailure, StepperWork};
+use crate::math::Dual;
 use crate::solver::{tableau, FullLu, Goal, OdeSystem, Rosenbrock, Stepper, Tolerances};
 use nalgebra::{SMatrix, SVector};
 use std::sync::OnceLock;
@@ -33,6 +34,17 @@ pub const MAX_OUTPUTS: usize = 4;
 
 pub type CState = SVector<f64, MAX_STATES>;
 
+/// The numbers a companion's equations compute with: each value with its partial derivatives
+/// by the states (the first [`MAX_STATES`]), the inputs (the next [`MAX_INPUTS`]) and time.
+pub type D = Dual<{ MAX_STATES + MAX_INPUTS + 1 }>;
+const TIME: usize = MAX_STATES + MAX_INPUTS;
+
+/// The first `K` values of a list of `M`, the rest constant zeros (a model's states and outputs
+/// in the room of the largest).
+pub fn padded<const K: usize, const M: usize>(values: [D; K]) -> [D; M] {
+    std::array::from_fn(|i| values.get(i).copied().unwrap_or(D::constant(0.0)))
+}
+
 /// Default relative tolerance of a companion's stepper: tighter than the table's 1e-6, since a
 /// companion's steps cost little and the coupling error should be the master's alone.
 pub const DEFAULT_TOLERANCE: f64 = 1e-8;
@@ -44,14 +56,14 @@ pub const DEFAULT_TOLERANCE: f64 = 1e-8;
 /// sharp switch (0 or 1) lets a command that a moving limit holds slide along it, the integral
 /// switching on and off at every step, and an adaptive stepper then takes ever shorter steps
 /// (a sliding mode); the band makes the integral's rate continuous, the sliding a smooth
-/// equilibrium just past the limit. Returns (s, ds/d excess).
-pub fn windup_share(excess: f64, band: f64) -> (f64, f64) {
-    if excess <= 0.0 {
-        (0.0, 0.0)
-    } else if excess >= band {
-        (1.0, 0.0)
+/// equilibrium just past the limit.
+pub fn windup_share(excess: D, band: f64) -> D {
+    if excess.value <= 0.0 {
+        D::constant(0.0)
+    } else if excess.value >= band {
+        D::constant(1.0)
     } else {
-        (excess / band, 1.0 / band)
+        excess / band
     }
 }
 
@@ -90,30 +102,15 @@ pub struct Interface {
     pub parameters: &'static [Quantity],
 }
 
-/// The partial derivatives of a companion at a point beyond the stepper's Jacobian: of its
-/// right-hand side by the inputs, and of its outputs by the states, the inputs and time
-/// (entries past the model's own stay zero). With the Jacobian they give the directional
-/// derivatives and the outputs' time derivatives exactly.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct Sensitivities {
-    pub f_u: SMatrix<f64, MAX_STATES, MAX_INPUTS>,
-    pub out_y: SMatrix<f64, MAX_OUTPUTS, MAX_STATES>,
-    pub out_u: SMatrix<f64, MAX_OUTPUTS, MAX_INPUTS>,
-    pub out_t: SVector<f64, MAX_OUTPUTS>,
-}
-
 /// A companion's equations. Everything is given by position in the model's lists.
 pub trait Dynamics: Sync {
     /// Its names and lists.
     fn interface(&self) -> &'static Interface;
-    /// dy/dt; entries past the model's states stay zero.
-    fn derivatives(&self, v: &Values, y: &CState) -> CState;
-    /// d(dy/dt)/dy.
-    fn jacobian(&self, v: &Values, y: &CState) -> SMatrix<f64, MAX_STATES, MAX_STATES>;
-    /// The partial derivatives beyond d(dy/dt)/dy at time `t` ([`Sensitivities`]), exactly.
-    fn sensitivities(&self, t: f64, v: &Values, y: &CState) -> Sensitivities;
-    /// The computed outputs at time `t`, in the order of [`Dynamics::outputs`].
-    fn output_values(&self, t: f64, v: &Values, y: &CState) -> [f64; MAX_OUTPUTS];
+    /// dy/dt (entries past the model's states zero) and the computed outputs (in the order of
+    /// [`Interface::outputs`]) at time `t`, states `y` and inputs `u`, with the parameters `p`.
+    /// Written once in dual numbers, it gives the values and, exactly, their partial derivatives:
+    /// the stepper's Jacobian, the directional and the output derivatives ([`Point`]).
+    fn equations(&self, p: &[f64; MAX_PARAMS], t: D, u: &[D; MAX_INPUTS], y: &[D; MAX_STATES]) -> Equations;
     /// Is this an operating point the model means (parameters and inputs together)? Else why not.
     fn check(&self, v: &Values) -> Result<(), String>;
     /// Points, one in each of the model's smooth regions, where every dependency that exists
@@ -266,6 +263,41 @@ pub fn tolerances(model: &dyn Dynamics, tol: f64) -> Tolerances<MAX_STATES> {
     Tolerances { rtol, atol }
 }
 
+/// State derivatives and outputs, in dual numbers.
+pub type Equations = ([D; MAX_STATES], [D; MAX_OUTPUTS]);
+
+/// A companion's state derivatives and outputs at a point, with their partials.
+pub struct Point(Equations);
+
+impl dyn Dynamics + '_ {
+    /// The equations at time `t`, values `v` and states `y`, differentiated by all of them.
+    pub fn at(&self, t: f64, v: &Values, y: &CState) -> Point {
+        let y = std::array::from_fn(|i| D::variable(y[i], i));
+        let u = std::array::from_fn(|k| D::variable(v.u[k], MAX_STATES + k));
+        Point(self.equations(&v.p, D::variable(t, TIME), &u, &y))
+    }
+}
+
+impl Point {
+    pub fn derivatives(&self) -> CState {
+        CState::from_fn(|i, _| self.0 .0[i].value)
+    }
+    pub fn outputs(&self) -> [f64; MAX_OUTPUTS] {
+        self.0 .1.map(|o| o.value)
+    }
+    /// d(dy/dt)/dy, and d(dy/dt)/dt.
+    pub fn jacobian(&self) -> (SMatrix<f64, MAX_STATES, MAX_STATES>, CState) {
+        let f = &self.0 .0;
+        (SMatrix::from_fn(|i, j| f[i].partials[j]), CState::from_fn(|i, _| f[i].partials[TIME]))
+    }
+    /// The change of every derivative and output along a change `seed` of the states, the
+    /// inputs and time (in the order of [`D`]'s partials).
+    fn along(&self, seed: &[f64; TIME + 1]) -> Evaluation {
+        let dot = |d: &D| d.partials.iter().zip(seed).map(|(p, s)| p * s).sum();
+        Evaluation { derivatives: CState::from_fn(|i, _| dot(&self.0 .0[i])), outputs: self.0 .1.map(|o| dot(&o)) }
+    }
+}
+
 /// A model with held inputs as an ODE system for the stepper.
 struct Held<'a> {
     model: &'a dyn Dynamics,
@@ -275,13 +307,12 @@ struct Held<'a> {
 impl OdeSystem<MAX_STATES> for Held<'_> {
     type Factorisation = FullLu<MAX_STATES>;
 
-    fn rhs(&self, _t: f64, y: &CState) -> CState {
-        self.model.derivatives(&self.values, y)
+    fn rhs(&self, t: f64, y: &CState) -> CState {
+        self.model.at(t, &self.values, y).derivatives()
     }
 
-    fn jacobian(&self, _t: f64, y: &CState, _f: &CState) -> (SMatrix<f64, MAX_STATES, MAX_STATES>, CState) {
-        // Autonomous with held inputs: no time derivative.
-        (self.model.jacobian(&self.values, y), CState::zeros())
+    fn jacobian(&self, t: f64, y: &CState, _f: &CState) -> (SMatrix<f64, MAX_STATES, MAX_STATES>, CState) {
+        self.model.at(t, &self.values, y).jacobian()
     }
 }
 
@@ -315,6 +346,11 @@ impl Companion {
 
     pub fn dynamics(&self) -> &'static dyn Dynamics {
         self.kind.model()
+    }
+
+    /// The equations where the companion is.
+    fn point(&self) -> Point {
+        self.dynamics().at(self.integrator.stepping.t, &self.values, &self.integrator.stepping.y)
     }
 }
 
@@ -372,17 +408,13 @@ impl Model for Companion {
         &table(self.kind).nominals
     }
     fn derivatives(&self, dx: &mut [f64; crate::contract::MAX_STATES]) {
-        let d = self.dynamics().derivatives(&self.values, &self.integrator.stepping.y);
         *dx = [0.0; crate::contract::MAX_STATES];
-        dx[..MAX_STATES].copy_from_slice(d.as_slice());
+        dx[..MAX_STATES].copy_from_slice(self.evaluate().derivatives.as_slice());
     }
 
     fn evaluate(&self) -> Evaluation {
-        let (model, y) = (self.dynamics(), &self.integrator.stepping.y);
-        Evaluation {
-            derivatives: model.derivatives(&self.values, y),
-            outputs: model.output_values(self.integrator.stepping.t, &self.values, y),
-        }
+        let point = self.point();
+        Evaluation { derivatives: point.derivatives(), outputs: point.outputs() }
     }
     fn computed(&self, binding: Binding, e: &Evaluation) -> Option<f64> {
         match binding {
@@ -460,17 +492,13 @@ impl Model for Companion {
     }
 
     fn directional(&self, seeds: &Seeds) -> Evaluation {
-        let (model, v, y, t) = (self.dynamics(), &self.values, &self.integrator.stepping.y, self.integrator.stepping.t);
-        let (n, m) = (model.interface().states.len(), model.interface().inputs.len());
-        let mut dy = CState::zeros();
-        dy.as_mut_slice()[..n].copy_from_slice(&seeds.states[..n]);
-        let mut du = SVector::<f64, MAX_INPUTS>::zeros();
-        du.as_mut_slice()[..m].copy_from_slice(&seeds.inputs[..m]);
-        let s = model.sensitivities(t, v, y);
-        Evaluation {
-            derivatives: model.jacobian(v, y) * dy + s.f_u * du,
-            outputs: (s.out_y * dy + s.out_u * du).into(),
-        }
+        // Seeds past the model's own states and inputs are zero: they meet zero partials.
+        let seed = std::array::from_fn(|j| match j {
+            j if j < MAX_STATES => seeds.states[j],
+            j if j < TIME => seeds.inputs[j - MAX_STATES],
+            _ => 0.0,
+        });
+        self.point().along(&seed)
     }
 
     fn with_parameter(&self, binding: Binding, value: f64) -> Self {
@@ -483,10 +511,17 @@ impl Model for Companion {
 
     fn rates(&self) -> Evaluation {
         // Inputs held over the step (canInterpolateInputs = false): d/dt g(t, y) = g_y f + g_t.
-        let (model, v, y, t) = (self.dynamics(), &self.values, &self.integrator.stepping.y, self.integrator.stepping.t);
-        let f = model.derivatives(v, y);
-        let s = model.sensitivities(t, v, y);
-        Evaluation { derivatives: model.jacobian(v, y) * f, outputs: (s.out_y * f + s.out_t).into() }
+        let point = self.point();
+        let f = point.derivatives();
+        point.along(&std::array::from_fn(|j| {
+            if j < MAX_STATES {
+                f[j]
+            } else if j == TIME {
+                1.0
+            } else {
+                0.0
+            }
+        }))
     }
 }
 
@@ -518,8 +553,8 @@ pub fn points_around(model: &dyn Dynamics) -> Vec<(Values, CState)> {
 mod tests {
     use super::*;
 
-    /// The analytic Jacobian and sensitivities against central differences of the derivatives
-    /// and outputs (a different method), by every state, every input and time.
+    /// The partials of the dual numbers against central differences of the derivatives and
+    /// outputs (a different method), by every state, every input and time.
     #[test]
     fn every_jacobian_and_sensitivity_matches_central_differences() {
         let t = 0.5;
@@ -541,57 +576,46 @@ mod tests {
             let model = kind.model();
             let (n, m, o) =
                 (model.interface().states.len(), model.interface().inputs.len(), model.interface().outputs.len());
+            let values = |t: f64, v: &Values, y: &CState| {
+                let point = model.at(t, v, y);
+                (point.derivatives(), point.outputs())
+            };
             for (v, y) in points_around(model) {
-                let jac = model.jacobian(&v, &y);
-                let s = model.sensitivities(t, &v, &y);
+                let Point((f, out)) = model.at(t, &v, &y);
                 let id = model.interface().identifier;
+                // Every partial, by the position of its known, against differences at (below, at, above).
+                let compare = |known: String, j: usize, (f_down, o_down), (f_at, o_at), (f_up, o_up), h| {
+                    let (f_down, f_at, f_up): (CState, CState, CState) = (f_down, f_at, f_up);
+                    let (o_down, o_at, o_up): ([f64; MAX_OUTPUTS], [f64; MAX_OUTPUTS], [f64; MAX_OUTPUTS]) =
+                        (o_down, o_at, o_up);
+                    for i in 0..MAX_STATES {
+                        close(&format!("{id} d f{i}/d {known}"), f[i].partials[j], (f_down[i], f_at[i], f_up[i], h));
+                    }
+                    for i in 0..o {
+                        close(
+                            &format!("{id} d out{i}/d {known}"),
+                            out[i].partials[j],
+                            (o_down[i], o_at[i], o_up[i], h),
+                        );
+                    }
+                };
                 for j in 0..n {
                     let h = 1e-6 * y[j].abs().max(model.interface().states[j].nominal);
                     let (mut up, mut down) = (y, y);
                     up[j] += h;
                     down[j] -= h;
-                    let (f_up, f_at, f_down) =
-                        (model.derivatives(&v, &up), model.derivatives(&v, &y), model.derivatives(&v, &down));
-                    let (o_up, o_at, o_down) = (
-                        model.output_values(t, &v, &up),
-                        model.output_values(t, &v, &y),
-                        model.output_values(t, &v, &down),
-                    );
-                    for i in 0..MAX_STATES {
-                        close(&format!("{id} d f{i}/d y{j}"), jac[(i, j)], (f_down[i], f_at[i], f_up[i], h));
-                    }
-                    for i in 0..o {
-                        close(&format!("{id} d out{i}/d y{j}"), s.out_y[(i, j)], (o_down[i], o_at[i], o_up[i], h));
-                    }
+                    compare(format!("y{j}"), j, values(t, &v, &down), values(t, &v, &y), values(t, &v, &up), h);
                 }
                 for k in 0..m {
                     let h = 1e-6 * v.u[k].abs().max(1e-3);
                     let (mut up, mut down) = (v, v);
                     up.u[k] += h;
                     down.u[k] -= h;
-                    let (f_up, f_at, f_down) =
-                        (model.derivatives(&up, &y), model.derivatives(&v, &y), model.derivatives(&down, &y));
-                    let (o_up, o_at, o_down) = (
-                        model.output_values(t, &up, &y),
-                        model.output_values(t, &v, &y),
-                        model.output_values(t, &down, &y),
-                    );
-                    for i in 0..n {
-                        close(&format!("{id} d f{i}/d u{k}"), s.f_u[(i, k)], (f_down[i], f_at[i], f_up[i], h));
-                    }
-                    for i in 0..o {
-                        close(&format!("{id} d out{i}/d u{k}"), s.out_u[(i, k)], (o_down[i], o_at[i], o_up[i], h));
-                    }
+                    let at = values(t, &v, &y);
+                    compare(format!("u{k}"), MAX_STATES + k, values(t, &down, &y), at, values(t, &up, &y), h);
                 }
                 let h = 1e-7;
-                let (o_up, o_at, o_down) = (
-                    model.output_values(t + h, &v, &y),
-                    model.output_values(t, &v, &y),
-                    model.output_values(t - h, &v, &y),
-                );
-                for i in 0..o {
-                    close(&format!("{id} d out{i}/d t"), s.out_t[i], (o_down[i], o_at[i], o_up[i], h));
-                }
+                compare("t".into(), TIME, values(t - h, &v, &y), values(t, &v, &y), values(t + h, &v, &y), h);
             }
         }
         // Kinks are rare: the points lie inside the models' smooth regions but for a few.

@@ -19,6 +19,7 @@
 //! the notes' section 4 (psi = 1), and a zero initial state means M(0) = M'(0) = 0.
 
 use super::params::Params;
+use crate::math::Scalar;
 
 /// The largest stator flux ratio psi the model accepts. The model has no magnetic saturation:
 /// it is linear in the flux, which a real motor is only up to about rated flux (its magnetising
@@ -27,13 +28,14 @@ use super::params::Params;
 /// the linear model's torque, growing as psi^2, describes no motor.
 pub const MAX_FLUX_RATIO: f64 = 2.0;
 
-/// Supply inputs of the built-in motor.
+/// Supply inputs of the built-in motor: plain numbers, or dual numbers where the drive
+/// differentiates by them.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Supply {
+pub struct Supply<T = f64> {
     /// Synchronous speed, rad/s (2 pi f for the 2-pole motor).
-    pub omega0: f64,
+    pub omega0: T,
     /// Supply voltage ratio, 1 = rated, 0 = switched off.
-    pub u_supply: f64,
+    pub u_supply: T,
 }
 
 impl Default for Supply {
@@ -43,8 +45,8 @@ impl Default for Supply {
 }
 
 /// Stator flux ratio psi = u omega_nom / omega0 and its derivatives by omega0 and by u.
-fn flux_ratio(p: &Params, supply: &Supply) -> (f64, f64, f64) {
-    let per_omega0 = p.omega_nom / supply.omega0;
+fn flux_ratio<T: Scalar>(p: &Params, supply: &Supply<T>) -> (T, T, T) {
+    let per_omega0 = T::from(p.omega_nom) / supply.omega0;
     let psi = supply.u_supply * per_omega0;
     (psi, -psi / supply.omega0, per_omega0)
 }
@@ -70,26 +72,26 @@ pub fn check_supply(p: &Params, supply: &Supply) -> Result<(), String> {
 }
 
 /// Relative slip a = (omega0 - w) / (s_k omega_nom) and its derivatives by w and by omega0.
-fn slip(p: &Params, supply: &Supply, shaft_speed: f64) -> (f64, f64, f64) {
+fn slip<T: Scalar>(p: &Params, supply: &Supply<T>, shaft_speed: T) -> (T, f64, f64) {
     let scale = 1.0 / (p.s_k * p.omega_nom);
     ((supply.omega0 - shaft_speed) * scale, -scale, scale)
 }
 
 /// Time derivatives of the flux states (X', Y').
-pub fn flux_derivative(p: &Params, supply: &Supply, shaft_speed: f64, x: f64, y: f64) -> [f64; 2] {
+pub fn flux_derivative<T: Scalar>(p: &Params, supply: &Supply<T>, shaft_speed: T, x: T, y: T) -> [T; 2] {
     let (a, _, _) = slip(p, supply, shaft_speed);
     let (psi, _, _) = flux_ratio(p, supply);
     [(psi - x + a * y) / p.T_D, (-y - a * x) / p.T_D]
 }
 
 /// Electromagnetic torque on the shaft, N m.
-pub fn torque(p: &Params, supply: &Supply, y: f64) -> f64 {
+pub fn torque<T: Scalar>(p: &Params, supply: &Supply<T>, y: T) -> T {
     torque_dy(p, supply) * y
 }
 
 /// d torque / d Y (the torque depends on no other state).
-pub fn torque_dy(p: &Params, supply: &Supply) -> f64 {
-    -2.0 * p.Mmax * flux_ratio(p, supply).0
+pub fn torque_dy<T: Scalar>(p: &Params, supply: &Supply<T>) -> T {
+    T::from(-2.0 * p.Mmax) * flux_ratio(p, supply).0
 }
 
 /// Partial derivatives of the torque by the inputs (omega0, u_supply) at flux state Y.
