@@ -376,10 +376,6 @@ fn unknown_attributes(unknown: (&'static str, usize), mut deps: Vec<usize>) -> V
     attrs
 }
 
-fn flag(b: bool) -> String {
-    b.to_string()
-}
-
 /// The FMUs of this library: the vibration table and each of its companions.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Fmu {
@@ -450,7 +446,7 @@ fn render_fmi2(doc: &Doc, opts: &RenderOptions) -> String {
             ("modelIdentifier", opts.model_identifier.into()),
             ("needsExecutionTool", "false".into()),
             ("canHandleVariableCommunicationStepSize", "true".into()),
-            ("canInterpolateInputs", flag(doc.table)),
+            ("canInterpolateInputs", doc.table.to_string()),
             ("maxOutputDerivativeOrder", "1".into()),
             ("canRunAsynchronuously", "false".into()),
             ("canBeInstantiatedOnlyOncePerProcess", "false".into()),

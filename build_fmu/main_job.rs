@@ -46,7 +46,7 @@ pub fn record(
         if status == Fmi2Status::Ok {
             Ok(())
         } else {
-            Err(format!("{what} returned {}: {}", status.name(), slave.last_message()))
+            Err(format!("{what} returned fmi2{status:?}: {}", slave.last_message()))
         }
     };
     for (name, value) in start_values {

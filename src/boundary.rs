@@ -510,17 +510,9 @@ macro_rules! fmu_state_functions {
         ) -> $status {
             let args = format_args!(concat!("size = {}, ", $word, " slot = {:?}"), size, state);
             with_instance!(c, stringify!($deserialize), masks::FMU_STATE, args, |inst| {
+                let name = stringify!($deserialize);
                 // SAFETY: size bytes and a slot, by the standard's contract.
-                unsafe {
-                    $crate::boundary::deserialize_state(
-                        c,
-                        inst,
-                        bytes as *const u8,
-                        size,
-                        state,
-                        stringify!($deserialize),
-                    )
-                }
+                unsafe { $crate::boundary::deserialize_state(c, inst, bytes as *const u8, size, state, name) }
             })
         }
     };

@@ -39,19 +39,6 @@ impl From<crate::instance::Status> for Fmi2Status {
     }
 }
 
-impl Fmi2Status {
-    pub fn name(self) -> &'static str {
-        match self {
-            Fmi2Status::Ok => "fmi2OK",
-            Fmi2Status::Warning => "fmi2Warning",
-            Fmi2Status::Discard => "fmi2Discard",
-            Fmi2Status::Error => "fmi2Error",
-            Fmi2Status::Fatal => "fmi2Fatal",
-            Fmi2Status::Pending => "fmi2Pending",
-        }
-    }
-}
-
 /// fmi2Type; taken as a plain int at the boundary so that an out-of-range value from the caller
 /// is an error, not undefined behaviour.
 pub const FMI2_MODEL_EXCHANGE: c_int = 0;

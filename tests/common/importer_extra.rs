@@ -43,7 +43,7 @@ impl Slave<'_> {
         let mut size = 0usize;
         let check = |status: Fmi2Status, what: &str| match status {
             Fmi2Status::Ok => Ok(()),
-            other => Err(format!("{what}: {} {}", other.name(), self.last_message())),
+            other => Err(format!("{what}: fmi2{other:?} {}", self.last_message())),
         };
         // SAFETY: live instance; `state` is a slot for a new state, freed below.
         unsafe {
