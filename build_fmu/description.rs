@@ -624,55 +624,6 @@ pub fn book_variables_page() -> String {
 mod tests {
     use super::*;
 
-    /// No unknown moves with a known that its ModelStructure entry (found at the generic points)
-    /// leaves out, at any of the points around them.
-    #[test]
-    fn the_description_lists_every_dependency_seen_around_the_generic_points() {
-        for kind in vibtable::companions::KINDS {
-            let model = kind.model();
-            let xml = Fmu::Companion(kind).committed(false);
-            let listed = |index: u32| -> Vec<u32> {
-                let tag = format!("<Unknown index=\"{index}\" dependencies=\"");
-                let outputs_and_derivatives = &xml[..xml.find("<InitialUnknowns>").unwrap()];
-                let at = outputs_and_derivatives.rfind(&tag).unwrap_or_else(|| panic!("{index} not listed"));
-                let rest = &outputs_and_derivatives[at + tag.len()..];
-                rest[..rest.find('"').unwrap()].split_whitespace().map(|d| d.parse().unwrap()).collect()
-            };
-            let n = model.interface().states.len();
-            for (v, y) in vibtable::companions::points_around(model) {
-                let base = model.at(0.5, &v, &y);
-                let (base_d, base_o) = (base.derivatives(), base.outputs());
-                for known in kind.variables() {
-                    let (mut w, mut z) = (v, y);
-                    match known.binding {
-                        Binding::State(i) => z[i] += 1e-6 * z[i].abs().max(1e-3),
-                        Binding::ComponentInput(k) => w.u[k] += 1e-6 * w.u[k].abs().max(1e-3),
-                        _ => continue,
-                    }
-                    let point = model.at(0.5, &w, &z);
-                    let (d, o) = (point.derivatives(), point.outputs());
-                    for unknown in kind.variables() {
-                        let moved = match unknown.binding {
-                            Binding::ComponentDerivative(i) => d[i] != base_d[i],
-                            Binding::ComponentOutput(k) => o[k] != base_o[k],
-                            _ => false,
-                        };
-                        if moved {
-                            assert!(
-                                listed(unknown.vr).contains(&known.vr),
-                                "{}: {} moves with {} (not listed)",
-                                model.interface().identifier,
-                                unknown.name,
-                                known.name
-                            );
-                        }
-                    }
-                    assert!(n <= vibtable::companions::MAX_STATES);
-                }
-            }
-        }
-    }
-
     #[test]
     fn committed_model_descriptions_are_current() {
         for fmu in Fmu::all() {

@@ -652,3 +652,120 @@ fn no_model_answers_ok_with_a_non_finite_value() {
         );
     }
 }
+
+/// The partials of the dual numbers against central differences of the derivatives and
+/// outputs (a different method), by every state, every input and time.
+#[test]
+fn every_partial_matches_central_differences() {
+    use vibtable::companions::{CState, Point, Values, MAX_OUTPUTS, MAX_STATES, TIME};
+    let t = 0.5;
+    // (analytic, value below, at, above the point, step): where the one-sided differences
+    // disagree the function has a kink there (the amplitude's square root at 0, a clamp's
+    // corner) and no derivative to compare; elsewhere the central difference must agree.
+    let (compared, kinks) = (std::cell::Cell::new(0), std::cell::Cell::new(0));
+    let close = |what: &str, analytic: f64, (down, at, up, h): (f64, f64, f64, f64)| {
+        let (forward, backward, fd) = ((up - at) / h, (at - down) / h, (up - down) / (2.0 * h));
+        let scale = fd.abs().max(analytic.abs()).max(1e-9);
+        if (forward - backward).abs() <= 1e-3 * forward.abs().max(backward.abs()).max(1e-9) {
+            assert!((fd - analytic).abs() <= 1e-5 * scale, "{what}: {analytic} against {fd}");
+            compared.set(compared.get() + 1);
+        } else {
+            kinks.set(kinks.get() + 1);
+        }
+    };
+    for kind in KINDS {
+        let model = kind.model();
+        let (n, m, o) =
+            (model.interface().states.len(), model.interface().inputs.len(), model.interface().outputs.len());
+        let values = |t: f64, v: &Values, y: &CState| {
+            let point = model.at(t, v, y);
+            (point.derivatives(), point.outputs())
+        };
+        for (v, y) in common::points_around(model) {
+            let Point((f, out)) = model.at(t, &v, &y);
+            let id = model.interface().identifier;
+            // Every partial, by the position of its known, against differences at (below, at, above).
+            let compare = |known: String, j: usize, (f_down, o_down), (f_at, o_at), (f_up, o_up), h| {
+                let (f_down, f_at, f_up): (CState, CState, CState) = (f_down, f_at, f_up);
+                let (o_down, o_at, o_up): ([f64; MAX_OUTPUTS], [f64; MAX_OUTPUTS], [f64; MAX_OUTPUTS]) =
+                    (o_down, o_at, o_up);
+                for i in 0..MAX_STATES {
+                    close(&format!("{id} d f{i}/d {known}"), f[i].partials[j], (f_down[i], f_at[i], f_up[i], h));
+                }
+                for i in 0..o {
+                    close(&format!("{id} d out{i}/d {known}"), out[i].partials[j], (o_down[i], o_at[i], o_up[i], h));
+                }
+            };
+            for j in 0..n {
+                let h = 1e-6 * y[j].abs().max(model.interface().states[j].nominal);
+                let (mut up, mut down) = (y, y);
+                up[j] += h;
+                down[j] -= h;
+                compare(format!("y{j}"), j, values(t, &v, &down), values(t, &v, &y), values(t, &v, &up), h);
+            }
+            for k in 0..m {
+                let h = 1e-6 * v.u[k].abs().max(1e-3);
+                let (mut up, mut down) = (v, v);
+                up.u[k] += h;
+                down.u[k] -= h;
+                let at = values(t, &v, &y);
+                compare(format!("u{k}"), MAX_STATES + k, values(t, &down, &y), at, values(t, &up, &y), h);
+            }
+            let h = 1e-7;
+            compare("t".into(), TIME, values(t - h, &v, &y), values(t, &v, &y), values(t + h, &v, &y), h);
+        }
+    }
+    // Kinks are rare: the points lie inside the models' smooth regions but for a few.
+    assert!(kinks.get() * 50 < compared.get(), "{} kinks against {} compared", kinks.get(), compared.get());
+}
+
+/// No unknown moves with a known that its ModelStructure entry (found at the generic points)
+/// leaves out, at any of the points around them.
+#[test]
+fn the_description_lists_every_dependency_seen_around_the_generic_points() {
+    use vibtable::contract::variables::Binding;
+    for kind in vibtable::companions::KINDS {
+        let model = kind.model();
+        let path = format!("{}/modelDescription/{}.xml", env!("CARGO_MANIFEST_DIR"), model.interface().identifier);
+        let xml = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
+        let listed = |index: u32| -> Vec<u32> {
+            let tag = format!("<Unknown index=\"{index}\" dependencies=\"");
+            let outputs_and_derivatives = &xml[..xml.find("<InitialUnknowns>").unwrap()];
+            let at = outputs_and_derivatives.rfind(&tag).unwrap_or_else(|| panic!("{index} not listed"));
+            let rest = &outputs_and_derivatives[at + tag.len()..];
+            rest[..rest.find('"').unwrap()].split_whitespace().map(|d| d.parse().unwrap()).collect()
+        };
+        let n = model.interface().states.len();
+        for (v, y) in common::points_around(model) {
+            let base = model.at(0.5, &v, &y);
+            let (base_d, base_o) = (base.derivatives(), base.outputs());
+            for known in kind.variables() {
+                let (mut w, mut z) = (v, y);
+                match known.binding {
+                    Binding::State(i) => z[i] += 1e-6 * z[i].abs().max(1e-3),
+                    Binding::ComponentInput(k) => w.u[k] += 1e-6 * w.u[k].abs().max(1e-3),
+                    _ => continue,
+                }
+                let point = model.at(0.5, &w, &z);
+                let (d, o) = (point.derivatives(), point.outputs());
+                for unknown in kind.variables() {
+                    let moved = match unknown.binding {
+                        Binding::ComponentDerivative(i) => d[i] != base_d[i],
+                        Binding::ComponentOutput(k) => o[k] != base_o[k],
+                        _ => false,
+                    };
+                    if moved {
+                        assert!(
+                            listed(unknown.vr).contains(&known.vr),
+                            "{}: {} moves with {} (not listed)",
+                            model.interface().identifier,
+                            unknown.name,
+                            known.name
+                        );
+                    }
+                }
+                assert!(n <= vibtable::companions::MAX_STATES);
+            }
+        }
+    }
+}

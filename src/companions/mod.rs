@@ -37,7 +37,7 @@ pub type CState = SVector<f64, MAX_STATES>;
 /// The numbers a companion's equations compute with: each value with its partial derivatives
 /// by the states (the first [`MAX_STATES`]), the inputs (the next [`MAX_INPUTS`]) and time.
 pub type D = Dual<{ MAX_STATES + MAX_INPUTS + 1 }>;
-const TIME: usize = MAX_STATES + MAX_INPUTS;
+pub const TIME: usize = MAX_STATES + MAX_INPUTS;
 
 /// The first `K` values of a list of `M`, the rest constant zeros (a model's states and outputs
 /// in the room of the largest).
@@ -267,7 +267,7 @@ pub fn tolerances(model: &dyn Dynamics, tol: f64) -> Tolerances<MAX_STATES> {
 pub type Equations = ([D; MAX_STATES], [D; MAX_OUTPUTS]);
 
 /// A companion's state derivatives and outputs at a point, with their partials.
-pub struct Point(Equations);
+pub struct Point(pub Equations);
 
 impl dyn Dynamics + '_ {
     /// The equations at time `t`, values `v` and states `y`, differentiated by all of them.
@@ -525,102 +525,9 @@ impl Model for Companion {
     }
 }
 
-/// Each model's generic points and points spread around them: states and inputs moved by up
-/// to +-30 % (a fixed pseudo-random sequence), so that the checks of the derivatives and of the
-/// ModelStructure (the tests, the packager's) see more than the points the XML's were found at.
-pub fn points_around(model: &dyn Dynamics) -> Vec<(Values, CState)> {
-    let mut seed = 0x2545_f491_4f6c_dd1du64;
-    let mut next = move || {
-        seed ^= seed << 13;
-        seed ^= seed >> 7;
-        seed ^= seed << 17;
-        0.7 + 0.6 * (seed >> 11) as f64 / (1u64 << 53) as f64
-    };
-    let mut points = vec![];
-    for (v, y) in model.generic_points() {
-        points.push((v, y));
-        for _ in 0..20 {
-            let (mut v, mut y) = (v, y);
-            v.u.iter_mut().for_each(|u| *u *= next());
-            y.iter_mut().for_each(|x| *x *= next());
-            points.push((v, y));
-        }
-    }
-    points
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    /// The partials of the dual numbers against central differences of the derivatives and
-    /// outputs (a different method), by every state, every input and time.
-    #[test]
-    fn every_jacobian_and_sensitivity_matches_central_differences() {
-        let t = 0.5;
-        // (analytic, value below, at, above the point, step): where the one-sided differences
-        // disagree the function has a kink there (the amplitude's square root at 0, a clamp's
-        // corner) and no derivative to compare; elsewhere the central difference must agree.
-        let (compared, kinks) = (std::cell::Cell::new(0), std::cell::Cell::new(0));
-        let close = |what: &str, analytic: f64, (down, at, up, h): (f64, f64, f64, f64)| {
-            let (forward, backward, fd) = ((up - at) / h, (at - down) / h, (up - down) / (2.0 * h));
-            let scale = fd.abs().max(analytic.abs()).max(1e-9);
-            if (forward - backward).abs() <= 1e-3 * forward.abs().max(backward.abs()).max(1e-9) {
-                assert!((fd - analytic).abs() <= 1e-5 * scale, "{what}: {analytic} against {fd}");
-                compared.set(compared.get() + 1);
-            } else {
-                kinks.set(kinks.get() + 1);
-            }
-        };
-        for kind in KINDS {
-            let model = kind.model();
-            let (n, m, o) =
-                (model.interface().states.len(), model.interface().inputs.len(), model.interface().outputs.len());
-            let values = |t: f64, v: &Values, y: &CState| {
-                let point = model.at(t, v, y);
-                (point.derivatives(), point.outputs())
-            };
-            for (v, y) in points_around(model) {
-                let Point((f, out)) = model.at(t, &v, &y);
-                let id = model.interface().identifier;
-                // Every partial, by the position of its known, against differences at (below, at, above).
-                let compare = |known: String, j: usize, (f_down, o_down), (f_at, o_at), (f_up, o_up), h| {
-                    let (f_down, f_at, f_up): (CState, CState, CState) = (f_down, f_at, f_up);
-                    let (o_down, o_at, o_up): ([f64; MAX_OUTPUTS], [f64; MAX_OUTPUTS], [f64; MAX_OUTPUTS]) =
-                        (o_down, o_at, o_up);
-                    for i in 0..MAX_STATES {
-                        close(&format!("{id} d f{i}/d {known}"), f[i].partials[j], (f_down[i], f_at[i], f_up[i], h));
-                    }
-                    for i in 0..o {
-                        close(
-                            &format!("{id} d out{i}/d {known}"),
-                            out[i].partials[j],
-                            (o_down[i], o_at[i], o_up[i], h),
-                        );
-                    }
-                };
-                for j in 0..n {
-                    let h = 1e-6 * y[j].abs().max(model.interface().states[j].nominal);
-                    let (mut up, mut down) = (y, y);
-                    up[j] += h;
-                    down[j] -= h;
-                    compare(format!("y{j}"), j, values(t, &v, &down), values(t, &v, &y), values(t, &v, &up), h);
-                }
-                for k in 0..m {
-                    let h = 1e-6 * v.u[k].abs().max(1e-3);
-                    let (mut up, mut down) = (v, v);
-                    up.u[k] += h;
-                    down.u[k] -= h;
-                    let at = values(t, &v, &y);
-                    compare(format!("u{k}"), MAX_STATES + k, values(t, &down, &y), at, values(t, &up, &y), h);
-                }
-                let h = 1e-7;
-                compare("t".into(), TIME, values(t - h, &v, &y), values(t, &v, &y), values(t + h, &v, &y), h);
-            }
-        }
-        // Kinks are rare: the points lie inside the models' smooth regions but for a few.
-        assert!(kinks.get() * 50 < compared.get(), "{} kinks against {} compared", kinks.get(), compared.get());
-    }
 
     #[test]
     fn every_model_fits_the_room_and_starts_at_an_operating_point() {

@@ -110,3 +110,29 @@ pub fn shared() -> RwLockReadGuard<'static, ()> {
 pub fn exclusive() -> RwLockWriteGuard<'static, ()> {
     INSTANCES.write().unwrap_or_else(|poisoned| poisoned.into_inner())
 }
+
+use vibtable::companions::{CState, Dynamics, Values};
+
+/// Each model's generic points and points spread around them: states and inputs moved by up
+/// to +-30 % (a fixed pseudo-random sequence), so that the checks of the derivatives and of the
+/// ModelStructure see more than the points the XML's were found at.
+pub fn points_around(model: &dyn Dynamics) -> Vec<(Values, CState)> {
+    let mut seed = 0x2545_f491_4f6c_dd1du64;
+    let mut next = move || {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        0.7 + 0.6 * (seed >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let mut points = vec![];
+    for (v, y) in model.generic_points() {
+        points.push((v, y));
+        for _ in 0..20 {
+            let (mut v, mut y) = (v, y);
+            v.u.iter_mut().for_each(|u| *u *= next());
+            y.iter_mut().for_each(|x| *x *= next());
+            points.push((v, y));
+        }
+    }
+    points
+}
