@@ -481,14 +481,8 @@ impl Model for Companion {
     }
 
     fn stepper_work(&self) -> StepperWork {
-        let integ = &self.integrator;
-        StepperWork {
-            stats: integ.stepping.stats,
-            h_next: integ.stepping.h_next,
-            switches: 0,
-            last_switch: None,
-            explicit: false,
-        }
+        let st = &self.integrator.stepping;
+        StepperWork { stats: st.stats, h_next: st.h_next, switch: Default::default() }
     }
 
     fn directional(&self, seeds: &Seeds) -> Evaluation {

@@ -11,7 +11,7 @@
 
 pub mod variables;
 
-use crate::solver::Stats;
+use crate::solver::{Stats, Switch};
 use variables::{Binding, Variable};
 
 /// The most continuous states and inputs any model has (the table's 12 and 9): the room of the
@@ -32,17 +32,14 @@ pub trait Linear {
     fn combine(&self, a: f64, other: &Self, b: f64) -> Self;
 }
 
-/// What a stepper did so far, for the log categories logSolver and logStepperSwitch.
+/// What a stepper did so far, for the log categories logSolver and logStepperSwitch: its
+/// counters, the step size the next step will try, and the stiffness switch (solver_method
+/// auto: hand-overs between DOP853 and Rodas5P; at rest for any other stepper).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct StepperWork {
     pub stats: Stats,
-    /// The step size the next step will try.
     pub h_next: Option<f64>,
-    /// Hand-overs between DOP853 and Rodas5P (solver_method auto), the last one's time and
-    /// |h lambda|, and whether DOP853 is stepping now.
-    pub switches: u64,
-    pub last_switch: Option<(f64, f64)>,
-    pub explicit: bool,
+    pub switch: Switch,
 }
 
 /// Why a step did not reach its target.

@@ -568,17 +568,18 @@ impl<M: Model> Instance<M> {
     /// work before it.
     fn log_work(&self, before: &crate::contract::StepperWork, target: f64, reached: bool) {
         let now = self.now.model.stepper_work();
-        if now.switches != before.switches {
+        let (switch, switches) = (now.switch, now.switch.switches.saturating_sub(before.switch.switches));
+        if switches > 0 {
             self.core.debug(category::STEPPER_SWITCH, || {
-                let (at, h_lambda) = now.last_switch.unwrap_or((f64::NAN, f64::NAN));
-                let (method, why) = if now.explicit {
+                let (at, h_lambda) = switch.last_switch.unwrap_or((f64::NAN, f64::NAN));
+                let (method, why) = if switch.explicit {
                     ("DOP853", "the Jacobian's spectral radius times the step size stayed below 3")
                 } else {
                     ("Rodas5P", "DOP853's stiffness test found its steps limited by stability")
                 };
                 format!(
-                    "{} switch(es) in the step to t = {target}; the last at t = {at}: {method} takes over ({why}; |h lambda| = {h_lambda:.3})",
-                    now.switches - before.switches
+                    "{switches} switch(es) in the step to t = {target}; the last at t = {at}: {method} takes over \
+                     ({why}; |h lambda| = {h_lambda:.3})"
                 )
             });
         }

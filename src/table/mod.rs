@@ -252,14 +252,8 @@ impl Model for Table {
 
     fn stepper_work(&self) -> StepperWork {
         let st = self.sim.integrator.stepping();
-        let sw = self.sim.integrator.switch().copied().unwrap_or_default();
-        StepperWork {
-            stats: st.stats,
-            h_next: st.h_next,
-            switches: sw.switches,
-            last_switch: sw.last_switch,
-            explicit: sw.explicit,
-        }
+        let switch = self.sim.integrator.switch().copied().unwrap_or_default();
+        StepperWork { stats: st.stats, h_next: st.h_next, switch }
     }
 
     fn directional(&self, seeds: &Seeds) -> Outputs {

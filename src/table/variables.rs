@@ -236,11 +236,6 @@ pub fn variables() -> &'static [Variable] {
 pub fn guid() -> &'static str {
     &table().guid
 }
-/// The variable behind a value reference (of any type; FMI 2.0's `time` is none).
-pub fn find(vr: u32) -> Option<&'static Variable> {
-    (vr as usize).checked_sub(1).and_then(|i| table().vars.get(i))
-}
-
 pub fn by_name(name: &str) -> Option<&'static Variable> {
     variables().iter().find(|v| v.name == name)
 }
@@ -256,12 +251,11 @@ mod tests {
         let before = vrs.len();
         vrs.dedup();
         assert_eq!(vrs.len(), before, "a value reference given twice");
-        for v in variables() {
-            assert_eq!(find(v.vr).unwrap().name, v.name);
+        // The instance finds value reference k at position k - 1 (`Model::variables`).
+        for (k, v) in variables().iter().enumerate() {
+            assert_eq!(v.vr as usize, k + 1, "{} is not at its value reference's position", v.name);
         }
-        assert!(find(FMI3_TIME_VR).is_none(), "time is not an FMI 2.0 variable");
         assert_eq!((FMI3_TIME.vr, FMI3_TIME.name), (FMI3_TIME_VR, "time"));
-        assert!(find(0).is_none());
     }
 
     #[test]
