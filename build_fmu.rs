@@ -173,23 +173,13 @@ fn choose_platforms(tools: &CrossTools, asked: Option<&[Platform]>) -> Result<Ve
     Ok(chosen)
 }
 
-/// generationDateAndTime: SOURCE_DATE_EPOCH if set (reproducible builds), else now; UTC.
+/// generationDateAndTime (xs:dateTime in UTC, whole seconds): SOURCE_DATE_EPOCH if set
+/// (reproducible builds), else now.
 fn generation_time() -> String {
-    let secs = std::env::var("SOURCE_DATE_EPOCH").ok().and_then(|s| s.parse::<i64>().ok()).unwrap_or_else(|| {
-        std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map(|d| d.as_secs() as i64).unwrap_or(0)
-    });
-    // Civil date from days since 1970-01-01 (H. Hinnant's algorithm).
-    let (days, rem) = (secs.div_euclid(86400), secs.rem_euclid(86400));
-    let z = days + 719_468;
-    let era = z.div_euclid(146_097);
-    let doe = z - era * 146_097;
-    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
-    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
-    let mp = (5 * doy + 2) / 153;
-    let day = doy - (153 * mp + 2) / 5 + 1;
-    let month = if mp < 10 { mp + 3 } else { mp - 9 };
-    let year = yoe + era * 400 + i64::from(month <= 2);
-    format!("{year:04}-{month:02}-{day:02}T{:02}:{:02}:{:02}Z", rem / 3600, rem % 3600 / 60, rem % 60)
+    let epoch = std::env::var("SOURCE_DATE_EPOCH").ok().and_then(|s| s.parse::<u64>().ok());
+    let time =
+        epoch.map_or_else(std::time::SystemTime::now, |s| std::time::UNIX_EPOCH + std::time::Duration::from_secs(s));
+    humantime::format_rfc3339_seconds(time).to_string()
 }
 
 /// Reference result of the default experiment (0 to 2 s), every output at 1 ms, computed at
