@@ -633,7 +633,7 @@ fn own_handle<M: Saves>(inst: &Instance<M>, owner: Handle, handle: usize, functi
 pub unsafe fn get_state<M: Saves>(c: Handle, inst: &Instance<M>, slot: *mut *mut c_void, function: &str) -> Answer {
     non_null(slot, "FMUState")?;
     // SAFETY: non-null, by the caller's contract.
-    unsafe { store_in_slot(c, inst, slot, inst.save(), function) }
+    unsafe { store_in_slot(c, inst, slot, inst.now, function) }
 }
 
 /// Store `snapshot` for Get and DeSerialize where the importer's slot says: in the state its

@@ -21,8 +21,8 @@
 //!   induction motor, derived outputs); [`solver`]: the steppers behind one trait, Rosenbrock
 //!   (tableaus as data), DOP853 and `auto` with the stiffness switch; neither knows FMI or the
 //!   other's problem.
-//! - [`math`]: sin, cos, pow, exp, hypot from the pure-Rust `libm` crate on every target, so
-//!   that every platform computes the same bits.
+//! - [`math`]: sin, cos, pow, hypot from the pure-Rust `libm` crate on every target, so that
+//!   every platform computes the same bits, and dual numbers for exact derivatives.
 //!
 //! Host-side code is not in this crate: rendering modelDescription.xml, the FMU's documentation
 //! page and the variables page, the importer that loads a built library and drives it through

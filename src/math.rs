@@ -39,12 +39,6 @@ pub fn hypot(x: f64, y: f64) -> f64 {
     libm::hypot(x, y)
 }
 
-/// e^x.
-#[inline]
-pub fn exp(x: f64) -> f64 {
-    libm::exp(x)
-}
-
 /// A number with its first partial derivatives by `N` independent variables: forward-mode
 /// automatic differentiation (Griewank and Walther, "Evaluating Derivatives", 2nd ed., SIAM
 /// 2008, chapter 3). Each operation applies the chain rule, so a function written once in these
@@ -175,7 +169,7 @@ mod tests {
     use super::*;
 
     /// Against the platform's own libm (an independent implementation): within one unit in the
-    /// last place, which both promise (musl's and glibc's sin, cos, pow, exp are within 1 ulp).
+    /// last place, which both promise (musl's and glibc's sin, cos and pow are within 1 ulp).
     #[test]
     fn agrees_with_the_platform_libm_to_one_ulp() {
         let ulp = |a: f64, b: f64| (a - b).abs() <= f64::EPSILON * a.abs().max(b.abs()).max(f64::MIN_POSITIVE);
@@ -184,7 +178,6 @@ mod tests {
             assert!(ulp(sin(x), x.sin()), "sin {x}");
             assert!(ulp(cos(x), x.cos()), "cos {x}");
             assert_eq!(sin_cos(x), (sin(x), cos(x)));
-            assert!(ulp(exp(x / 100.0), (x / 100.0).exp()), "exp {x}");
             let y = x.abs() + 1e-3;
             assert!(ulp(powf(y, 1.0 / 6.0), y.powf(1.0 / 6.0)), "pow {y}");
             assert!(ulp(hypot(x, 0.7), x.hypot(0.7)), "hypot {x}");
@@ -200,7 +193,6 @@ mod tests {
         assert!((sin(pi / 6.0) - 0.5).abs() <= f64::EPSILON);
         assert!((cos(pi / 3.0) - 0.5).abs() <= f64::EPSILON);
         assert_eq!(powf(2.0, 0.5), std::f64::consts::SQRT_2);
-        assert_eq!(exp(0.0), 1.0);
         assert_eq!(hypot(3.0, 4.0), 5.0);
     }
 

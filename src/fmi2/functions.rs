@@ -141,7 +141,7 @@ pub unsafe extern "C" fn fmi2SetDebugLogging(
     with_instance!(c, "fmi2SetDebugLogging", masks::SET_DEBUG_LOGGING, args, |inst| {
         // SAFETY: n_categories entries by the standard's contract.
         let names = unsafe { boundary::categories(categories, n_categories) }?;
-        inst.set_debug_logging(logging_on != FMI2_FALSE, &names)
+        inst.core.set_debug_logging(logging_on != FMI2_FALSE, &names)
     })
 }
 

@@ -234,7 +234,7 @@ pub unsafe extern "C" fn fmi3SetDebugLogging(
     with_instance!(instance, "fmi3SetDebugLogging", masks::SET_DEBUG_LOGGING, args, |inst| {
         // SAFETY: n_categories entries by the standard's contract.
         let names = unsafe { boundary::categories(categories, n_categories) }?;
-        inst.set_debug_logging(flag(logging_on), &names)
+        inst.core.set_debug_logging(flag(logging_on), &names)
     })
 }
 

@@ -174,10 +174,6 @@ impl<M: Model> Instance<M> {
 
     // ---- logging and the call sequence -----------------------------------------------------
 
-    pub fn set_debug_logging(&mut self, on: bool, categories: &[String]) -> Answer {
-        self.core.set_debug_logging(on, categories)
-    }
-
     /// Is `function` (its mask of allowed states and interface) allowed now? Inlined into every
     /// exported function: the answer is a few bit tests; the refusal's message is built apart.
     #[inline]
@@ -767,11 +763,6 @@ impl<M: Model> Instance<M> {
 }
 
 impl<M: Saves> Instance<M> {
-    /// The whole state for fmiXGetFMUState.
-    pub fn save(&self) -> Snapshot<M> {
-        self.now
-    }
-
     /// fmiXSetFMUState: refused (nothing changed) when the state cannot be this instance's: made
     /// by another model, or for the other interface (Model Exchange / Co-Simulation).
     pub fn restore(&mut self, snapshot: &Snapshot<M>) -> Answer {

@@ -238,7 +238,7 @@ impl SmallAngleMass {
 /// (sin, cos) of the three angles phi1, phi2, phi3.
 pub type Trig = [(f64, f64); 3];
 
-fn trig_of(q: &Vec5) -> Trig {
+pub(super) fn trig_of(q: &Vec5) -> Trig {
     [small_angle_sin_cos(q[PHI1]), math::sin_cos(q[PHI2]), small_angle_sin_cos(q[PHI3])]
 }
 
@@ -271,11 +271,7 @@ fn taylor_sin_cos<const K: usize>(x: f64) -> (f64, f64) {
 }
 
 /// The second derivatives of the mass matrix by the angles.
-pub fn mass_hessian(p: &Params, q: &Vec5) -> MassHessian {
-    mass_hessian_with(p, q, &trig_of(q))
-}
-
-fn mass_hessian_with(p: &Params, q: &Vec5, trig: &Trig) -> MassHessian {
+pub(super) fn mass_hessian_with(p: &Params, q: &Vec5, trig: &Trig) -> MassHessian {
     let mut dd = [[Mat5::zeros(); 3]; 3];
     mass_entries(p, q, trig, |i, j, entry| {
         for (k, row) in dd.iter_mut().enumerate() {

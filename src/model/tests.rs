@@ -42,7 +42,7 @@ fn mass_matrix_derivatives_match_finite_differences() {
     for p in [Params::default(), Params { exact_kinematics: true, ..Params::default() }] {
         let q = mechanics::Vec5::new(1e-4, -2e-4, 0.21, 0.77, -0.33);
         let terms = mechanics::mass_terms(&p, &q);
-        let hessian = mechanics::mass_hessian(&p, &q);
+        let hessian = mechanics::mass_hessian_with(&p, &q, &mechanics::trig_of(&q));
         let h = 1e-6;
         for (k, &a) in mechanics::ANGLES.iter().enumerate() {
             let (mut qp, mut qm) = (q, q);
