@@ -285,6 +285,33 @@ def test_the_readme_is_a_front_page():
             assert f"docs/book/src/{chapter}" in readme, chapter
 
 
+def prose_items(markdown):
+    """The paragraphs and list items of a Markdown text, each as one string: code blocks,
+    tables, headings, comments and pictures are not prose and end the item before them."""
+    items, current, in_code = [], [], False
+    for line in markdown.split("\n"):
+        stripped = line.strip()
+        fence = stripped.startswith("```")
+        in_code ^= fence
+        not_prose = fence or in_code or not stripped or stripped.startswith(("|", "#", "<!--", "!["))
+        if (not_prose or re.match(r"\s*([-*+]|\d+\.)\s", line)) and current:
+            items.append(" ".join(current))
+            current = []
+        if not not_prose:
+            current.append(stripped)
+    return items + [" ".join(current)] * bool(current)
+
+
+def test_no_paragraph_or_list_item_runs_past_150_words():
+    """Issue 30, item 10: the manual reads as a manual; the CHANGELOG is one of its pages."""
+    sample = "One two.\n\n- three\n- four five\n```\nsix\n```\n| seven |\n"
+    assert prose_items(sample) == ["One two.", "- three", "- four five"]
+    sources = sorted((BOOK / "src").glob("*.md")) + [ROOT / "CHANGELOG.md"]
+    long = [(len(item.split()), source.name, item[:60]) for source in sources
+            for item in prose_items(source.read_text(encoding="utf-8")) if len(item.split()) > 150]
+    assert not long, long
+
+
 def test_included_outputs_render_whole_inside_one_code_block(built):
     """Every command output the chapters include in a text block arrives in the page as one
     block, unbroken (an include inside a list item, for instance, would spill out of it)."""
