@@ -677,13 +677,14 @@ fn every_partial_matches_central_differences() {
         let model = kind.model();
         let (n, m, o) =
             (model.interface().states.len(), model.interface().inputs.len(), model.interface().outputs.len());
-        let values = |t: f64, v: &Values, y: &CState| {
-            let point = model.at(t, v, y);
-            (point.derivatives(), point.outputs())
-        };
+        let values = |t: f64, v: &Values, y: &CState| model.values(t, v, y);
         for (v, y) in common::points_around(model) {
             let Point((f, out)) = model.at(t, &v, &y);
             let id = model.interface().identifier;
+            // The plain evaluation is the same operations as the dual numbers' values.
+            let (plain_f, plain_out) = values(t, &v, &y);
+            assert!(f.iter().zip(&plain_f).all(|(d, p)| d.value.to_bits() == p.to_bits()), "{id}: f");
+            assert!(out.iter().zip(&plain_out).all(|(d, p)| d.value.to_bits() == p.to_bits()), "{id}: outputs");
             // Every partial, by the position of its known, against differences at (below, at, above).
             let compare = |known: String, j: usize, (f_down, o_down), (f_at, o_at), (f_up, o_up), h| {
                 let (f_down, f_at, f_up): (CState, CState, CState) = (f_down, f_at, f_up);
@@ -737,8 +738,7 @@ fn the_description_lists_every_dependency_seen_around_the_generic_points() {
         };
         let n = model.interface().states.len();
         for (v, y) in common::points_around(model) {
-            let base = model.at(0.5, &v, &y);
-            let (base_d, base_o) = (base.derivatives(), base.outputs());
+            let (base_d, base_o) = model.values(0.5, &v, &y);
             for known in kind.variables() {
                 let (mut w, mut z) = (v, y);
                 match known.binding {
@@ -746,8 +746,7 @@ fn the_description_lists_every_dependency_seen_around_the_generic_points() {
                     Binding::ComponentInput(k) => w.u[k] += 1e-6 * w.u[k].abs().max(1e-3),
                     _ => continue,
                 }
-                let point = model.at(0.5, &w, &z);
-                let (d, o) = (point.derivatives(), point.outputs());
+                let (d, o) = model.values(0.5, &w, &z);
                 for unknown in kind.variables() {
                     let moved = match unknown.binding {
                         Binding::ComponentDerivative(i) => d[i] != base_d[i],

@@ -14,8 +14,8 @@
 //! over without a windup transient once the table vibrates.
 
 use super::{
-    padded, quantity as q, state_info as s, CState, Dynamics, Equations, Interface, Quantity, StateInfo, Values, D,
-    MAX_INPUTS, MAX_PARAMS, MAX_STATES,
+    padded, quantity as q, state_info as s, At, CState, Dynamics, Equations, Interface, Quantity, StateInfo, Values,
+    MAX_PARAMS,
 };
 
 pub struct Amplitude;
@@ -64,7 +64,8 @@ impl Dynamics for Amplitude {
         &INTERFACE
     }
 
-    fn equations(&self, p: &[f64; MAX_PARAMS], _t: D, u: &[D; MAX_INPUTS], y: &[D; MAX_STATES]) -> Equations {
+    fn equations<const N: usize>(&self, p: &[f64; MAX_PARAMS], x: &At<N>) -> Equations<N> {
+        let (u, y) = (&x.u, &x.y);
         let [target, kp, ki, tau, nominal, lo, hi, ..] = *p;
         let amplitude = (2.0 * y[0].max(0.0)).sqrt();
         let e = target - amplitude;

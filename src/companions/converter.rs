@@ -24,8 +24,8 @@
 //! frequency) and holds the voltage at rated above it (field weakening).
 
 use super::{
-    padded, quantity as q, state_info as s, CState, Dynamics, Equations, Interface, Quantity, StateInfo, Values, D,
-    MAX_INPUTS, MAX_PARAMS, MAX_STATES,
+    padded, quantity as q, state_info as s, At, CState, Dynamics, Equations, Interface, Quantity, StateInfo, Values,
+    MAX_PARAMS,
 };
 
 pub struct Converter;
@@ -94,7 +94,8 @@ impl Dynamics for Converter {
         &INTERFACE
     }
 
-    fn equations(&self, p: &[f64; MAX_PARAMS], _t: D, u: &[D; MAX_INPUTS], y: &[D; MAX_STATES]) -> Equations {
+    fn equations<const N: usize>(&self, p: &[f64; MAX_PARAMS], x: &At<N>) -> Equations<N> {
+        let (u, y) = (&x.u, &x.y);
         let [kp, ki, t_f, ramp, omega_min, omega_max, omega_nom, ..] = *p;
         let (setpoint, speed, omega0, z) = (u[0], u[1], y[0], y[1]);
         let e = setpoint - speed;

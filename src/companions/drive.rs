@@ -15,8 +15,7 @@
 //! needs no time event.
 
 use super::{
-    padded, quantity as q, state_info as s, Dynamics, Equations, Interface, Quantity, StateInfo, Values, D, MAX_INPUTS,
-    MAX_PARAMS, MAX_STATES,
+    padded, quantity as q, state_info as s, At, Dynamics, Equations, Interface, Quantity, StateInfo, Values, MAX_PARAMS,
 };
 use crate::model::{motor, Params};
 use std::sync::LazyLock;
@@ -117,7 +116,8 @@ impl Dynamics for Drive {
         &INTERFACE
     }
 
-    fn equations(&self, p: &[f64; MAX_PARAMS], t: D, u: &[D; MAX_INPUTS], y: &[D; MAX_STATES]) -> Equations {
+    fn equations<const N: usize>(&self, p: &[f64; MAX_PARAMS], x: &At<N>) -> Equations<N> {
+        let (t, u, y) = (x.t, &x.u, &x.y);
         let (params, supply) = (Self::params(p), motor::Supply { omega0: u[1], u_supply: u[2] });
         let flux = motor::flux_derivative(&params, &supply, u[0], y[0], y[1]);
         let torque = motor::torque(&params, &supply, y[1]);

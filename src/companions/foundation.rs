@@ -11,8 +11,8 @@
 //! with k = k_soil, and rocking_arm2 = L^2/12 for springs spread evenly under a base of length L.
 
 use super::{
-    padded, quantity as q, CState, Dynamics, Equations, Interface, Quantity, StateInfo, Values, D, MAX_INPUTS,
-    MAX_PARAMS, MAX_STATES,
+    padded, quantity as q, At, CState, Dual, Dynamics, Equations, Interface, Quantity, StateInfo, Values, MAX_PARAMS,
+    MAX_STATES,
 };
 
 pub struct Foundation;
@@ -95,8 +95,10 @@ impl Dynamics for Foundation {
         &INTERFACE
     }
 
-    fn equations(&self, p: &[f64; MAX_PARAMS], _t: D, u: &[D; MAX_INPUTS], y: &[D; MAX_STATES]) -> Equations {
-        let (mut f, mut energy, mut power) = ([D::constant(0.0); MAX_STATES], D::constant(0.0), D::constant(0.0));
+    fn equations<const N: usize>(&self, p: &[f64; MAX_PARAMS], x: &At<N>) -> Equations<N> {
+        let (u, y) = (&x.u, &x.y);
+        let (mut f, mut energy, mut power) =
+            ([Dual::constant(0.0); MAX_STATES], Dual::constant(0.0), Dual::constant(0.0));
         for (i, (inertia, stiffness, damping)) in axes(p).into_iter().enumerate() {
             let (q, rate) = (y[i], y[3 + i]);
             f[i] = rate;

@@ -19,7 +19,7 @@ use crate::contract::variables::{
 };
 pub use crate::contract::variables::{quantity, Quantity};
 use crate::contract::{Linear, Model, Seeds, StepFailure, StepperWork};
-use crate::math::Dual;
+pub use crate::math::Dual;
 use crate::solver::{tableau, FullLu, Goal, OdeSystem, Rosenbrock, Stepper, Tolerances};
 use nalgebra::{SMatrix, SVector};
 use std::sync::OnceLock;
@@ -34,15 +34,17 @@ pub const MAX_OUTPUTS: usize = 4;
 
 pub type CState = SVector<f64, MAX_STATES>;
 
-/// The numbers a companion's equations compute with: each value with its partial derivatives
-/// by the states (the first [`MAX_STATES`]), the inputs (the next [`MAX_INPUTS`]) and time.
-pub type D = Dual<{ MAX_STATES + MAX_INPUTS + 1 }>;
+/// The numbers a companion's equations are differentiated in: each value with its partial
+/// derivatives by the states (the first [`MAX_STATES`]), the inputs (the next [`MAX_INPUTS`])
+/// and time. Plain values are `Dual<0>`: the same operations with no partials to carry.
+pub type D = Dual<PARTIALS>;
 pub const TIME: usize = MAX_STATES + MAX_INPUTS;
+pub const PARTIALS: usize = TIME + 1;
 
 /// The first `K` values of a list of `M`, the rest constant zeros (a model's states and outputs
 /// in the room of the largest).
-pub fn padded<const K: usize, const M: usize>(values: [D; K]) -> [D; M] {
-    std::array::from_fn(|i| values.get(i).copied().unwrap_or(D::constant(0.0)))
+pub fn padded<const N: usize, const K: usize, const M: usize>(values: [Dual<N>; K]) -> [Dual<N>; M] {
+    std::array::from_fn(|i| values.get(i).copied().unwrap_or(Dual::constant(0.0)))
 }
 
 /// Default relative tolerance of a companion's stepper: tighter than the table's 1e-6, since a
@@ -57,11 +59,11 @@ pub const DEFAULT_TOLERANCE: f64 = 1e-8;
 /// switching on and off at every step, and an adaptive stepper then takes ever shorter steps
 /// (a sliding mode); the band makes the integral's rate continuous, the sliding a smooth
 /// equilibrium just past the limit.
-pub fn windup_share(excess: D, band: f64) -> D {
+pub fn windup_share<const N: usize>(excess: Dual<N>, band: f64) -> Dual<N> {
     if excess.value <= 0.0 {
-        D::constant(0.0)
+        Dual::constant(0.0)
     } else if excess.value >= band {
-        D::constant(1.0)
+        Dual::constant(1.0)
     } else {
         excess / band
     }
@@ -102,15 +104,45 @@ pub struct Interface {
     pub parameters: &'static [Quantity],
 }
 
-/// A companion's equations. Everything is given by position in the model's lists.
-pub trait Dynamics: Sync {
+/// State derivatives and outputs, in dual numbers with `N` partials.
+pub type Equations<const N: usize> = ([Dual<N>; MAX_STATES], [Dual<N>; MAX_OUTPUTS]);
+
+/// Where a companion's equations are evaluated: time, inputs and states, in dual numbers with
+/// `N` partials.
+pub struct At<const N: usize> {
+    pub t: Dual<N>,
+    pub u: [Dual<N>; MAX_INPUTS],
+    pub y: [Dual<N>; MAX_STATES],
+}
+
+/// [`Dynamics::equations`] in the two number types a `dyn` model is evaluated in.
+pub trait Evaluate {
+    fn plain(&self, p: &[f64; MAX_PARAMS], x: &At<0>) -> Equations<0>;
+    fn differentiated(&self, p: &[f64; MAX_PARAMS], x: &At<PARTIALS>) -> Equations<PARTIALS>;
+}
+
+impl<M: Dynamics> Evaluate for M {
+    fn plain(&self, p: &[f64; MAX_PARAMS], x: &At<0>) -> Equations<0> {
+        self.equations(p, x)
+    }
+    fn differentiated(&self, p: &[f64; MAX_PARAMS], x: &At<PARTIALS>) -> Equations<PARTIALS> {
+        self.equations(p, x)
+    }
+}
+
+/// A companion model. Everything is given by position in the model's lists.
+pub trait Dynamics: Evaluate + Sync {
     /// Its names and lists.
     fn interface(&self) -> &'static Interface;
     /// dy/dt (entries past the model's states zero) and the computed outputs (in the order of
-    /// [`Interface::outputs`]) at time `t`, states `y` and inputs `u`, with the parameters `p`.
-    /// Written once in dual numbers, it gives the values and, exactly, their partial derivatives:
-    /// the stepper's Jacobian, the directional and the output derivatives ([`Point`]).
-    fn equations(&self, p: &[f64; MAX_PARAMS], t: D, u: &[D; MAX_INPUTS], y: &[D; MAX_STATES]) -> Equations;
+    /// [`Interface::outputs`]) at `x`, with the parameters `p`, written once over dual numbers
+    /// with any number `N` of partials: plain values with `N` = 0 (the stepper's f, GetReal,
+    /// GetDerivatives), and, exactly, their partial derivatives with [`D`] (the stepper's
+    /// Jacobian, the directional and the output derivatives: [`Point`]). A `dyn` model is
+    /// evaluated through [`Evaluate`].
+    fn equations<const N: usize>(&self, p: &[f64; MAX_PARAMS], x: &At<N>) -> Equations<N>
+    where
+        Self: Sized;
     /// Is this an operating point the model means (parameters and inputs together)? Else why not.
     fn check(&self, v: &Values) -> Result<(), String>;
     /// Points, one in each of the model's smooth regions, where every dependency that exists
@@ -263,27 +295,28 @@ pub fn tolerances(model: &dyn Dynamics, tol: f64) -> Tolerances<MAX_STATES> {
     Tolerances { rtol, atol }
 }
 
-/// State derivatives and outputs, in dual numbers.
-pub type Equations = ([D; MAX_STATES], [D; MAX_OUTPUTS]);
-
 /// A companion's state derivatives and outputs at a point, with their partials.
-pub struct Point(pub Equations);
+pub struct Point(pub Equations<PARTIALS>);
 
 impl dyn Dynamics + '_ {
+    /// The state derivatives and outputs at time `t`, values `v` and states `y`.
+    pub fn values(&self, t: f64, v: &Values, y: &CState) -> (CState, [f64; MAX_OUTPUTS]) {
+        let x = At { t: t.into(), u: v.u.map(Dual::from), y: std::array::from_fn(|i| y[i].into()) };
+        let (f, out) = self.plain(&v.p, &x);
+        (CState::from_fn(|i, _| f[i].value), out.map(|o| o.value))
+    }
+
     /// The equations at time `t`, values `v` and states `y`, differentiated by all of them.
     pub fn at(&self, t: f64, v: &Values, y: &CState) -> Point {
-        let y = std::array::from_fn(|i| D::variable(y[i], i));
         let u = std::array::from_fn(|k| D::variable(v.u[k], MAX_STATES + k));
-        Point(self.equations(&v.p, D::variable(t, TIME), &u, &y))
+        let x = At { t: D::variable(t, TIME), u, y: std::array::from_fn(|i| D::variable(y[i], i)) };
+        Point(self.differentiated(&v.p, &x))
     }
 }
 
 impl Point {
     pub fn derivatives(&self) -> CState {
         CState::from_fn(|i, _| self.0 .0[i].value)
-    }
-    pub fn outputs(&self) -> [f64; MAX_OUTPUTS] {
-        self.0 .1.map(|o| o.value)
     }
     /// d(dy/dt)/dy, and d(dy/dt)/dt.
     pub fn jacobian(&self) -> (SMatrix<f64, MAX_STATES, MAX_STATES>, CState) {
@@ -308,7 +341,7 @@ impl OdeSystem<MAX_STATES> for Held<'_> {
     type Factorisation = FullLu<MAX_STATES>;
 
     fn rhs(&self, t: f64, y: &CState) -> CState {
-        self.model.at(t, &self.values, y).derivatives()
+        self.model.values(t, &self.values, y).0
     }
 
     fn jacobian(&self, t: f64, y: &CState, _f: &CState) -> (SMatrix<f64, MAX_STATES, MAX_STATES>, CState) {
@@ -413,8 +446,9 @@ impl Model for Companion {
     }
 
     fn evaluate(&self) -> Evaluation {
-        let point = self.point();
-        Evaluation { derivatives: point.derivatives(), outputs: point.outputs() }
+        let (derivatives, outputs) =
+            self.dynamics().values(self.integrator.stepping.t, &self.values, &self.integrator.stepping.y);
+        Evaluation { derivatives, outputs }
     }
     fn computed(&self, binding: Binding, e: &Evaluation) -> Option<f64> {
         match binding {
