@@ -95,9 +95,8 @@ impl Dynamics for Converter {
     }
 
     fn equations<const N: usize>(&self, p: &[f64; MAX_PARAMS], x: &At<N>) -> Equations<N> {
-        let (u, y) = (&x.u, &x.y);
         let [kp, ki, t_f, ramp, omega_min, omega_max, omega_nom, ..] = *p;
-        let (setpoint, speed, omega0, z) = (u[0], u[1], y[0], y[1]);
+        let (setpoint, speed, omega0, z) = (x.u[0], x.u[1], x.y[0], x.y[1]);
         let e = setpoint - speed;
         let c = setpoint + kp * e + ki * z;
         let r = c.clamp(omega_min, omega_max);

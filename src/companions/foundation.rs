@@ -96,13 +96,12 @@ impl Dynamics for Foundation {
     }
 
     fn equations<const N: usize>(&self, p: &[f64; MAX_PARAMS], x: &At<N>) -> Equations<N> {
-        let (u, y) = (&x.u, &x.y);
-        let (mut f, mut energy, mut power) =
-            ([Dual::constant(0.0); MAX_STATES], Dual::constant(0.0), Dual::constant(0.0));
+        let zero = Dual::constant(0.0);
+        let (mut f, mut energy, mut power) = ([zero; MAX_STATES], zero, zero);
         for (i, (inertia, stiffness, damping)) in axes(p).into_iter().enumerate() {
-            let (q, rate) = (y[i], y[3 + i]);
+            let (q, rate) = (x.y[i], x.y[3 + i]);
             f[i] = rate;
-            f[3 + i] = (u[i] - stiffness * q - damping * rate) / inertia;
+            f[3 + i] = (x.u[i] - stiffness * q - damping * rate) / inertia;
             energy = energy + (0.5 * inertia * rate * rate + 0.5 * stiffness * q * q);
             power = power + damping * rate * rate;
         }

@@ -115,18 +115,24 @@ pub struct At<const N: usize> {
     pub y: [Dual<N>; MAX_STATES],
 }
 
-/// [`Dynamics::equations`] in the two number types a `dyn` model is evaluated in.
+/// [`Dynamics::equations`] of a `dyn` model at time `t`, values `v` and states `y`.
 pub trait Evaluate {
-    fn plain(&self, p: &[f64; MAX_PARAMS], x: &At<0>) -> Equations<0>;
-    fn differentiated(&self, p: &[f64; MAX_PARAMS], x: &At<PARTIALS>) -> Equations<PARTIALS>;
+    /// The state derivatives and outputs.
+    fn values(&self, t: f64, v: &Values, y: &CState) -> (CState, [f64; MAX_OUTPUTS]);
+    /// The same, differentiated by the states, the inputs and time.
+    fn at(&self, t: f64, v: &Values, y: &CState) -> Point;
 }
 
 impl<M: Dynamics> Evaluate for M {
-    fn plain(&self, p: &[f64; MAX_PARAMS], x: &At<0>) -> Equations<0> {
-        self.equations(p, x)
+    fn values(&self, t: f64, v: &Values, y: &CState) -> (CState, [f64; MAX_OUTPUTS]) {
+        let x: At<0> = At { t: t.into(), u: v.u.map(Dual::from), y: std::array::from_fn(|i| y[i].into()) };
+        let (f, out) = self.equations(&v.p, &x);
+        (CState::from_fn(|i, _| f[i].value), out.map(|o| o.value))
     }
-    fn differentiated(&self, p: &[f64; MAX_PARAMS], x: &At<PARTIALS>) -> Equations<PARTIALS> {
-        self.equations(p, x)
+    fn at(&self, t: f64, v: &Values, y: &CState) -> Point {
+        let u = std::array::from_fn(|k| D::variable(v.u[k], MAX_STATES + k));
+        let x = At { t: D::variable(t, TIME), u, y: std::array::from_fn(|i| D::variable(y[i], i)) };
+        Point(self.equations(&v.p, &x))
     }
 }
 
@@ -298,34 +304,21 @@ pub fn tolerances(model: &dyn Dynamics, tol: f64) -> Tolerances<MAX_STATES> {
 /// A companion's state derivatives and outputs at a point, with their partials.
 pub struct Point(pub Equations<PARTIALS>);
 
-impl dyn Dynamics + '_ {
-    /// The state derivatives and outputs at time `t`, values `v` and states `y`.
-    pub fn values(&self, t: f64, v: &Values, y: &CState) -> (CState, [f64; MAX_OUTPUTS]) {
-        let x = At { t: t.into(), u: v.u.map(Dual::from), y: std::array::from_fn(|i| y[i].into()) };
-        let (f, out) = self.plain(&v.p, &x);
-        (CState::from_fn(|i, _| f[i].value), out.map(|o| o.value))
-    }
-
-    /// The equations at time `t`, values `v` and states `y`, differentiated by all of them.
-    pub fn at(&self, t: f64, v: &Values, y: &CState) -> Point {
-        let u = std::array::from_fn(|k| D::variable(v.u[k], MAX_STATES + k));
-        let x = At { t: D::variable(t, TIME), u, y: std::array::from_fn(|i| D::variable(y[i], i)) };
-        Point(self.differentiated(&v.p, &x))
-    }
-}
-
 impl Point {
-    pub fn derivatives(&self) -> CState {
-        CState::from_fn(|i, _| self.0 .0[i].value)
-    }
     /// d(dy/dt)/dy, and d(dy/dt)/dt.
     pub fn jacobian(&self) -> (SMatrix<f64, MAX_STATES, MAX_STATES>, CState) {
         let f = &self.0 .0;
         (SMatrix::from_fn(|i, j| f[i].partials[j]), CState::from_fn(|i, _| f[i].partials[TIME]))
     }
-    /// The change of every derivative and output along a change `seed` of the states, the
-    /// inputs and time (in the order of [`D`]'s partials).
-    fn along(&self, seed: &[f64; TIME + 1]) -> Evaluation {
+    /// The change of every derivative and output along a change of the states `dy`, the
+    /// inputs `du` and time `dt` (entries past the model's own states and inputs meet zero
+    /// partials).
+    fn along(&self, dy: &[f64], du: &[f64], dt: f64) -> Evaluation {
+        let seed: [f64; PARTIALS] = std::array::from_fn(|j| match j {
+            j if j < MAX_STATES => dy[j],
+            TIME => dt,
+            j => du[j - MAX_STATES],
+        });
         let dot = |d: &D| d.partials.iter().zip(seed).map(|(p, s)| p * s).sum();
         Evaluation { derivatives: CState::from_fn(|i, _| dot(&self.0 .0[i])), outputs: self.0 .1.map(|o| dot(&o)) }
     }
@@ -520,13 +513,7 @@ impl Model for Companion {
     }
 
     fn directional(&self, seeds: &Seeds) -> Evaluation {
-        // Seeds past the model's own states and inputs are zero: they meet zero partials.
-        let seed = std::array::from_fn(|j| match j {
-            j if j < MAX_STATES => seeds.states[j],
-            j if j < TIME => seeds.inputs[j - MAX_STATES],
-            _ => 0.0,
-        });
-        self.point().along(&seed)
+        self.point().along(&seeds.states, &seeds.inputs, 0.0)
     }
 
     fn with_parameter(&self, binding: Binding, value: f64) -> Self {
@@ -540,16 +527,7 @@ impl Model for Companion {
     fn rates(&self) -> Evaluation {
         // Inputs held over the step (canInterpolateInputs = false): d/dt g(t, y) = g_y f + g_t.
         let point = self.point();
-        let f = point.derivatives();
-        point.along(&std::array::from_fn(|j| {
-            if j < MAX_STATES {
-                f[j]
-            } else if j == TIME {
-                1.0
-            } else {
-                0.0
-            }
-        }))
+        point.along(&point.0 .0.map(|f| f.value), &[0.0; MAX_INPUTS], 1.0)
     }
 }
 
