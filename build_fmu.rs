@@ -79,15 +79,16 @@ fn parse_args(root: &Path) -> Result<Options, String> {
             }
             "--skip-main-job" => opts.skip_main_job = true,
             "--platforms" => {
-                let list =
-                    args.next().ok_or("--platforms needs a list (all, or linux64,win64,darwin64,aarch64-linux)")?;
+                let list = args
+                    .next()
+                    .ok_or("--platforms needs a list (all, or linux64,win64,darwin64,aarch64-linux,wasm32)")?;
                 let mut chosen = vec![];
                 for name in list.split(',').map(str::trim) {
                     if name == "all" {
                         chosen.extend(platforms::ALL);
                     } else {
                         chosen.push(Platform::parse(name).ok_or_else(|| {
-                            format!("--platforms: unknown platform {name} (known: all, linux64, win64, darwin64, aarch64-linux)")
+                            format!("--platforms: unknown platform {name} (known: all, linux64, win64, darwin64, aarch64-linux, wasm32)")
                         })?);
                     }
                 }
@@ -205,6 +206,9 @@ const REF_README: &str = include_str!("build_fmu/pages/ref_readme.md");
 /// The layered standard's manifest of the reference result.
 const MANIFEST: &str = include_str!("build_fmu/pages/fmi-ls-manifest.xml");
 
+/// fmi-ls-wasm's manifest, for the FMI 3.0 archives that carry the component.
+const WASM_MANIFEST: &str = include_str!("build_fmu/pages/fmi-ls-wasm-manifest.xml");
+
 fn write_zip(out: &Path, entries: &[(String, &[u8])]) -> Result<(), String> {
     use zip::write::SimpleFileOptions;
     if let Some(dir) = out.parent() {
@@ -298,6 +302,15 @@ fn run() -> Result<(), String> {
             let bins = named(files, fid);
             let mut entries: Vec<(String, &[u8])> = vec![("modelDescription.xml".into(), xml.as_bytes())];
             entries.extend(bins.iter().map(|(name, bytes)| (name.clone(), bytes.as_slice())));
+            if fmi3 && chosen.contains(&Platform::Wasm) {
+                // The draft names its manifest manifest.xml; FMI 3.0's layered standards use
+                // fmi-ls-manifest.xml (as this archive's fmi-ls-ref folder does). Both, the same text, until
+                // the draft settles.
+                for name in ["manifest.xml", "fmi-ls-manifest.xml"] {
+                    let path = platforms::WASM_MANIFEST_PATH.replace("manifest.xml", name);
+                    entries.push((path, WASM_MANIFEST.as_bytes()));
+                }
+            }
             entries.push(("documentation/index.html".into(), page.as_bytes()));
             let path = match fmu {
                 Fmu::Table if fmi3 => fmi3_path(&opts.out),

@@ -114,6 +114,21 @@ impl Live {
     }
 }
 
+/// The number of continuous states of the live instance behind `c` (0 for any other pointer),
+/// for a boundary that sizes Model Exchange's vectors itself (the WebAssembly one: WIT's lists
+/// carry their lengths).
+#[cfg(target_arch = "wasm32")]
+pub fn states_of(c: Handle) -> usize {
+    if !is_live(c) {
+        return 0;
+    }
+    // SAFETY: `c` is in the registry, so it is a live `Box<Live>`; read only.
+    match unsafe { &*(c as *const Live) } {
+        Live::Table(i) => i.n_states(),
+        Live::Companion(i) => i.n_states(),
+    }
+}
+
 /// A standard's rules where the standards differ on a call that did not succeed: the status of
 /// a rejected value, and what a failed step answers and leaves behind (its message may grow by
 /// what the standard tells the importer to do next).
@@ -447,7 +462,7 @@ macro_rules! fmu_state_functions {
      $get:ident, $set:ident, $free:ident, $size:ident, $serialize:ident, $deserialize:ident) => {
         /// # Safety
         /// `state` points to an FMU-state slot.
-        #[no_mangle]
+        #[cfg_attr(not(target_arch = "wasm32"), no_mangle)]
         pub unsafe extern "C" fn $get(c: $instance, state: *mut $state) -> $status {
             let args = format_args!(concat!($word, " slot = {:?}"), state);
             with_instance!(c, stringify!($get), masks::FMU_STATE, args, |inst| {
@@ -458,7 +473,7 @@ macro_rules! fmu_state_functions {
 
         /// # Safety
         /// `state` is any value; it is looked up, never dereferenced.
-        #[no_mangle]
+        #[cfg_attr(not(target_arch = "wasm32"), no_mangle)]
         pub unsafe extern "C" fn $set(c: $instance, state: $state) -> $status {
             let args = format_args!(concat!($word, " = {:?}"), state);
             with_instance!(c, stringify!($set), masks::FMU_STATE, args, |inst| {
@@ -468,7 +483,7 @@ macro_rules! fmu_state_functions {
 
         /// # Safety
         /// `state` points to an FMU-state slot.
-        #[no_mangle]
+        #[cfg_attr(not(target_arch = "wasm32"), no_mangle)]
         pub unsafe extern "C" fn $free(c: $instance, state: *mut $state) -> $status {
             let args = format_args!(concat!($word, " slot = {:?}"), state);
             with_instance!(c, stringify!($free), masks::FMU_STATE, args, |inst| {
@@ -479,7 +494,7 @@ macro_rules! fmu_state_functions {
 
         /// # Safety
         /// `size` points to a writable size; `state` as for the set function.
-        #[no_mangle]
+        #[cfg_attr(not(target_arch = "wasm32"), no_mangle)]
         pub unsafe extern "C" fn $size(c: $instance, state: $state, size: *mut usize) -> $status {
             let args = format_args!(concat!($word, " = {:?}"), state);
             with_instance!(c, stringify!($size), masks::FMU_STATE, args, |inst| {
@@ -490,7 +505,7 @@ macro_rules! fmu_state_functions {
 
         /// # Safety
         /// `bytes` points to `size` writable bytes; `state` as for the set function.
-        #[no_mangle]
+        #[cfg_attr(not(target_arch = "wasm32"), no_mangle)]
         pub unsafe extern "C" fn $serialize(c: $instance, state: $state, bytes: *mut $byte, size: usize) -> $status {
             let args = format_args!(concat!($word, " = {:?}, size = {}"), state, size);
             with_instance!(c, stringify!($serialize), masks::FMU_STATE, args, |inst| {
@@ -501,7 +516,7 @@ macro_rules! fmu_state_functions {
 
         /// # Safety
         /// `bytes` points to `size` bytes; `state` points to a state slot.
-        #[no_mangle]
+        #[cfg_attr(not(target_arch = "wasm32"), no_mangle)]
         pub unsafe extern "C" fn $deserialize(
             c: $instance,
             bytes: *const $byte,

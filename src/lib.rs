@@ -10,7 +10,9 @@
 //!   translations onto the instance) and its rules where the standards differ (a `Dialect` of
 //!   names, a `Standard` for refusals and failed steps). `boundary` (private) holds what both
 //!   share: the registry of live instances, the one guarded entry, FMU-state handles. All of the
-//!   crate's `unsafe` is in these three.
+//!   crate's `unsafe` is in these three and in `wasm` (private; only in the wasm32 build): the
+//!   WebAssembly component of the draft layered standard fmi-ls-wasm, a WIT boundary that
+//!   translates each WIT method into the FMI 3.0 C function of the same name, so it adds no rule.
 //! - [`instance`]: one generic instance for every model: call sequence, logger, values and their
 //!   checks, the guard against non-finite results, steps, Model Exchange, derivatives, FMU
 //!   states and their bytes. It knows no FMI version.
@@ -30,6 +32,10 @@
 //! and examples include what they need from there. The shipped library is the FMU and nothing
 //! else.
 
+// The wasm build compiles the C functions without exporting them (src/wasm calls them), and
+// without `no_mangle` rustc asks their FMI names to be snake case.
+#![cfg_attr(target_arch = "wasm32", allow(non_snake_case))]
+
 mod boundary;
 pub mod companions;
 pub mod contract;
@@ -41,3 +47,5 @@ pub mod model;
 pub mod simulation;
 pub mod solver;
 pub mod table;
+#[cfg(target_arch = "wasm32")]
+mod wasm;

@@ -145,7 +145,9 @@ FMI3_FOLDERS = {"x86_64-linux": "linux64", "aarch64-linux": "aarch64-linux", "x8
 
 
 def test_the_fmi3_archive_carries_the_five_platform_tuples(binaries_fmi3, binaries):
-    assert sorted(binaries_fmi3) == sorted(FMI3_FOLDERS)
+    # Beside them the WebAssembly component's folder of the draft fmi-ls-wasm (section "Platform
+    # Directory": binaries/wasm32-wasip2/), which test_wasm.py checks.
+    assert sorted(binaries_fmi3) == sorted([*FMI3_FOLDERS, "wasm32-wasip2"])
     # One library for both standards: Linux and Windows carry the very same file in both archives.
     for folder in ("x86_64-linux", "x86_64-windows"):
         fmi2 = binaries[FMI3_FOLDERS[folder]]

@@ -60,12 +60,12 @@ pub mod masks {
 
 // ---- inquiry ------------------------------------------------------------------------------
 
-#[no_mangle]
+#[cfg_attr(not(target_arch = "wasm32"), no_mangle)]
 pub extern "C" fn fmi2GetTypesPlatform() -> *const c_char {
     c"default".as_ptr()
 }
 
-#[no_mangle]
+#[cfg_attr(not(target_arch = "wasm32"), no_mangle)]
 pub extern "C" fn fmi2GetVersion() -> *const c_char {
     c"2.0".as_ptr()
 }
@@ -74,7 +74,7 @@ pub extern "C" fn fmi2GetVersion() -> *const c_char {
 
 /// # Safety
 /// Pointers as the FMI 2.0 standard defines them.
-#[no_mangle]
+#[cfg_attr(not(target_arch = "wasm32"), no_mangle)]
 pub unsafe extern "C" fn fmi2Instantiate(
     instance_name: Fmi2String,
     fmu_type: c_int,
@@ -121,7 +121,7 @@ fn log_sink(callbacks: &Fmi2CallbackFunctions, instance_name: &str) -> Option<Lo
     }))
 }
 
-#[no_mangle]
+#[cfg_attr(not(target_arch = "wasm32"), no_mangle)]
 pub extern "C" fn fmi2FreeInstance(c: Fmi2Component) {
     boundary::free(c, "fmi2FreeInstance");
 }
@@ -130,7 +130,7 @@ pub extern "C" fn fmi2FreeInstance(c: Fmi2Component) {
 
 /// # Safety
 /// `categories` points to `n_categories` strings when not null.
-#[no_mangle]
+#[cfg_attr(not(target_arch = "wasm32"), no_mangle)]
 pub unsafe extern "C" fn fmi2SetDebugLogging(
     c: Fmi2Component,
     logging_on: Fmi2Boolean,
@@ -145,7 +145,7 @@ pub unsafe extern "C" fn fmi2SetDebugLogging(
     })
 }
 
-#[no_mangle]
+#[cfg_attr(not(target_arch = "wasm32"), no_mangle)]
 pub extern "C" fn fmi2SetupExperiment(
     c: Fmi2Component,
     tolerance_defined: Fmi2Boolean,
@@ -167,26 +167,26 @@ pub extern "C" fn fmi2SetupExperiment(
     })
 }
 
-#[no_mangle]
+#[cfg_attr(not(target_arch = "wasm32"), no_mangle)]
 pub extern "C" fn fmi2EnterInitializationMode(c: Fmi2Component) -> Fmi2Status {
     with_instance!(c, "fmi2EnterInitializationMode", masks::ENTER_INITIALIZATION_MODE, format_args!(""), |inst| {
         inst.enter_initialization_mode()
     })
 }
 
-#[no_mangle]
+#[cfg_attr(not(target_arch = "wasm32"), no_mangle)]
 pub extern "C" fn fmi2ExitInitializationMode(c: Fmi2Component) -> Fmi2Status {
     with_instance!(c, "fmi2ExitInitializationMode", masks::EXIT_INITIALIZATION_MODE, format_args!(""), |inst| {
         inst.exit_initialization_mode()
     })
 }
 
-#[no_mangle]
+#[cfg_attr(not(target_arch = "wasm32"), no_mangle)]
 pub extern "C" fn fmi2Terminate(c: Fmi2Component) -> Fmi2Status {
     with_instance!(c, "fmi2Terminate", masks::TERMINATE, format_args!(""), |inst| inst.terminate())
 }
 
-#[no_mangle]
+#[cfg_attr(not(target_arch = "wasm32"), no_mangle)]
 pub extern "C" fn fmi2Reset(c: Fmi2Component) -> Fmi2Status {
     with_instance!(c, "fmi2Reset", masks::RESET, format_args!(""), |inst| inst.reset())
 }
@@ -197,7 +197,7 @@ macro_rules! getter {
     ($fname:ident, $ty:ty, $method:ident) => {
         /// # Safety
         /// `vr` and `value` point to `nvr` elements when not null.
-        #[no_mangle]
+        #[cfg_attr(not(target_arch = "wasm32"), no_mangle)]
         pub unsafe extern "C" fn $fname(
             c: Fmi2Component,
             vr: *const Fmi2ValueReference,
@@ -219,7 +219,7 @@ macro_rules! setter {
     ($fname:ident, $ty:ty, $mask:expr, $method:ident) => {
         /// # Safety
         /// `vr` and `value` point to `nvr` elements when not null.
-        #[no_mangle]
+        #[cfg_attr(not(target_arch = "wasm32"), no_mangle)]
         pub unsafe extern "C" fn $fname(
             c: Fmi2Component,
             vr: *const Fmi2ValueReference,
@@ -254,7 +254,7 @@ macro_rules! no_strings {
     ($fname:ident, $ptr:ty, $mask:ident, $slice:ident) => {
         /// # Safety
         /// `vr` and `value` point to `nvr` elements when not null.
-        #[no_mangle]
+        #[cfg_attr(not(target_arch = "wasm32"), no_mangle)]
         pub unsafe extern "C" fn $fname(
             c: Fmi2Component,
             vr: *const Fmi2ValueReference,
@@ -282,7 +282,7 @@ boundary::fmu_state_functions!(Fmi2Component, Fmi2FmuState, Fmi2Byte, Fmi2Status
 
 /// # Safety
 /// Each array points to as many elements as its count says.
-#[no_mangle]
+#[cfg_attr(not(target_arch = "wasm32"), no_mangle)]
 pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
     c: Fmi2Component,
     unknown: *const Fmi2ValueReference,
@@ -321,7 +321,7 @@ pub struct Fmi2EventInfo {
     pub next_event_time: Fmi2Real,
 }
 
-#[no_mangle]
+#[cfg_attr(not(target_arch = "wasm32"), no_mangle)]
 pub extern "C" fn fmi2EnterEventMode(c: Fmi2Component) -> Fmi2Status {
     with_instance!(c, "fmi2EnterEventMode", masks::ENTER_EVENT_MODE, format_args!(""), |inst| {
         inst.now.state = states::EVENT_MODE;
@@ -333,7 +333,7 @@ pub extern "C" fn fmi2EnterEventMode(c: Fmi2Component) -> Fmi2Status {
 ///
 /// # Safety
 /// `info` points to a writable fmi2EventInfo.
-#[no_mangle]
+#[cfg_attr(not(target_arch = "wasm32"), no_mangle)]
 pub unsafe extern "C" fn fmi2NewDiscreteStates(c: Fmi2Component, info: *mut Fmi2EventInfo) -> Fmi2Status {
     with_instance!(c, "fmi2NewDiscreteStates", masks::NEW_DISCRETE_STATES, format_args!(""), |_| {
         non_null(info, "fmi2eventInfo")?;
@@ -352,7 +352,7 @@ pub unsafe extern "C" fn fmi2NewDiscreteStates(c: Fmi2Component, info: *mut Fmi2
     })
 }
 
-#[no_mangle]
+#[cfg_attr(not(target_arch = "wasm32"), no_mangle)]
 pub extern "C" fn fmi2EnterContinuousTimeMode(c: Fmi2Component) -> Fmi2Status {
     with_instance!(c, "fmi2EnterContinuousTimeMode", masks::ENTER_CONTINUOUS_TIME_MODE, format_args!(""), |inst| {
         inst.now.state = states::CONTINUOUS_TIME_MODE;
@@ -362,7 +362,7 @@ pub extern "C" fn fmi2EnterContinuousTimeMode(c: Fmi2Component) -> Fmi2Status {
 
 /// # Safety
 /// `enter_event_mode` and `terminate_simulation` point to writable booleans.
-#[no_mangle]
+#[cfg_attr(not(target_arch = "wasm32"), no_mangle)]
 pub unsafe extern "C" fn fmi2CompletedIntegratorStep(
     c: Fmi2Component,
     _no_set_fmu_state_prior: Fmi2Boolean,
@@ -383,7 +383,7 @@ pub unsafe extern "C" fn fmi2CompletedIntegratorStep(
     })
 }
 
-#[no_mangle]
+#[cfg_attr(not(target_arch = "wasm32"), no_mangle)]
 pub extern "C" fn fmi2SetTime(c: Fmi2Component, time: Fmi2Real) -> Fmi2Status {
     with_instance_checked_first!(c, "fmi2SetTime", masks::SET_TIME, format_args!("time = {time}"), |inst| {
         inst.set_time(time)
@@ -408,7 +408,7 @@ macro_rules! state_vector {
     (@ $fname:ident, $mask:ident, $ptr:ty, $slice:ident, $arg:literal, $method:ident, $input:literal) => {
         /// # Safety
         /// The array points to `nx` elements.
-        #[no_mangle]
+        #[cfg_attr(not(target_arch = "wasm32"), no_mangle)]
         pub unsafe extern "C" fn $fname(c: Fmi2Component, x: $ptr, nx: usize) -> Fmi2Status {
             let args = format_args!("nx = {nx}, {} = {}", $arg, handed_in($input, x as *const Fmi2Real, nx));
             with_instance_checked_first!(c, stringify!($fname), masks::$mask, args, |inst| {
@@ -431,7 +431,7 @@ state_vector!(out fmi2GetNominalsOfContinuousStates, GET_NOMINALS, "x_nominal", 
 ///
 /// # Safety
 /// `indicators` points to `ni` elements.
-#[no_mangle]
+#[cfg_attr(not(target_arch = "wasm32"), no_mangle)]
 pub unsafe extern "C" fn fmi2GetEventIndicators(c: Fmi2Component, indicators: *mut Fmi2Real, ni: usize) -> Fmi2Status {
     with_instance!(c, "fmi2GetEventIndicators", masks::GET_EVENT_INDICATORS, format_args!("ni = {ni}"), |_| {
         let _ = indicators;
@@ -449,7 +449,7 @@ pub unsafe extern "C" fn fmi2GetEventIndicators(c: Fmi2Component, indicators: *m
 ///
 /// # Safety
 /// `vr`, `order` and `value` point to `nvr` elements when not null.
-#[no_mangle]
+#[cfg_attr(not(target_arch = "wasm32"), no_mangle)]
 pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
     c: Fmi2Component,
     vr: *const Fmi2ValueReference,
@@ -474,7 +474,7 @@ pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
 
 /// # Safety
 /// `vr`, `order` and `value` point to `nvr` elements when not null.
-#[no_mangle]
+#[cfg_attr(not(target_arch = "wasm32"), no_mangle)]
 pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
     c: Fmi2Component,
     vr: *const Fmi2ValueReference,
@@ -493,7 +493,7 @@ pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
     })
 }
 
-#[no_mangle]
+#[cfg_attr(not(target_arch = "wasm32"), no_mangle)]
 pub extern "C" fn fmi2DoStep(
     c: Fmi2Component,
     current_communication_point: Fmi2Real,
@@ -512,7 +512,7 @@ pub extern "C" fn fmi2DoStep(
     })
 }
 
-#[no_mangle]
+#[cfg_attr(not(target_arch = "wasm32"), no_mangle)]
 pub extern "C" fn fmi2CancelStep(c: Fmi2Component) -> Fmi2Status {
     // fmi2DoStep never returns fmi2Pending, so the state mask always refuses this call.
     with_instance!(c, "fmi2CancelStep", masks::CANCEL_STEP, format_args!(""), |_| {
@@ -533,7 +533,7 @@ macro_rules! status_getter {
     ($fname:ident, $ty:ty $(, $kind:ident => |$inst:ident| $value:expr)?) => {
         /// # Safety
         /// `value` points to a writable variable of the type when not null.
-        #[no_mangle]
+        #[cfg_attr(not(target_arch = "wasm32"), no_mangle)]
         pub unsafe extern "C" fn $fname(c: Fmi2Component, kind: c_int, value: *mut $ty) -> Fmi2Status {
             with_instance!(c, stringify!($fname), masks::GET_STATUS, format_args!("s = {kind}"), |_inst| {
                 non_null(value, "value")?;

@@ -87,7 +87,7 @@ fn scalars(n_vr: usize, n_values: usize) -> Answer {
 
 // ---- inquiry, creation and destruction ----------------------------------------------------
 
-#[no_mangle]
+#[cfg_attr(not(target_arch = "wasm32"), no_mangle)]
 pub extern "C" fn fmi3GetVersion() -> *const c_char {
     c"3.0".as_ptr()
 }
@@ -132,7 +132,7 @@ unsafe fn instantiate(function: &str, common: Common, model_exchange: bool, refu
 
 /// # Safety
 /// Pointers as the FMI 3.0 standard defines them.
-#[no_mangle]
+#[cfg_attr(not(target_arch = "wasm32"), no_mangle)]
 pub unsafe extern "C" fn fmi3InstantiateModelExchange(
     instance_name: Fmi3String,
     instantiation_token: Fmi3String,
@@ -149,7 +149,7 @@ pub unsafe extern "C" fn fmi3InstantiateModelExchange(
 
 /// # Safety
 /// Pointers as the FMI 3.0 standard defines them.
-#[no_mangle]
+#[cfg_attr(not(target_arch = "wasm32"), no_mangle)]
 pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
     instance_name: Fmi3String,
     instantiation_token: Fmi3String,
@@ -186,7 +186,7 @@ pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
 ///
 /// # Safety
 /// Pointers as the FMI 3.0 standard defines them.
-#[no_mangle]
+#[cfg_attr(not(target_arch = "wasm32"), no_mangle)]
 pub unsafe extern "C" fn fmi3InstantiateScheduledExecution(
     instance_name: Fmi3String,
     _instantiation_token: Fmi3String,
@@ -216,14 +216,14 @@ pub unsafe extern "C" fn fmi3InstantiateScheduledExecution(
     })
 }
 
-#[no_mangle]
+#[cfg_attr(not(target_arch = "wasm32"), no_mangle)]
 pub extern "C" fn fmi3FreeInstance(instance: Fmi3Instance) {
     boundary::free(instance, "fmi3FreeInstance");
 }
 
 /// # Safety
 /// `categories` points to `n_categories` strings when not null.
-#[no_mangle]
+#[cfg_attr(not(target_arch = "wasm32"), no_mangle)]
 pub unsafe extern "C" fn fmi3SetDebugLogging(
     instance: Fmi3Instance,
     logging_on: Fmi3Boolean,
@@ -242,7 +242,7 @@ pub unsafe extern "C" fn fmi3SetDebugLogging(
 
 /// FMI 3.0 sets the experiment up when entering Initialization Mode (fmi2SetupExperiment is
 /// gone): both are checked before either takes effect.
-#[no_mangle]
+#[cfg_attr(not(target_arch = "wasm32"), no_mangle)]
 pub extern "C" fn fmi3EnterInitializationMode(
     instance: Fmi3Instance,
     tolerance_defined: Fmi3Boolean,
@@ -265,14 +265,14 @@ pub extern "C" fn fmi3EnterInitializationMode(
     })
 }
 
-#[no_mangle]
+#[cfg_attr(not(target_arch = "wasm32"), no_mangle)]
 pub extern "C" fn fmi3ExitInitializationMode(instance: Fmi3Instance) -> Fmi3Status {
     with_instance!(instance, "fmi3ExitInitializationMode", masks::EXIT_INITIALIZATION_MODE, format_args!(""), |inst| {
         inst.exit_initialization_mode()
     })
 }
 
-#[no_mangle]
+#[cfg_attr(not(target_arch = "wasm32"), no_mangle)]
 pub extern "C" fn fmi3EnterEventMode(instance: Fmi3Instance) -> Fmi3Status {
     with_instance!(instance, "fmi3EnterEventMode", masks::ENTER_EVENT_MODE, format_args!(""), |inst| {
         inst.now.state = states::EVENT_MODE;
@@ -280,12 +280,12 @@ pub extern "C" fn fmi3EnterEventMode(instance: Fmi3Instance) -> Fmi3Status {
     })
 }
 
-#[no_mangle]
+#[cfg_attr(not(target_arch = "wasm32"), no_mangle)]
 pub extern "C" fn fmi3Terminate(instance: Fmi3Instance) -> Fmi3Status {
     with_instance!(instance, "fmi3Terminate", masks::TERMINATE, format_args!(""), |inst| inst.terminate())
 }
 
-#[no_mangle]
+#[cfg_attr(not(target_arch = "wasm32"), no_mangle)]
 pub extern "C" fn fmi3Reset(instance: Fmi3Instance) -> Fmi3Status {
     with_instance!(instance, "fmi3Reset", masks::RESET, format_args!(""), |inst| inst.reset())
 }
@@ -297,7 +297,7 @@ macro_rules! getter {
         /// # Safety
         /// `value_references` points to `n_value_references` and `values` to `n_values`
         /// elements when not null.
-        #[no_mangle]
+        #[cfg_attr(not(target_arch = "wasm32"), no_mangle)]
         pub unsafe extern "C" fn $fname(
             instance: Fmi3Instance,
             value_references: *const Fmi3ValueReference,
@@ -325,7 +325,7 @@ macro_rules! setter {
         /// # Safety
         /// `value_references` points to `n_value_references` and `values` to `n_values`
         /// elements when not null.
-        #[no_mangle]
+        #[cfg_attr(not(target_arch = "wasm32"), no_mangle)]
         pub unsafe extern "C" fn $fname(
             instance: Fmi3Instance,
             value_references: *const Fmi3ValueReference,
@@ -364,7 +364,7 @@ macro_rules! absent_type {
     ($get:ident, $set:ident, $ty:ty, $name:literal) => {
         /// # Safety
         /// The arrays point to as many elements as their counts say, when not null.
-        #[no_mangle]
+        #[cfg_attr(not(target_arch = "wasm32"), no_mangle)]
         pub unsafe extern "C" fn $get(
             instance: Fmi3Instance,
             value_references: *const Fmi3ValueReference,
@@ -382,7 +382,7 @@ macro_rules! absent_type {
 
         /// # Safety
         /// The arrays point to as many elements as their counts say, when not null.
-        #[no_mangle]
+        #[cfg_attr(not(target_arch = "wasm32"), no_mangle)]
         pub unsafe extern "C" fn $set(
             instance: Fmi3Instance,
             value_references: *const Fmi3ValueReference,
@@ -414,7 +414,7 @@ macro_rules! no_binaries {
     ($fname:ident, $sizes:ty, $ptr:ty, $mask:ident, $slice:ident) => {
         /// # Safety
         /// The arrays point to as many elements as their counts say, when not null.
-        #[no_mangle]
+        #[cfg_attr(not(target_arch = "wasm32"), no_mangle)]
         pub unsafe extern "C" fn $fname(
             instance: Fmi3Instance,
             value_references: *const Fmi3ValueReference,
@@ -446,7 +446,7 @@ macro_rules! no_clocks {
     ($fname:ident, $($arg:ident: $ty:ty),*) => {
         /// # Safety
         /// `value_references` points to `n_value_references` elements when not null.
-        #[no_mangle]
+        #[cfg_attr(not(target_arch = "wasm32"), no_mangle)]
         pub unsafe extern "C" fn $fname(
             instance: Fmi3Instance,
             value_references: *const Fmi3ValueReference,
@@ -475,11 +475,11 @@ no_clocks!(fmi3SetShiftDecimal, shifts: *const f64);
 no_clocks!(fmi3SetShiftFraction, counters: *const u64, resolutions: *const u64);
 
 /// A function this FMU does not provide: fmi3Error with the reason, in every live state.
-fn not_provided(instance: Fmi3Instance, function: &str, reason: &str) -> Fmi3Status {
+pub(crate) fn not_provided(instance: Fmi3Instance, function: &str, reason: &str) -> Fmi3Status {
     with_instance!(instance, function, masks::ABSENT, format_args!(""), |_| refuse(reason))
 }
 
-#[no_mangle]
+#[cfg_attr(not(target_arch = "wasm32"), no_mangle)]
 pub extern "C" fn fmi3EvaluateDiscreteStates(instance: Fmi3Instance) -> Fmi3Status {
     not_provided(
         instance,
@@ -488,7 +488,7 @@ pub extern "C" fn fmi3EvaluateDiscreteStates(instance: Fmi3Instance) -> Fmi3Stat
     )
 }
 
-#[no_mangle]
+#[cfg_attr(not(target_arch = "wasm32"), no_mangle)]
 pub extern "C" fn fmi3ActivateModelPartition(
     instance: Fmi3Instance,
     _clock_reference: Fmi3ValueReference,
@@ -506,7 +506,7 @@ const DEPENDENCIES_AT_RUN_TIME: &str = "variable dependencies are not provided a
 
 /// # Safety
 /// Not dereferenced.
-#[no_mangle]
+#[cfg_attr(not(target_arch = "wasm32"), no_mangle)]
 pub unsafe extern "C" fn fmi3GetNumberOfVariableDependencies(
     instance: Fmi3Instance,
     _value_reference: Fmi3ValueReference,
@@ -517,7 +517,7 @@ pub unsafe extern "C" fn fmi3GetNumberOfVariableDependencies(
 
 /// # Safety
 /// Not dereferenced.
-#[no_mangle]
+#[cfg_attr(not(target_arch = "wasm32"), no_mangle)]
 pub unsafe extern "C" fn fmi3GetVariableDependencies(
     instance: Fmi3Instance,
     _dependent: Fmi3ValueReference,
@@ -530,14 +530,14 @@ pub unsafe extern "C" fn fmi3GetVariableDependencies(
     not_provided(instance, "fmi3GetVariableDependencies", DEPENDENCIES_AT_RUN_TIME)
 }
 
-#[no_mangle]
+#[cfg_attr(not(target_arch = "wasm32"), no_mangle)]
 pub extern "C" fn fmi3EnterConfigurationMode(instance: Fmi3Instance) -> Fmi3Status {
     with_instance!(instance, "fmi3EnterConfigurationMode", masks::ENTER_CONFIGURATION_MODE, format_args!(""), |_| {
         refuse("this FMU has no structural parameters, so there is nothing to configure")
     })
 }
 
-#[no_mangle]
+#[cfg_attr(not(target_arch = "wasm32"), no_mangle)]
 pub extern "C" fn fmi3ExitConfigurationMode(instance: Fmi3Instance) -> Fmi3Status {
     with_instance!(instance, "fmi3ExitConfigurationMode", masks::EXIT_CONFIGURATION_MODE, format_args!(""), |_| {
         refuse("Configuration Mode is never entered")
@@ -559,7 +559,7 @@ macro_rules! partial_derivative {
     ($fname:ident, $method:ident, $adjoint:literal) => {
         /// # Safety
         /// Each array points to as many elements as its count says.
-        #[no_mangle]
+        #[cfg_attr(not(target_arch = "wasm32"), no_mangle)]
         pub unsafe extern "C" fn $fname(
             instance: Fmi3Instance,
             unknowns: *const Fmi3ValueReference,
@@ -621,7 +621,7 @@ unsafe fn clear_flags(flags: &[(*mut Fmi3Boolean, &str)]) -> Answer {
 ///
 /// # Safety
 /// Each pointer points to a writable variable.
-#[no_mangle]
+#[cfg_attr(not(target_arch = "wasm32"), no_mangle)]
 pub unsafe extern "C" fn fmi3UpdateDiscreteStates(
     instance: Fmi3Instance,
     discrete_states_need_update: *mut Fmi3Boolean,
@@ -648,7 +648,7 @@ pub unsafe extern "C" fn fmi3UpdateDiscreteStates(
     })
 }
 
-#[no_mangle]
+#[cfg_attr(not(target_arch = "wasm32"), no_mangle)]
 pub extern "C" fn fmi3EnterContinuousTimeMode(instance: Fmi3Instance) -> Fmi3Status {
     let mask = masks::ENTER_CONTINUOUS_TIME_MODE;
     with_instance!(instance, "fmi3EnterContinuousTimeMode", mask, format_args!(""), |inst| {
@@ -659,7 +659,7 @@ pub extern "C" fn fmi3EnterContinuousTimeMode(instance: Fmi3Instance) -> Fmi3Sta
 
 /// # Safety
 /// `enter_event_mode` and `terminate_simulation` point to writable booleans.
-#[no_mangle]
+#[cfg_attr(not(target_arch = "wasm32"), no_mangle)]
 pub unsafe extern "C" fn fmi3CompletedIntegratorStep(
     instance: Fmi3Instance,
     no_set_fmu_state_prior: Fmi3Boolean,
@@ -673,7 +673,7 @@ pub unsafe extern "C" fn fmi3CompletedIntegratorStep(
     })
 }
 
-#[no_mangle]
+#[cfg_attr(not(target_arch = "wasm32"), no_mangle)]
 pub extern "C" fn fmi3SetTime(instance: Fmi3Instance, time: Fmi3Float64) -> Fmi3Status {
     with_instance_checked_first!(instance, "fmi3SetTime", masks::SET_TIME, format_args!("time = {time}"), |inst| {
         inst.set_time(time)
@@ -691,7 +691,7 @@ macro_rules! state_vector {
     (@ $fname:ident, $mask:ident, $ptr:ty, $slice:ident, $arg:literal, $method:ident) => {
         /// # Safety
         /// The array points to `n` elements.
-        #[no_mangle]
+        #[cfg_attr(not(target_arch = "wasm32"), no_mangle)]
         pub unsafe extern "C" fn $fname(instance: Fmi3Instance, x: $ptr, n: usize) -> Fmi3Status {
             with_instance_checked_first!(instance, stringify!($fname), masks::$mask, format_args!("n = {n}"), |inst| {
                 // SAFETY: n elements, by the standard's contract.
@@ -713,7 +713,7 @@ state_vector!(out fmi3GetNominalsOfContinuousStates, GET_NOMINALS, "nominals", g
 ///
 /// # Safety
 /// `indicators` points to `n` elements.
-#[no_mangle]
+#[cfg_attr(not(target_arch = "wasm32"), no_mangle)]
 pub unsafe extern "C" fn fmi3GetEventIndicators(instance: Fmi3Instance, indicators: *mut f64, n: usize) -> Fmi3Status {
     let _ = indicators;
     with_instance!(instance, "fmi3GetEventIndicators", masks::GET_CONTINUOUS, format_args!("n = {n}"), |_| {
@@ -730,7 +730,7 @@ macro_rules! number_of {
     ($fname:ident, |$inst:pat_param| $value:expr) => {
         /// # Safety
         /// `n` points to a writable size.
-        #[no_mangle]
+        #[cfg_attr(not(target_arch = "wasm32"), no_mangle)]
         pub unsafe extern "C" fn $fname(instance: Fmi3Instance, n: *mut usize) -> Fmi3Status {
             with_instance!(instance, stringify!($fname), masks::GET_NUMBER_OF, format_args!(""), |$inst| {
                 non_null(n, "n")?;
@@ -747,7 +747,7 @@ number_of!(fmi3GetNumberOfContinuousStates, |inst| inst.n_states());
 
 // ---- Co-Simulation ------------------------------------------------------------------------
 
-#[no_mangle]
+#[cfg_attr(not(target_arch = "wasm32"), no_mangle)]
 pub extern "C" fn fmi3EnterStepMode(instance: Fmi3Instance) -> Fmi3Status {
     // Only from Event Mode, which a Co-Simulation instance of this FMU never enters: the mask
     // refuses the call in every state.
@@ -759,7 +759,7 @@ pub extern "C" fn fmi3EnterStepMode(instance: Fmi3Instance) -> Fmi3Status {
 /// # Safety
 /// `value_references`, `orders` point to `n_value_references`, `values` to `n_values`
 /// elements when not null.
-#[no_mangle]
+#[cfg_attr(not(target_arch = "wasm32"), no_mangle)]
 pub unsafe extern "C" fn fmi3GetOutputDerivatives(
     instance: Fmi3Instance,
     value_references: *const Fmi3ValueReference,
@@ -788,7 +788,7 @@ pub unsafe extern "C" fn fmi3GetOutputDerivatives(
 ///
 /// # Safety
 /// The four out-pointers point to writable variables.
-#[no_mangle]
+#[cfg_attr(not(target_arch = "wasm32"), no_mangle)]
 pub unsafe extern "C" fn fmi3DoStep(
     instance: Fmi3Instance,
     current_communication_point: Fmi3Float64,

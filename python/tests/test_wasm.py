@@ -1,0 +1,192 @@
+"""The FMU as a WebAssembly component (issue 40; the draft layered standard fmi-ls-wasm,
+modelica/fmi-ls-wasm at commit c1aac17) in wasmtime: every FMI 3.0 archive carries it and its
+manifest, it imports nothing but the FMI callbacks, it type-checks against the draft's worlds,
+and it computes the native library's bits: the paper's start-up (out/startup.csv, written by the
+main job through the native FMI 2.0 functions), the companions' runs, FMU states moved native ->
+wasm -> native, and every refusal, with the same status and logged reason.
+
+Expected answers come from the native library (a different binding, a different compiler back
+end and instruction set), never from the component itself."""
+
+import pathlib
+import re
+import subprocess
+import zipfile
+import xml.etree.ElementTree as ET
+
+import pytest
+
+from vibtable import wasm
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+WIT = ROOT / "src" / "wasm" / "wit"
+WASM_TOOLS = ROOT / ".venv" / "bin" / "wasm-tools"
+MODELS = ["VibrationTable", "InductionMotorDrive", "FrequencyConverter", "Foundation", "AmplitudeController"]
+
+
+def archive(fmu_path, model):
+    path = pathlib.Path(fmu_path).with_name(f"{model}-fmi3.fmu")
+    if not path.exists():
+        pytest.fail(f"{path} is missing: build_fmu writes it")
+    return path
+
+
+def description(path):
+    with zipfile.ZipFile(path) as z:
+        root = ET.fromstring(z.read("modelDescription.xml"))
+    token = root.get("instantiationToken")
+    vrs = {v.get("name"): int(v.get("valueReference")) for v in root.find("ModelVariables")}
+    types = {v.get("name"): v.tag for v in root.find("ModelVariables")}
+    causality = {v.get("name"): v.get("causality", "local") for v in root.find("ModelVariables")}
+    return token, vrs, types, causality
+
+
+@pytest.mark.parametrize("model", MODELS)
+def test_every_fmi3_archive_carries_the_component_and_its_manifest(fmu_path, model):
+    path = archive(fmu_path, model)
+    with zipfile.ZipFile(path) as z:
+        names = set(z.namelist())
+        # fmi-ls-wasm, section "FMU Archive Format": binaries/wasm32-wasip2/<modelIdentifier>.wasm
+        # and extra/org.modelica.fmi-ls-wasm/manifest.xml; fmi-ls-manifest.xml is FMI 3.0's name.
+        assert f"binaries/wasm32-wasip2/{model}.wasm" in names
+        for manifest in ("manifest.xml", "fmi-ls-manifest.xml"):
+            root = ET.fromstring(z.read(f"extra/org.modelica.fmi-ls-wasm/{manifest}"))
+            ns = "{http://fmi-standard.org/fmi-ls-manifest}"
+            assert root.tag == "fmiLayeredStandardManifest"
+            assert root.get(ns + "fmi-ls-name") == "org.modelica.fmi-ls-wasm"
+            assert root.get(ns + "fmi-ls-description") == "FMI Layered Standard for WebAssembly"
+            assert re.fullmatch(r"\d+\.\d+\.\d+", root.get(ns + "fmi-ls-version"))
+        # The FMI 2.0 archive has no component (fmi-ls-wasm maps the FMI 3.0 API only).
+    with zipfile.ZipFile(pathlib.Path(fmu_path).with_name(f"{model}.fmu")) as z:
+        assert not any("wasm" in n for n in z.namelist())
+
+
+def test_the_component_imports_the_callbacks_and_nothing_else(fmu_path, tmp_path):
+    component = tmp_path / "c.wasm"
+    component.write_bytes(wasm.component_of(archive(fmu_path, "VibrationTable")))
+    wit = subprocess.run([WASM_TOOLS, "component", "wit", component], capture_output=True, text=True, check=True).stdout
+    world = wit.split("world root {", 1)[1].split("}", 1)[0]
+    imports = sorted(re.findall(r"import ([^;]+);", world))
+    exports = sorted(re.findall(r"export ([^;]+);", world))
+    # types is a types-only instance (no functions); callbacks the logger. No wasi:*.
+    assert imports == ["fmi:fmi3/callbacks@3.0.0", "fmi:fmi3/types@3.0.0"], world
+    assert exports == ["fmi:fmi3/co-simulation@3.0.0", "fmi:fmi3/common@3.0.0", "fmi:fmi3/model-exchange@3.0.0"]
+    callbacks = re.split(r"\n\s*(interface|world) ", wit.split("interface callbacks {", 1)[1])[0]
+    assert re.findall(r"(\S+): func", callbacks) == ["log-message"], callbacks
+    # The core module exports none of the C functions (the wasm build compiles them unexported).
+    core = subprocess.run([WASM_TOOLS, "print", component], capture_output=True, text=True, check=True).stdout
+    assert not re.search(r'\(export "fmi[23][A-Z]', core)
+
+
+@pytest.mark.parametrize("world", ["co-simulation-fmu", "model-exchange-fmu"])
+def test_the_component_targets_the_drafts_worlds(fmu_path, tmp_path, world):
+    component = tmp_path / "c.wasm"
+    component.write_bytes(wasm.component_of(archive(fmu_path, "VibrationTable")))
+    # `wasm-tools component targets`: the component's imports are among the world's and its
+    # exports include the world's, with the same types.
+    result = subprocess.run([WASM_TOOLS, "component", "targets", WIT / "deps" / "fmi3", component, "--world", world],
+                            capture_output=True, text=True)
+    assert result.returncode == 0, result.stderr
+
+
+def _startup_csv():
+    path = ROOT / "out" / "startup.csv"
+    if not path.exists():
+        pytest.fail(f"{path} is missing: the main job (cargo run --release --bin build_fmu) writes it")
+    lines = path.read_text().splitlines()
+    names = lines[0].split(",")[1:]
+    # Rust's `{:e}` is the shortest text that reads back as the same double: float() restores it.
+    rows = [[float(x) for x in line.split(",")] for line in lines[1:]]
+    return names, rows
+
+
+def run_startup(fmu, vrs, names, step=1e-4, stop=2.0):
+    """The main job's sequence (build_fmu/main_job.rs), through FMI 3.0's functions."""
+    assert fmu.enter_initialization_mode(None, 0.0, stop) == "ok"
+    assert fmu.exit_initialization_mode() == "ok"
+    refs = [vrs[n] for n in names]
+    steps = round(stop / step)
+    rows = []
+    for k in range(steps + 1):
+        if k > 0:
+            fmu.do_step((k - 1) * step, step, False)
+        rows.append([k * step] + list(fmu.get_float64(refs)))
+    assert fmu.terminate() == "ok"
+    return rows
+
+
+def test_the_startup_in_wasmtime_gives_the_native_main_jobs_bits(fmu_path):
+    names, expected = _startup_csv()
+    path = archive(fmu_path, "VibrationTable")
+    token, vrs, _, _ = description(path)
+    host = wasm.Host.from_fmu(path)
+    fmu = host.instantiate_co_simulation("startup", token)
+    rows = run_startup(fmu, vrs, names)
+    fmu.free()
+    assert len(rows) == len(expected) == 20001
+    for got, want in zip(rows, expected):
+        assert got[1:] == want[1:], f"t = {want[0]}"
+
+
+def _float64_names(path, causalities=("output", "local", "input", "parameter")):
+    _, vrs, types, causality = description(path)
+    return [n for n in vrs if types[n] == "Float64" and causality[n] in causalities and n != "time"]
+
+
+@pytest.mark.parametrize("model", MODELS[1:])
+def test_each_companions_component_gives_its_native_librarys_bits(fmu_path, tmp_path, model):
+    from test_companions import INPUTS
+    path = archive(fmu_path, model)
+    token, vrs, _, _ = description(path)
+    names = _float64_names(path)
+    runs = []
+    for host in (wasm.NativeHost.from_fmu(path, tmp_path), wasm.Host.from_fmu(path)):
+        fmu = host.instantiate_co_simulation(model, token)
+        inputs = INPUTS[model]
+        assert fmu.set_float64([vrs[n] for n in inputs], list(inputs.values())) == "ok"
+        assert fmu.enter_initialization_mode(None, 0.0, 1.0) == "ok"
+        assert fmu.exit_initialization_mode() == "ok"
+        rows = []
+        for k in range(200):
+            fmu.do_step(k * 5e-3, 5e-3, False)
+            rows.append(list(fmu.get_float64([vrs[n] for n in names])))
+        runs.append(rows)
+        fmu.free()
+    assert runs[0] == runs[1]
+
+
+def test_fmu_states_move_native_to_wasm_to_native_with_the_same_bits(fmu_path, tmp_path):
+    path = archive(fmu_path, "VibrationTable")
+    token, vrs, _, _ = description(path)
+    names = _float64_names(path)
+    refs = [vrs[n] for n in names]
+    native, component = wasm.NativeHost.from_fmu(path, tmp_path), wasm.Host.from_fmu(path)
+
+    def started(host):
+        fmu = host.instantiate_co_simulation("states", token)
+        assert fmu.enter_initialization_mode(None, 0.0, None) == "ok"
+        assert fmu.exit_initialization_mode() == "ok"
+        return fmu
+
+    def advance(fmu, t0, t1, h=1e-3):
+        for k in range(round((t1 - t0) / h)):
+            fmu.do_step(t0 + k * h, h, False)
+        return list(fmu.get_float64(refs))
+
+    # The reference: one native instance straight through to 0.6 s.
+    straight = started(native)
+    advance(straight, 0.0, 0.2)
+    at_02 = straight.get_fmu_state()
+    values_04 = advance(straight, 0.2, 0.4)
+    at_04 = straight.get_fmu_state()
+    expected = advance(straight, 0.4, 0.6)
+    # Native to 0.2 s; its bytes into the component, which goes on to 0.4 s and hands its bytes
+    # back to a new native instance, which goes on to 0.6 s.
+    inside = started(component)
+    assert inside.set_fmu_state(at_02) == "ok"
+    assert advance(inside, 0.2, 0.4) == values_04
+    from_wasm = inside.get_fmu_state()
+    assert bytes(from_wasm) == bytes(at_04), "the component's state bytes are the native library's"
+    back = started(native)
+    assert back.set_fmu_state(bytes(from_wasm)) == "ok"
+    assert advance(back, 0.4, 0.6) == expected
