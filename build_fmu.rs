@@ -333,6 +333,18 @@ fn run() -> Result<(), String> {
         write_zip(&path, &refs)?;
         println!("SSP package written: {}", path.display());
     }
+    // The component for JavaScript hosts (node's tests, the book's page), from the packaged file.
+    if let Some(component) = built.iter().find(|b| b.platform == Platform::Wasm).map(|b| &b.fmi3[0].1) {
+        match platforms::transpile(&root, component) {
+            Ok(dir) => {
+                write_if_changed(&dir.join("variables.json"), &variables_json())?;
+                println!("component transpiled for JavaScript: {}", dir.display());
+            }
+            Err(missing) => {
+                println!("leaving out the component for JavaScript (node, the book's page): missing {missing}")
+            }
+        }
+    }
     let doc_copy = opts.out.with_file_name("documentation").join("index.html");
     std::fs::create_dir_all(doc_copy.parent().unwrap()).map_err(|e| e.to_string())?;
     std::fs::write(&doc_copy, &doc).map_err(|e| e.to_string())?;
@@ -407,6 +419,27 @@ fn main_job(opts: &Options, chosen: &[Platform], library: &Path, id: &str, root:
         write_if_changed(&root.join(book::MAIN_JOB_FIGURES), &table)?;
     }
     Ok(())
+}
+
+/// The table's instantiation token and variables (value reference, unit, start, range) for the
+/// book's page, which runs the component: read from the one variable table, as the XML is.
+fn variables_json() -> String {
+    let number = |v: Option<f64>| v.filter(|x| x.is_finite()).map_or("null".to_string(), |x| format!("{x:e}"));
+    let entries: Vec<String> = variables::variables()
+        .iter()
+        .map(|v| {
+            format!(
+                "    \"{}\": {{\"vr\": {}, \"unit\": \"{}\", \"start\": {}, \"min\": {}, \"max\": {}}}",
+                v.name,
+                v.vr,
+                v.unit,
+                number(v.start),
+                number(v.min),
+                number(v.max)
+            )
+        })
+        .collect();
+    format!("{{\n  \"token\": \"{}\",\n  \"variables\": {{\n{}\n  }}\n}}\n", variables::guid(), entries.join(",\n"))
 }
 
 /// Writes `text` to the committed generated file `path` unless it already holds exactly that (a

@@ -428,3 +428,32 @@ fn build_wasm(tools: &CrossTools, root: &Path, target_dir: &Path, id: &str) -> R
     println!("built the WebAssembly component in {:.0} s", started.elapsed().as_secs_f64());
     Ok(Built { platform: Platform::Wasm, fmi2: None, fmi3: vec![(WASM_FOLDER, component)] })
 }
+
+/// Where the component, transpiled for JavaScript hosts, goes: beside the book's page that runs
+/// it (docs/book/src/try/, served with the book; not tracked), from where node's tests and
+/// benchmark load it too.
+pub const JS_COMPONENT_DIR: &str = "docs/book/src/try/component";
+
+/// The component as an ES module for node and browsers: `jco transpile` (npm
+/// @bytecodealliance/jco, installed into scripts/node by scripts/setup_wasm.sh), with
+/// `--instantiation async` so that the host hands in the imports and the core modules (no
+/// import map, no file system: the same output serves node and a page). `Err` says what is
+/// missing.
+pub fn transpile(root: &Path, component: &Path) -> Result<PathBuf, String> {
+    let jco = root.join("scripts/node/node_modules/.bin/jco");
+    let node = on_path(&["node"]);
+    if node.is_none() || !jco.is_file() {
+        return Err("node and jco (`bash scripts/setup_wasm.sh` installs them)".into());
+    }
+    let out = root.join(JS_COMPONENT_DIR);
+    if out.exists() {
+        std::fs::remove_dir_all(&out).map_err(|e| format!("removing {}: {e}", out.display()))?;
+    }
+    let mut cmd = Command::new(&jco);
+    cmd.arg("transpile").arg(component).arg("-o").arg(&out).args(["--instantiation", "async", "--name", "vibtable"]);
+    let output = cmd.output().map_err(|e| format!("jco transpile: {e}"))?;
+    if !output.status.success() {
+        return Err(format!("jco transpile failed: {}", String::from_utf8_lossy(&output.stderr)));
+    }
+    Ok(out)
+}

@@ -26,11 +26,12 @@ section() {
   echo "== $1 (at ${SECONDS} s)"
 }
 
-section "set-up: Python, system packages, cross toolchains, mdBook"
+section "set-up: Python, system packages, cross toolchains, mdBook, jco"
 bash scripts/setup_python.sh
 bash scripts/setup_system.sh
 bash scripts/setup_cross.sh
 bash scripts/setup_book.sh
+bash scripts/setup_wasm.sh
 
 section "cargo fmt --check"
 cargo fmt --all -- --check

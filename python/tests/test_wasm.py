@@ -8,7 +8,9 @@ wasm -> native, and every refusal, with the same status and logged reason.
 Expected answers come from the native library (a different binding, a different compiler back
 end and instruction set), never from the component itself."""
 
+import json
 import pathlib
+import struct
 import re
 import subprocess
 import zipfile
@@ -169,8 +171,9 @@ def test_fmu_states_move_native_to_wasm_to_native_with_the_same_bits(fmu_path, t
         return fmu
 
     def advance(fmu, t0, t1, h=1e-3):
-        for k in range(round((t1 - t0) / h)):
-            fmu.do_step(t0 + k * h, h, False)
+        # Communication points k h, as every host here computes them (run.mjs too).
+        for k in range(round(t0 / h), round(t1 / h)):
+            fmu.do_step(k * h, h, False)
         return list(fmu.get_float64(refs))
 
     # The reference: one native instance straight through to 0.6 s.
@@ -190,3 +193,162 @@ def test_fmu_states_move_native_to_wasm_to_native_with_the_same_bits(fmu_path, t
     back = started(native)
     assert back.set_fmu_state(bytes(from_wasm)) == "ok"
     assert advance(back, 0.4, 0.6) == expected
+
+
+# ---- node: the component transpiled by jco (build_fmu), run by scripts/node/run.mjs ----------
+
+NODE_RUN = ROOT / "scripts" / "node" / "run.mjs"
+JS_COMPONENT = ROOT / "docs" / "book" / "src" / "try" / "component"
+
+
+def node_run(tmp_path, job):
+    """Run `job` (see run.mjs) in node; returns its summary, with `values` as rows of floats."""
+    if not (JS_COMPONENT / "vibtable.js").is_file():
+        pytest.fail(f"{JS_COMPONENT} is missing: build_fmu transpiles the component there once "
+                    "`bash scripts/setup_wasm.sh` has installed jco")
+    values = tmp_path / "values.f64"
+    job = {"component": str(JS_COMPONENT), "values": str(values), **job}
+    path = tmp_path / "job.json"
+    path.write_text(json.dumps(job))
+    done = subprocess.run(["node", NODE_RUN, path], capture_output=True, text=True, timeout=600)
+    assert done.returncode == 0, done.stderr
+    summary = json.loads(done.stdout)
+    flat = struct.unpack(f"<{values.stat().st_size // 8}d", values.read_bytes())
+    n = len(job["record"])
+    summary["values"] = [list(flat[i:i + n]) for i in range(0, len(flat), n)]
+    return summary
+
+
+def test_the_startup_in_node_gives_the_native_main_jobs_bits(fmu_path, tmp_path):
+    names, expected = _startup_csv()
+    token, vrs, _, _ = description(archive(fmu_path, "VibrationTable"))
+    summary = node_run(tmp_path, {"token": token, "stop": 2.0, "step": 1e-4, "record": [vrs[n] for n in names]})
+    assert summary["points"] == len(expected) == 20001
+    for got, want in zip(summary["values"], expected):
+        assert got == want[1:], f"t = {want[0]}"
+
+
+def test_fmu_states_move_native_to_node_to_native_with_the_same_bits(fmu_path, tmp_path):
+    path = archive(fmu_path, "VibrationTable")
+    token, vrs, _, _ = description(path)
+    refs = [vrs[n] for n in _float64_names(path)]
+    native = wasm.NativeHost.from_fmu(path, tmp_path)
+
+    def started():
+        fmu = native.instantiate_co_simulation("states", token)
+        assert fmu.enter_initialization_mode(None, 0.0, None) == "ok"
+        assert fmu.exit_initialization_mode() == "ok"
+        return fmu
+
+    def advance(fmu, t0, t1, h=1e-3):
+        # Communication points k h, as every host here computes them (run.mjs too).
+        for k in range(round(t0 / h), round(t1 / h)):
+            fmu.do_step(k * h, h, False)
+        return list(fmu.get_float64(refs))
+
+    straight = started()
+    advance(straight, 0.0, 0.2)
+    (tmp_path / "at_02").write_bytes(straight.get_fmu_state())
+    values_04 = advance(straight, 0.2, 0.4)
+    at_04 = straight.get_fmu_state()
+    expected = advance(straight, 0.4, 0.6)
+    summary = node_run(tmp_path, {"token": token, "stop": 0.4, "step": 1e-3, "start": 0.2, "record": refs,
+                                  "every": 200, "stateIn": str(tmp_path / "at_02"),
+                                  "stateOut": str(tmp_path / "at_04")})
+    assert summary["values"][-1] == values_04
+    from_node = (tmp_path / "at_04").read_bytes()
+    assert from_node == at_04, "node's state bytes are the native library's"
+    back = started()
+    assert back.set_fmu_state(from_node) == "ok"
+    assert advance(back, 0.4, 0.6) == expected
+
+
+# ---- refusals: the C-ABI suite's bad input that WIT can express, through both bindings -------
+
+def _outcome(call):
+    """What a call answered: its status (a StatusError's too), or the instance it made."""
+    try:
+        result = call()
+    except wasm.StatusError as e:
+        return ("status", e.status)
+    if result is None or isinstance(result, (wasm.Instance, wasm.NativeInstance)):
+        return ("instance", result is not None)
+    return ("status", result) if isinstance(result, str) else ("value", result)
+
+
+def _prepared(host, token, stage):
+    fmu = host.instantiate_co_simulation("bad", token)
+    if stage != "instantiated":
+        assert fmu.enter_initialization_mode(None, 0.0, 10.0) == "ok"
+        assert fmu.exit_initialization_mode() == "ok"
+        fmu.do_step(0.0, 0.01, False)
+    if stage == "terminated":
+        assert fmu.terminate() == "ok"
+    return fmu
+
+
+def _bad_cases(vrs, state_bytes):
+    """(name, stage, call on the instance or the host) for the refusals of tests/bad_input.rs,
+    tests/fmi3.rs and tests/call_sequence.rs that a WIT call can make (WIT has no null pointers
+    and no separate counts, so those cases have no counterpart)."""
+    m1, power = vrs["m1"], vrs["P_motor"]
+    return [
+        ("unknown token", "host", lambda h, tok: h.instantiate_co_simulation("bad", "{not-a-token}")),
+        ("empty instance name", "host", lambda h, tok: h.instantiate_co_simulation("", tok)),
+        ("blank instance name", "host", lambda h, tok: h.instantiate_co_simulation("   ", tok)),
+        ("event mode asked for", "host", lambda h, tok: h.instantiate_co_simulation("bad", tok, event_mode_used=True)),
+        ("intermediate variables asked for", "host",
+         lambda h, tok: h.instantiate_co_simulation("bad", tok, required_intermediate_variables=[m1])),
+        ("unknown value reference", "instantiated", lambda f: f.get_float64([987654])),
+        ("more values than references", "instantiated", lambda f: f.set_float64([m1], [300.0, 1.0])),
+        ("parameter below its range", "instantiated", lambda f: f.set_float64([m1], [-5.0])),
+        ("parameter NaN", "instantiated", lambda f: f.set_float64([m1], [float("nan")])),
+        ("calculated output set", "instantiated", lambda f: f.set_float64([power], [1.0])),
+        ("parameter set after initialization", "initialized", lambda f: f.set_float64([m1], [300.0])),
+        ("Boolean of an unknown reference", "instantiated", lambda f: f.set_boolean([987654], [True])),
+        ("UInt64 of a Float64", "initialized", lambda f: f.get_uint64([m1])),
+        ("negative tolerance", "instantiated", lambda f: f.enter_initialization_mode(-1.0, 0.0, None)),
+        ("stop before start", "instantiated", lambda f: f.enter_initialization_mode(None, 1.0, 0.5)),
+        ("exit before enter", "instantiated", lambda f: f.exit_initialization_mode()),
+        ("step before initialization", "instantiated", lambda f: f.do_step(0.0, 0.01, False)),
+        ("negative step", "initialized", lambda f: f.do_step(0.01, -0.01, False)),
+        ("step from another time", "initialized", lambda f: f.do_step(5.0, 0.01, False)),
+        ("step after terminate", "terminated", lambda f: f.do_step(0.01, 0.01, False)),
+        ("initialization twice", "initialized", lambda f: f.enter_initialization_mode(None, 0.0, None)),
+        ("state of garbage bytes", "initialized", lambda f: f.set_fmu_state(b"not an FMU state")),
+        ("state cut short", "initialized", lambda f: f.set_fmu_state(state_bytes[:-7])),
+        ("state with a flipped byte", "initialized",
+         lambda f: f.set_fmu_state(state_bytes[:40] + bytes([state_bytes[40] ^ 0xFF]) + state_bytes[41:])),
+        ("empty state", "initialized", lambda f: f.set_fmu_state(b"")),
+    ]
+
+
+def test_every_refusal_comes_back_through_wit_with_the_native_status_and_reason(fmu_path, tmp_path):
+    path = archive(fmu_path, "VibrationTable")
+    token, vrs, _, _ = description(path)
+    native, component = wasm.NativeHost.from_fmu(path, tmp_path), wasm.Host.from_fmu(path)
+    state = _prepared(native, token, "initialized").get_fmu_state()
+    refused = 0
+    for name, stage, call in _bad_cases(vrs, state):
+        seen = []
+        for host in (native, component):
+            before = len(host.messages)
+            if stage == "host":
+                outcome = _outcome(lambda: call(host, token))
+            else:
+                fmu = _prepared(host, token, stage)
+                before = len(host.messages)
+                outcome = _outcome(lambda: call(fmu))
+                # The instance goes on: a refused call changes nothing.
+                usable = fmu.get_float64([vrs["phi2_dot"]])
+                fmu.free()
+                outcome = (*outcome, usable)
+            seen.append((outcome, host.messages[before:]))
+        (native_outcome, native_log), (wasm_outcome, wasm_log) = seen
+        assert wasm_outcome == native_outcome, name
+        assert wasm_log == native_log, name
+        # Every case is refused, with a reason.
+        assert native_outcome[:2] in (("status", "error"), ("status", "discard"), ("instance", False)), name
+        assert native_log and native_log[-1][1] in ("error", "discard"), (name, native_log)
+        refused += 1
+    assert refused == 25
