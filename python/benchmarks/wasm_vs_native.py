@@ -44,7 +44,7 @@ def description():
 def run_in(host, token, vrs, method):
     fmu = host.instantiate_co_simulation("bench", token)
     if method is not None:
-        assert fmu.set_float64([vrs["solver_method"]], [float(method)]) == "ok"
+        assert fmu.set_int32([vrs["solver_method"]], [method]) == "ok"
     assert fmu.enter_initialization_mode(None, 0.0, STOP) == "ok"
     assert fmu.exit_initialization_mode() == "ok"
     y1 = [vrs["y1"]]
@@ -63,7 +63,7 @@ def run_in_node(tmp, token, vrs, method, call_cost=0):
     values = tmp / "y1.f64"
     job = {"component": str(component), "token": token, "stop": STOP, "step": STEP, "record": [vrs["y1"]],
            "values": str(values), "callCost": call_cost,
-           "startValues": [] if method is None else [[vrs["solver_method"], float(method)]]}
+           "startIntegers": [] if method is None else [[vrs["solver_method"], method]]}
     (tmp / "job.json").write_text(json.dumps(job))
     done = subprocess.run(["node", ROOT / "scripts" / "node" / "run.mjs", tmp / "job.json"], capture_output=True,
                           text=True, check=True)

@@ -32,8 +32,11 @@ def served():
     if not (BOOK / "try.html").is_file() or not (BOOK / "try" / "component" / "vibtable.js").is_file():
         pytest.fail(f"{BOOK}/try.html or its component is missing: build_fmu renders the book "
                     "(scripts/setup_book.sh) with the component transpiled (scripts/setup_wasm.sh)")
-    handler = functools.partial(http.server.SimpleHTTPRequestHandler, directory=str(BOOK))
-    handler.log_message = lambda *args: None
+    class Quiet(http.server.SimpleHTTPRequestHandler):
+        def log_message(self, *args):
+            pass
+
+    handler = functools.partial(Quiet, directory=str(BOOK))
     with socketserver.TCPServer(("127.0.0.1", 0), handler) as server:
         threading.Thread(target=server.serve_forever, daemon=True).start()
         yield f"http://127.0.0.1:{server.server_address[1]}"
@@ -76,12 +79,13 @@ class Page:
     def wait(self, expression, timeout=180):
         deadline = time.monotonic() + timeout
         while time.monotonic() < deadline:
-            value = self.evaluate(expression)
+            # The page may not have its elements yet: false until it does.
+            value = self.evaluate(f"(() => {{ try {{ return {expression}; }} catch (e) {{ return false; }} }})()")
             if value:
                 return value
             time.sleep(0.2)
-        raise AssertionError(f"timed out waiting for {expression}; status: "
-                             f"{self.evaluate('document.getElementById(\"try-status\").textContent')}")
+        status = self.evaluate("document.getElementById('try-status').textContent")
+        raise AssertionError(f"timed out waiting for {expression}; status: {status}")
 
     def close(self):
         self.socket.close()
@@ -126,7 +130,7 @@ def expected_figures(t, y1, speed, p):
     trapezoidal mean speed there, the first sample at or above the vertical resonance."""
     window = t >= t[-1] - 0.2 - 1e-12
     tw, yw, sw = t[window], y1[window], speed[window]
-    mean = np.trapz(sw, tw) / (tw[-1] - tw[0])
+    mean = np.trapezoid(sw, tw) / (tw[-1] - tw[0])
     tau = tw - tw[0]
     basis = np.column_stack([np.ones_like(tau), tau, np.cos(mean * tau), np.sin(mean * tau)])
     c = np.linalg.lstsq(basis, yw, rcond=None)[0]

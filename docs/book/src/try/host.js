@@ -25,13 +25,13 @@ function ok(status, what) {
 
 /**
  * One Co-Simulation run from rest, as the main job runs it (build_fmu/main_job.rs): start values
- * set in Instantiated, Initialization Mode with stop time `stop`, then `stop / step`
+ * (Float64 `startValues`, Int32 `startIntegers`, as [value reference, value]) set in Instantiated, Initialization Mode with stop time `stop`, then `stop / step`
  * communication steps, `record` (value references) read at every `every`-th point.
  * `state` (bytes) is set after initialization, the run then starting at `start`; the run's final
  * FMU state comes back as `finalState`. Returns { t, values (Float64Array per point), finalState }.
  */
 export function run(component, token, options) {
-  const { startValues = [], stop, step, record = [], every = 1, state = null, start = 0 } = options;
+  const { startValues = [], startIntegers = [], stop, step, record = [], every = 1, state = null, start = 0 } = options;
   const Instance = component.coSimulation.CoSimulationInstance;
   const fmu = Instance.instantiateCoSimulation("run", token, "", false, false, false, false, new Uint32Array());
   if (fmu === undefined) {
@@ -41,6 +41,10 @@ export function run(component, token, options) {
     if (startValues.length > 0) {
       const vrs = new Uint32Array(startValues.map(([vr]) => vr));
       ok(fmu.setFloat64(vrs, new Float64Array(startValues.map(([, v]) => v))), "set-float64");
+    }
+    if (startIntegers.length > 0) {
+      const vrs = new Uint32Array(startIntegers.map(([vr]) => vr));
+      ok(fmu.setInt32(vrs, new Int32Array(startIntegers.map(([, v]) => v))), "set-int32");
     }
     ok(fmu.enterInitializationMode(undefined, 0, stop), "enter-initialization-mode");
     ok(fmu.exitInitializationMode(), "exit-initialization-mode");
