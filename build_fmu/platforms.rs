@@ -31,6 +31,7 @@ pub const ALL: [Platform; 5] =
 /// The WebAssembly build: no unwinding there, so std with `panic_abort` (profile `wasm`).
 pub const WASM_BUILD_STD: &str = "-Zbuild-std=std,panic_abort";
 pub const WASM_TARGET: &str = "wasm32-unknown-unknown";
+pub const WASM_RUSTFLAGS: &str = "-Ctarget-feature=+simd128";
 /// The draft's folder (fmi-ls-wasm at c1aac17, section "Platform Directory").
 pub const WASM_FOLDER: &str = "wasm32-wasip2";
 /// The draft's manifest, in every FMI 3.0 archive that carries the component.
@@ -406,16 +407,21 @@ fn build_wasm(tools: &CrossTools, root: &Path, target_dir: &Path, id: &str) -> R
     let lld = tools.rust_lld.as_ref().ok_or("no rust-lld")?;
     let wasm_tools = tools.wasm_tools.as_ref().ok_or("no wasm-tools")?;
     let mut cmd = cross_cargo(tools, root, target_dir, &[])?;
-    cmd.env("CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_LINKER", lld).args([
-        "build",
-        "--profile",
-        "wasm",
-        "--lib",
-        "--no-default-features",
-        WASM_BUILD_STD,
-        "--target",
-        WASM_TARGET,
-    ]);
+    // SIMD128 (in every current runtime: wasmtime, V8, SpiderMonkey, JavaScriptCore): LLVM's
+    // vectors of two f64 do the same IEEE operations lane by lane, so the bits stay native's
+    // (test_wasm.py compares them) and the stepper runs faster (benchmarks/wasm.txt).
+    cmd.env("CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_LINKER", lld)
+        .env("CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUSTFLAGS", WASM_RUSTFLAGS)
+        .args([
+            "build",
+            "--profile",
+            "wasm",
+            "--lib",
+            "--no-default-features",
+            WASM_BUILD_STD,
+            "--target",
+            WASM_TARGET,
+        ]);
     run(&mut cmd, &format!("cargo build for {WASM_TARGET}"))?;
     let module = target_dir.join(WASM_TARGET).join("wasm").join("vibtable.wasm");
     let out = target_dir.join("fmu-binaries").join(Platform::Wasm.name());

@@ -352,3 +352,73 @@ def test_every_refusal_comes_back_through_wit_with_the_native_status_and_reason(
         assert native_log and native_log[-1][1] in ("error", "discard"), (name, native_log)
         refused += 1
     assert refused == 25
+
+
+def test_random_calls_through_wit_never_trap_the_component(fmu_path):
+    """The wasm build's own path under random input: 3,000 calls of random methods with random
+    value references, lengths, values and state bytes on three instances (either kind). A panic
+    would trap (wasmtime raises its Trap, the host's Fatal); every answer must be a status."""
+    import random
+    path = archive(fmu_path, "VibrationTable")
+    token, vrs, _, _ = description(path)
+    host = wasm.Host.from_fmu(path)
+    rng = random.Random(40)
+    known = list(vrs.values())
+    values = [0.0, -1.0, 1e300, -1e-300, float("nan"), float("inf"), 300.0, 1e-4]
+
+    def refs():
+        return [rng.choice(known + [rng.randrange(2**32)]) for _ in range(rng.randrange(4))]
+
+    def floats(n):
+        return [rng.choice(values) for _ in range(n)]
+
+    instances = []
+    state = b""
+    calls = [
+        lambda f: f.set_float64(r := refs(), floats(len(r) + rng.choice([0, 0, 1]))),
+        lambda f: f.get_float64(refs()),
+        lambda f: f.set_int32(refs(), [rng.randrange(-5, 5) for _ in range(rng.randrange(3))]),
+        lambda f: f.get_uint64(refs()),
+        lambda f: f.set_boolean(refs(), [rng.random() < 0.5 for _ in range(rng.randrange(3))]),
+        lambda f: f.enter_initialization_mode(rng.choice([None, 1e-6, -1.0]), rng.choice(values), rng.choice([None, 2.0])),
+        lambda f: f.exit_initialization_mode(),
+        lambda f: f.do_step(rng.choice([0.0, 0.01, rng.random()]), rng.choice(values), rng.random() < 0.5)
+        if f.interface == "co-simulation" else f.set_time(rng.choice(values)),
+        lambda f: f.get_fmu_state(),
+        lambda f: f.set_fmu_state(bytes(rng.randrange(256) for _ in range(rng.randrange(64))) if rng.random() < 0.5
+                                  else state[:rng.randrange(len(state) + 1)]),
+        lambda f: f.get_directional_derivative(refs(), refs(), floats(rng.randrange(4))),
+        lambda f: f.get_adjoint_derivative(refs(), refs(), floats(rng.randrange(4))),
+        lambda f: f.get_output_derivatives([(rng.choice(known), rng.randrange(4)) for _ in range(rng.randrange(3))])
+        if f.interface == "co-simulation" else f.get_continuous_state_derivatives(),
+        lambda f: f.set_debug_logging(rng.random() < 0.5, rng.choice([[], ["logAll"], ["nonsense", "\x00x"]])),
+        lambda f: f.terminate(),
+        lambda f: f.reset(),
+        lambda f: f.get_clock(refs()),
+        lambda f: f.set_string(refs(), ["a\x00b"] * rng.randrange(2)),
+        lambda f: f.set_binary(refs(), [b"\x00\x01"] * rng.randrange(2)),
+    ]
+    answers = 0
+    for _ in range(3000):
+        if len(instances) < 3 or rng.random() < 0.01:
+            if len(instances) == 3:
+                instances.pop(rng.randrange(3)).free()
+            kind = rng.choice(["co-simulation", "model-exchange"])
+            make = host.instantiate_co_simulation if kind == "co-simulation" else host.instantiate_model_exchange
+            instances.append(make(f"random{len(instances)}", token))
+            continue
+        fmu = rng.choice(instances)
+        try:
+            result = rng.choice(calls)(fmu)
+        except wasm.StatusError as e:
+            result = e.status
+        if isinstance(result, (bytes, list)) and result and isinstance(result[0], int) and len(result) > 100:
+            state = bytes(result)
+        answers += 1
+    for fmu in instances:
+        fmu.free()
+    assert answers > 2900
+    # The component is alive after it all: a fresh instance runs a step.
+    fmu = host.instantiate_co_simulation("after", token)
+    assert fmu.enter_initialization_mode(None, 0.0, None) == "ok" and fmu.exit_initialization_mode() == "ok"
+    assert getattr(fmu.do_step(0.0, 0.01, False), "last-successful-time") == 0.01
