@@ -94,20 +94,24 @@ impl OdeSystem<N_STATES> for Plant<'_> {
     }
 }
 
-/// `solver_method`'s values: the Rosenbrock tables of [`tableau::ALL`] by their index, then
+/// `solver_method`'s values, each with its number written out: users' scripts, saved FMU states
+/// and the variable's description hold these numbers, so none follows from a list's position
+/// or length. A new Rosenbrock table gets the next unused number here (a test checks that every
+/// table of [`tableau::ALL`] has one, and that the numbers are distinct and contiguous).
 /// `auto`: DOP853 with stiffness switching to Rodas5P.
-pub const AUTO_METHOD: usize = tableau::ALL.len();
-/// How many values `solver_method` has.
-pub const METHODS: usize = AUTO_METHOD + 1;
+pub const SOLVER_METHODS: [(usize, &Tableau, bool); 4] = [
+    (0, &tableau::RODAS5P, false),
+    (1, &tableau::RODAS4, false),
+    (2, &tableau::RODAS4P, false),
+    (3, &tableau::RODAS5P, true),
+];
+/// How many values `solver_method` has (they are 0..METHODS).
+pub const METHODS: usize = SOLVER_METHODS.len();
 
-/// The Rosenbrock table and whether stiffness switching is on, for `solver_method` = `method`
-/// (one of 0..METHODS).
-pub fn method_settings(method: usize) -> (&'static Tableau, bool) {
-    if method == AUTO_METHOD {
-        (&tableau::RODAS5P, true)
-    } else {
-        (tableau::ALL[method], false)
-    }
+/// The Rosenbrock table and whether stiffness switching is on, for `solver_method` = `method`;
+/// None for a number that is no method.
+pub fn method_settings(method: usize) -> Option<(&'static Tableau, bool)> {
+    SOLVER_METHODS.iter().find(|(number, _, _)| *number == method).map(|&(_, table, auto)| (table, auto))
 }
 
 /// Solver choices a user can make.
@@ -234,5 +238,32 @@ impl Simulation {
         // Inputs move on with their rates to the communication time reached.
         self.inputs = plant.inputs_at(self.t_comm);
         result
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn solver_method_numbers_are_the_released_ones_and_every_table_has_its_own() {
+        // As released in 0.1.0 and 0.2.0 (the variable's description: "0 Rodas5P (default), 1
+        // Rodas4, 2 Rodas4P (Rosenbrock methods), 3 auto"), and as python/vibtable and users'
+        // scripts set them.
+        let released = [(0, "Rodas5P", false), (1, "Rodas4", false), (2, "Rodas4P", false), (3, "Rodas5P", true)];
+        for (number, name, auto) in released {
+            let (table, switching) = method_settings(number).expect("a released number");
+            assert_eq!((table.name, switching), (name, auto), "solver_method {number}");
+        }
+        // Distinct numbers 0..METHODS, so that the variable's range says them all.
+        let mut numbers: Vec<usize> = SOLVER_METHODS.iter().map(|m| m.0).collect();
+        numbers.sort_unstable();
+        assert_eq!(numbers, (0..METHODS).collect::<Vec<_>>());
+        // A table added to tableau::ALL without a number of its own fails here.
+        for table in tableau::ALL {
+            let plain = SOLVER_METHODS.iter().filter(|(_, t, auto)| t.name == table.name && !auto).count();
+            assert_eq!(plain, 1, "{} needs exactly one solver_method number", table.name);
+        }
+        assert!(method_settings(METHODS).is_none());
     }
 }

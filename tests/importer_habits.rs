@@ -32,7 +32,7 @@ use std::ffi::{c_char, c_void};
 use std::ptr::null_mut;
 use vibtable::fmi2::types::{Fmi2FmuState, Fmi2Status, FMI2_MODEL_EXCHANGE};
 use vibtable::fmi3::types::Fmi3Status;
-use vibtable::model::{N_STATES, STATE_NAMES};
+use vibtable::model::N_STATES;
 use vibtable::table::variables::guid;
 
 /// The communication step and the save time: powers of two, so that the restarted run's
@@ -326,5 +326,4 @@ fn fmusim_state_files_in_model_exchange_fmi3() {
     for k in 80..100 {
         assert_eq!(euler3(&run, k as f64 * h, h).map_bits(), euler3(&restarted, k as f64 * h, h).map_bits(), "{k}");
     }
-    assert_eq!(STATE_NAMES.len(), N_STATES);
 }

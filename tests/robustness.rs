@@ -176,6 +176,10 @@ fn ten_thousand_life_cycles_do_not_grow_memory() {
     // is the stricter test there, and it reports every leaked block of a few hundred cycles.
     if std::env::var_os("UNDER_VALGRIND").is_some() {
         (0..300).for_each(one_cycle);
+        common::skipped(
+            "ten_thousand_life_cycles_do_not_grow_memory",
+            "under valgrind the resident size is valgrind's: 300 cycles for its leak check instead",
+        );
         return;
     }
     for k in 0..1_000 {

@@ -303,3 +303,15 @@ def test_the_command_line_prints_the_table_and_writes_json_and_plot(fmu_path, ru
     bad = subprocess.run([sys.executable, "-m", "vibtable.calibrate", str(tmp_path / "measured.csv"), "--parameters",
                           "cyy", "--fmu", fmu_path], capture_output=True, text=True, timeout=120)
     assert bad.returncode == 2 and "cyy is not a Real parameter" in bad.stderr
+
+
+def test_the_command_line_help_runs_without_a_warning():
+    """Issue 41: `python -m vibtable.calibrate` warned (RuntimeWarning: the package's __init__
+    had imported the module before runpy ran it)."""
+    import subprocess
+    import sys
+    done = subprocess.run([sys.executable, "-W", "error::RuntimeWarning", "-m", "vibtable.calibrate", "--help"],
+                          capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0, done.stderr
+    assert "Warning" not in done.stderr, done.stderr
+    assert "usage" in done.stdout.lower()

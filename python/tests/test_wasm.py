@@ -8,6 +8,7 @@ wasm -> native, and every refusal, with the same status and logged reason.
 Expected answers come from the native library (a different binding, a different compiler back
 end and instruction set), never from the component itself."""
 
+import functools
 import json
 import pathlib
 import struct
@@ -157,24 +158,30 @@ def test_each_companions_component_gives_its_native_librarys_bits(fmu_path, tmp_
     assert runs[0] == runs[1]
 
 
+def _started(host, token):
+    """A Co-Simulation instance of `host`, initialized at t = 0 with no stop time."""
+    fmu = host.instantiate_co_simulation("states", token)
+    assert fmu.enter_initialization_mode(None, 0.0, None) == "ok"
+    assert fmu.exit_initialization_mode() == "ok"
+    return fmu
+
+
+def _advance(fmu, t0, t1, h=1e-3, refs=()):
+    """Steps from t0 to t1 at the communication points k h, as every host here computes them
+    (run.mjs too); the values of `refs` at t1."""
+    for k in range(round(t0 / h), round(t1 / h)):
+        fmu.do_step(k * h, h, False)
+    return list(fmu.get_float64(refs))
+
+
 def test_fmu_states_move_native_to_wasm_to_native_with_the_same_bits(fmu_path, tmp_path):
     path = archive(fmu_path, "VibrationTable")
     token, vrs, _, _ = description(path)
     names = _float64_names(path)
     refs = [vrs[n] for n in names]
     native, component = wasm.NativeHost.from_fmu(path, tmp_path), wasm.Host.from_fmu(path)
-
-    def started(host):
-        fmu = host.instantiate_co_simulation("states", token)
-        assert fmu.enter_initialization_mode(None, 0.0, None) == "ok"
-        assert fmu.exit_initialization_mode() == "ok"
-        return fmu
-
-    def advance(fmu, t0, t1, h=1e-3):
-        # Communication points k h, as every host here computes them (run.mjs too).
-        for k in range(round(t0 / h), round(t1 / h)):
-            fmu.do_step(k * h, h, False)
-        return list(fmu.get_float64(refs))
+    started = functools.partial(_started, token=token)
+    advance = functools.partial(_advance, refs=refs)
 
     # The reference: one native instance straight through to 0.6 s.
     straight = started(native)
@@ -233,18 +240,8 @@ def test_fmu_states_move_native_to_node_to_native_with_the_same_bits(fmu_path, t
     token, vrs, _, _ = description(path)
     refs = [vrs[n] for n in _float64_names(path)]
     native = wasm.NativeHost.from_fmu(path, tmp_path)
-
-    def started():
-        fmu = native.instantiate_co_simulation("states", token)
-        assert fmu.enter_initialization_mode(None, 0.0, None) == "ok"
-        assert fmu.exit_initialization_mode() == "ok"
-        return fmu
-
-    def advance(fmu, t0, t1, h=1e-3):
-        # Communication points k h, as every host here computes them (run.mjs too).
-        for k in range(round(t0 / h), round(t1 / h)):
-            fmu.do_step(k * h, h, False)
-        return list(fmu.get_float64(refs))
+    started = functools.partial(_started, native, token=token)
+    advance = functools.partial(_advance, refs=refs)
 
     straight = started()
     advance(straight, 0.0, 0.2)

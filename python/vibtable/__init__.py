@@ -10,7 +10,7 @@
 - `vibtable.paths`: where the project's FMU and outputs are.
 """
 
-from . import analysis, calibrate, cosim, paths, scenarios, sweeps
+from . import analysis, cosim, paths, scenarios, sweeps
 from .analysis import harmonic_amplitude, steady_figures
 from .cosim import System, build_companion, run_cosim, run_fmpy, write_csv
 from .paths import OUT, ROOT, TABLE_FMU, TABLE_FMU3
@@ -20,3 +20,13 @@ __version__ = "0.2.0"
 __all__ = ["analysis", "calibrate", "cosim", "paths", "scenarios", "sweeps", "harmonic_amplitude", "steady_figures", "System",
            "build_companion", "run_cosim", "run_fmpy", "write_csv", "OUT", "ROOT", "TABLE_FMU", "TABLE_FMU3", "SweepError",
            "run_locally", "sweep"]
+
+
+def __getattr__(name):
+    # `vibtable.calibrate` and `vibtable.wasm` on first use: imported here at the package's import,
+    # `python -m vibtable.calibrate` would find its module loaded before runpy runs it and warn
+    # (RuntimeWarning), and every user would pay for scipy and wasmtime.
+    if name in ("calibrate", "wasm"):
+        import importlib
+        return importlib.import_module(f".{name}", __name__)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

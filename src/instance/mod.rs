@@ -546,7 +546,8 @@ impl<M: Model> Instance<M> {
     /// non-finite, its step size underflows, ...) answers [`Outcome::StepFailed`] with the model
     /// where the stepper stopped. The computed values at the step's end are not evaluated here:
     /// each is checked where it is answered (GetReal, GetDerivatives, GetRealOutputDerivatives),
-    /// since an evaluation on every step would cost a quarter more in an interpolating run.
+    /// since an evaluation on every step would cost an interpolating run, whose steps are cheap,
+    /// a large share of its time.
     pub fn do_step(&mut self, current: f64, step: f64) -> Answer {
         let t = self.now.model.time();
         let target = checked_step(current, step, t, self.now.experiment.stop_time)?;

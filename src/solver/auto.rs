@@ -11,9 +11,9 @@ use nalgebra::{SMatrix, SVector};
 
 /// Stiff tests (|h lambda| > 6.1 after an accepted DOP853 step) before the hand-over to the
 /// Rosenbrock table. dop853.f waits for 15 (its IASTI), meant for a stiffness report; a stepper
-/// that acts on it pays each wasted step: 15 of them cost a short stiff run 40 % more than Rodas5P
-/// alone (examples/explicit_peer.rs), 5 cost 5-10 %. A non-stiff problem never comes near it
-/// (at the paper's parameters |h lambda| stays near 1.3).
+/// that acts on it pays for each wasted explicit step on a stiff problem, so fewer tests hand
+/// over sooner (examples/explicit_peer.rs measures the cost). A non-stiff problem never comes
+/// near the threshold (at the paper's parameters |h lambda| stays well below it).
 pub const STIFF_TESTS: u32 = 5;
 
 /// The run of non-stiff checks that ends a stiffness count (dop853.f's NONSTI = 6 while DOP853

@@ -180,7 +180,7 @@ impl Model for Table {
         match var.binding {
             Binding::SolverMethod => {
                 let methods = crate::simulation::METHODS;
-                if value < 0 || value >= methods as i128 {
+                if usize::try_from(value).ok().and_then(crate::simulation::method_settings).is_none() {
                     return Err(format!("solver_method = {value} is not one of 0..={}", methods - 1));
                 }
                 self.method = value as usize;
@@ -225,7 +225,8 @@ impl Model for Table {
         let sim = &mut self.sim;
         sim.model.params().validate()?;
         sim.inputs.validate_with(sim.model.params())?;
-        let (table, auto) = crate::simulation::method_settings(self.method);
+        let (table, auto) = crate::simulation::method_settings(self.method)
+            .ok_or_else(|| format!("solver_method = {} is not a method", self.method))?;
         let settings = SolverSettings { tolerance, tableau: table, auto, ..SolverSettings::default() };
         let (y0, inputs, rates, interpolate) = (*sim.state(), sim.inputs, sim.rates, sim.interpolate);
         *sim = Simulation::new(sim.model, inputs, &settings, start, y0);

@@ -184,6 +184,45 @@ fn owned(s: Fmi3String) -> String {
     unsafe { crate::boundary::string(s) }.unwrap_or_default()
 }
 
+/// fmi3GetDirectionalDerivative and fmi3GetAdjointDerivative, which take the same arguments.
+type PartialFunction = unsafe extern "C" fn(
+    Fmi3Instance,
+    *const u32,
+    usize,
+    *const u32,
+    usize,
+    *const f64,
+    usize,
+    *mut f64,
+    usize,
+) -> Fmi3Status;
+
+/// A partial-derivative function on (unknowns, knowns, seed), its sensitivity `n` long.
+fn partial(
+    handle: Fmi3Instance,
+    function: PartialFunction,
+    args: (&[u32], &[u32], &[f64]),
+    n: usize,
+) -> Result<Vec<f64>, Status> {
+    let (unknowns, knowns, seed) = args;
+    let mut sensitivity = vec![0.0; n];
+    // SAFETY: every array as long as the count passed with it.
+    let s = unsafe {
+        function(
+            handle,
+            unknowns.as_ptr(),
+            unknowns.len(),
+            knowns.as_ptr(),
+            knowns.len(),
+            seed.as_ptr(),
+            seed.len(),
+            sensitivity.as_mut_ptr(),
+            n,
+        )
+    };
+    answer(s, sensitivity)
+}
+
 /// The methods both resources have (the common part of the instance), written once.
 macro_rules! common_methods {
     () => {
@@ -410,22 +449,8 @@ macro_rules! common_methods {
             knowns: Vec<ValueReference>,
             seed: Vec<f64>,
         ) -> Result<Vec<f64>, Status> {
-            let mut sensitivity = vec![0.0; unknowns.len()];
-            // SAFETY: every array as long as the count passed with it.
-            let s = unsafe {
-                c::fmi3GetDirectionalDerivative(
-                    self.handle,
-                    unknowns.as_ptr(),
-                    unknowns.len(),
-                    knowns.as_ptr(),
-                    knowns.len(),
-                    seed.as_ptr(),
-                    seed.len(),
-                    sensitivity.as_mut_ptr(),
-                    sensitivity.len(),
-                )
-            };
-            answer(s, sensitivity)
+            // FMI 3.0.2 section 2.2.11: the sensitivity is as long as the unknowns.
+            partial(self.handle, c::fmi3GetDirectionalDerivative, (&unknowns, &knowns, &seed), unknowns.len())
         }
 
         fn get_adjoint_derivative(
@@ -434,22 +459,8 @@ macro_rules! common_methods {
             knowns: Vec<ValueReference>,
             seed: Vec<f64>,
         ) -> Result<Vec<f64>, Status> {
-            let mut sensitivity = vec![0.0; knowns.len()];
-            // SAFETY: every array as long as the count passed with it.
-            let s = unsafe {
-                c::fmi3GetAdjointDerivative(
-                    self.handle,
-                    unknowns.as_ptr(),
-                    unknowns.len(),
-                    knowns.as_ptr(),
-                    knowns.len(),
-                    seed.as_ptr(),
-                    seed.len(),
-                    sensitivity.as_mut_ptr(),
-                    sensitivity.len(),
-                )
-            };
-            answer(s, sensitivity)
+            // ... and for the adjoint, as long as the knowns.
+            partial(self.handle, c::fmi3GetAdjointDerivative, (&unknowns, &knowns, &seed), knowns.len())
         }
 
         fn get_interval_decimal(&self, vrs: Vec<ValueReference>) -> Result<Vec<(f64, IntervalQualifier)>, Status> {

@@ -72,7 +72,7 @@ fn read_parameters(r: &mut Reader) -> Parse<Params> {
 
 fn read_method(r: &mut Reader) -> Parse<usize> {
     let method = r.u32()? as usize;
-    if method >= crate::simulation::METHODS {
+    if crate::simulation::method_settings(method).is_none() {
         return Err(format!("solver_method {method} is unknown"));
     }
     Ok(method)
