@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # Runs every test: formatting and lints, the Rust unit and C-ABI tests, the FMU for every platform
 # (linux64, win64, darwin64, aarch64-linux) with the Windows tests under Wine and the ARM Linux ones
-# under qemu-user, then the packaged FMU in fmpy.
-# Sets up the Python environment and the cross toolchains first (scripts/setup_python.sh,
-# scripts/setup_cross.sh), so it works on a fresh clone.
+# under qemu-user, then the packaged FMU in fmpy, and its WebAssembly component in wasmtime, node and
+# (the book's page) headless Chromium.
+# Sets up the Python environment, the cross toolchains, mdBook and jco first (scripts/setup_*.sh),
+# so it works on a fresh clone.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 cd "$root"
