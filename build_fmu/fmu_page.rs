@@ -34,7 +34,7 @@ pub fn startup_samples(step: f64) -> Vec<(f64, [f64; 6])> {
     let mut out = vec![sample(&sim)];
     let n = (2.0 / step).round() as usize;
     for k in 1..=n {
-        if sim.advance_to(k as f64 * step).is_err() {
+        if sim.run_to(k as f64 * step).is_err() {
             break;
         }
         out.push(sample(&sim));

@@ -27,7 +27,7 @@ fn run(auto: bool, stop: f64, tolerance: f64) -> (Simulation, u64, Vec<State>) {
     let n = (stop / STEP).round() as usize;
     let mut states = Vec::with_capacity(n);
     for k in 1..=n {
-        sim.advance_to(k as f64 * STEP).expect("the start-up integrates");
+        sim.run_to(k as f64 * STEP).expect("the start-up integrates");
         states.push(*sim.state());
         for v in sim.state().iter() {
             for byte in v.to_bits().to_le_bytes() {

@@ -209,8 +209,9 @@ impl Simulation {
         Plant { model: &self.model, inputs: self.inputs, rates: self.rates, t_ref: self.t_comm }.inputs_at(t)
     }
 
-    /// Advance to `t_end`, inputs ramped from the current time with `self.rates`.
-    pub fn advance_to(&mut self, t_end: f64) -> Result<(), StepError> {
+    /// Run the table to `t_end`, inputs ramped from the current time with `self.rates` (one
+    /// communication step; a stepper's own `Stepper::advance_to` only integrates).
+    pub fn run_to(&mut self, t_end: f64) -> Result<(), StepError> {
         let plant = Plant { model: &self.model, inputs: self.inputs, rates: self.rates, t_ref: self.t_comm };
         let ramped = plant.ramped();
         if self.integrator.stepping().t > self.t_comm && ramped {

@@ -657,7 +657,7 @@ fn no_model_answers_ok_with_a_non_finite_value() {
 /// outputs (a different method), by every state, every input and time.
 #[test]
 fn every_partial_matches_central_differences() {
-    use vibtable::companions::{CState, Point, Values, MAX_OUTPUTS, MAX_STATES, TIME};
+    use vibtable::companions::{CState, Point, Values, COMPANION_STATES, MAX_OUTPUTS, TIME};
     let t = 0.5;
     // (analytic, value below, at, above the point, step): where the one-sided differences
     // disagree the function has a kink there (the amplitude's square root at 0, a clamp's
@@ -690,7 +690,7 @@ fn every_partial_matches_central_differences() {
                 let (f_down, f_at, f_up): (CState, CState, CState) = (f_down, f_at, f_up);
                 let (o_down, o_at, o_up): ([f64; MAX_OUTPUTS], [f64; MAX_OUTPUTS], [f64; MAX_OUTPUTS]) =
                     (o_down, o_at, o_up);
-                for i in 0..MAX_STATES {
+                for i in 0..COMPANION_STATES {
                     close(&format!("{id} d f{i}/d {known}"), f[i].partials[j], (f_down[i], f_at[i], f_up[i], h));
                 }
                 for i in 0..o {
@@ -710,7 +710,7 @@ fn every_partial_matches_central_differences() {
                 up.u[k] += h;
                 down.u[k] -= h;
                 let at = values(t, &v, &y);
-                compare(format!("u{k}"), MAX_STATES + k, values(t, &down, &y), at, values(t, &up, &y), h);
+                compare(format!("u{k}"), COMPANION_STATES + k, values(t, &down, &y), at, values(t, &up, &y), h);
             }
             let h = 1e-7;
             compare("t".into(), TIME, values(t - h, &v, &y), values(t, &v, &y), values(t + h, &v, &y), h);
@@ -763,7 +763,7 @@ fn the_description_lists_every_dependency_seen_around_the_generic_points() {
                         );
                     }
                 }
-                assert!(n <= vibtable::companions::MAX_STATES);
+                assert!(n <= vibtable::companions::COMPANION_STATES);
             }
         }
     }

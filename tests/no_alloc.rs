@@ -49,10 +49,10 @@ fn allocations_during(f: impl FnOnce()) -> usize {
 fn stepping_allocates_nothing() {
     let mut sim =
         Simulation::new(VibrationTable::default(), Inputs::default(), &SolverSettings::default(), 0.0, State::zeros());
-    sim.advance_to(0.01).unwrap();
+    sim.run_to(0.01).unwrap();
     let n = allocations_during(|| {
         for k in 2..=1000 {
-            sim.advance_to(k as f64 * 1e-3).unwrap();
+            sim.run_to(k as f64 * 1e-3).unwrap();
         }
     });
     assert!(vibtable::solver::Stepper::stepping(&sim.integrator).stats.accepted_steps > 900);

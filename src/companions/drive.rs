@@ -129,8 +129,7 @@ impl Dynamics for Drive {
     fn check(&self, v: &Values) -> Result<(), String> {
         for (k, info) in MOTOR_PARAMS.iter().enumerate() {
             if !info.range.contains(v.p[k]) {
-                let name = info.name;
-                return Err(format!("{name} = {} is outside its admissible range {}", v.p[k], info.range.describe()));
+                return Err(info.range.refusal(info.name, v.p[k]));
             }
         }
         let supply = motor::Supply { omega0: v.u[1], u_supply: v.u[2] };

@@ -11,8 +11,8 @@
 //! with k = k_soil, and rocking_arm2 = L^2/12 for springs spread evenly under a base of length L.
 
 use super::{
-    padded, quantity as q, At, CState, Dual, Dynamics, Equations, Interface, Quantity, StateInfo, Values, MAX_PARAMS,
-    MAX_STATES,
+    padded, quantity as q, At, CState, Dual, Dynamics, Equations, Interface, Quantity, StateInfo, Values,
+    COMPANION_STATES, MAX_PARAMS,
 };
 
 pub struct Foundation;
@@ -97,7 +97,7 @@ impl Dynamics for Foundation {
 
     fn equations<const N: usize>(&self, p: &[f64; MAX_PARAMS], x: &At<N>) -> Equations<N> {
         let zero = Dual::constant(0.0);
-        let (mut f, mut energy, mut power) = ([zero; MAX_STATES], zero, zero);
+        let (mut f, mut energy, mut power) = ([zero; COMPANION_STATES], zero, zero);
         for (i, (inertia, stiffness, damping)) in axes(p).into_iter().enumerate() {
             let (q, rate) = (x.y[i], x.y[3 + i]);
             f[i] = rate;

@@ -26,19 +26,19 @@ use std::sync::OnceLock;
 
 /// Room for the states of the largest companion (the foundation's six). A model with fewer
 /// leaves the rest at zero with zero derivative; see [`tolerances`] for the error norm.
-pub const MAX_STATES: usize = 6;
+pub const COMPANION_STATES: usize = 6;
 /// Room for the parameters and for the inputs of any companion.
 pub const MAX_PARAMS: usize = 10;
 pub const MAX_INPUTS: usize = 4;
 pub const MAX_OUTPUTS: usize = 4;
 
-pub type CState = SVector<f64, MAX_STATES>;
+pub type CState = SVector<f64, COMPANION_STATES>;
 
 /// The numbers a companion's equations are differentiated in: each value with its partial
-/// derivatives by the states (the first [`MAX_STATES`]), the inputs (the next [`MAX_INPUTS`])
+/// derivatives by the states (the first [`COMPANION_STATES`]), the inputs (the next [`MAX_INPUTS`])
 /// and time. Plain values are `Dual<0>`: the same operations with no partials to carry.
 pub type D = Dual<PARTIALS>;
-pub const TIME: usize = MAX_STATES + MAX_INPUTS;
+pub const TIME: usize = COMPANION_STATES + MAX_INPUTS;
 pub const PARTIALS: usize = TIME + 1;
 
 /// The first `K` values of a list of `M`, the rest constant zeros (a model's states and outputs
@@ -105,14 +105,14 @@ pub struct Interface {
 }
 
 /// State derivatives and outputs, in dual numbers with `N` partials.
-pub type Equations<const N: usize> = ([Dual<N>; MAX_STATES], [Dual<N>; MAX_OUTPUTS]);
+pub type Equations<const N: usize> = ([Dual<N>; COMPANION_STATES], [Dual<N>; MAX_OUTPUTS]);
 
 /// Where a companion's equations are evaluated: time, inputs and states, in dual numbers with
 /// `N` partials.
 pub struct At<const N: usize> {
     pub t: Dual<N>,
     pub u: [Dual<N>; MAX_INPUTS],
-    pub y: [Dual<N>; MAX_STATES],
+    pub y: [Dual<N>; COMPANION_STATES],
 }
 
 /// [`Dynamics::equations`] of a `dyn` model at time `t`, values `v` and states `y`.
@@ -130,7 +130,7 @@ impl<M: Dynamics> Evaluate for M {
         (CState::from_fn(|i, _| f[i].value), out.map(|o| o.value))
     }
     fn at(&self, t: f64, v: &Values, y: &CState) -> Point {
-        let u = std::array::from_fn(|k| D::variable(v.u[k], MAX_STATES + k));
+        let u = std::array::from_fn(|k| D::variable(v.u[k], COMPANION_STATES + k));
         let x = At { t: D::variable(t, TIME), u, y: std::array::from_fn(|i| D::variable(y[i], i)) };
         Point(self.equations(&v.p, &x))
     }
@@ -206,7 +206,7 @@ impl Kind {
     }
 }
 
-struct Table {
+struct VariableTable {
     vars: Vec<Variable>,
     guid: String,
     /// FMI 3.0's independent variable, numbered after the last variable.
@@ -214,15 +214,15 @@ struct Table {
     nominals: Vec<f64>,
 }
 
-static TABLES: [OnceLock<Table>; KINDS.len()] = [const { OnceLock::new() }; KINDS.len()];
+static TABLES: [OnceLock<VariableTable>; KINDS.len()] = [const { OnceLock::new() }; KINDS.len()];
 
-fn table(kind: Kind) -> &'static Table {
+fn table(kind: Kind) -> &'static VariableTable {
     TABLES[kind as usize].get_or_init(|| {
         let model = kind.model();
         let vars = build_variables(model);
         let guid = guid_of(&vars);
         let time = time_variable(vars.len() as u32 + 1);
-        Table { vars, guid, time, nominals: model.interface().states.iter().map(|s| s.nominal).collect() }
+        VariableTable { vars, guid, time, nominals: model.interface().states.iter().map(|s| s.nominal).collect() }
     })
 }
 
@@ -248,7 +248,7 @@ fn build_variables(model: &dyn Dynamics) -> Vec<Variable> {
     }
     let (real, fixed) = (VarType::Real, Variability::Fixed);
     for (k, q) in model.interface().parameters.iter().enumerate() {
-        b.parameter(*q, real, fixed, Binding::ComponentParam(k));
+        b.parameter(*q, real, fixed, Binding::CompanionParam(k));
     }
     let (lo, hi) = crate::simulation::TOLERANCE_RANGE;
     let description = "Relative tolerance of the built-in Rodas5P stepper, used when the master defines none";
@@ -290,12 +290,12 @@ pub(crate) fn check_range(q: &Quantity, value: f64) -> Result<(), String> {
 }
 
 /// The stepper's weights for tolerance `tol`: relative `tol`, absolute `tol * nominal`. The
-/// error norm is the root mean square over all [`MAX_STATES`] components, of which only the
-/// model's `n` carry error (the rest stay zero): the weights are scaled by sqrt(n / MAX_STATES)
+/// error norm is the root mean square over all [`COMPANION_STATES`] components, of which only the
+/// model's `n` carry error (the rest stay zero): the weights are scaled by sqrt(n / COMPANION_STATES)
 /// so that the norm is the root mean square over the model's own states, as for the table.
-pub fn tolerances(model: &dyn Dynamics, tol: f64) -> Tolerances<MAX_STATES> {
+pub fn tolerances(model: &dyn Dynamics, tol: f64) -> Tolerances<COMPANION_STATES> {
     let states = model.interface().states;
-    let scale = (states.len() as f64 / MAX_STATES as f64).sqrt();
+    let scale = (states.len() as f64 / COMPANION_STATES as f64).sqrt();
     let rtol = SVector::from_fn(|i, _| if i < states.len() { tol * scale } else { 0.0 });
     let atol = SVector::from_fn(|i, _| states.get(i).map_or(tol * scale, |s| tol * s.nominal * scale));
     Tolerances { rtol, atol }
@@ -306,7 +306,7 @@ pub struct Point(pub Equations<PARTIALS>);
 
 impl Point {
     /// d(dy/dt)/dy, and d(dy/dt)/dt.
-    pub fn jacobian(&self) -> (SMatrix<f64, MAX_STATES, MAX_STATES>, CState) {
+    pub fn jacobian(&self) -> (SMatrix<f64, COMPANION_STATES, COMPANION_STATES>, CState) {
         let f = &self.0 .0;
         (SMatrix::from_fn(|i, j| f[i].partials[j]), CState::from_fn(|i, _| f[i].partials[TIME]))
     }
@@ -315,9 +315,9 @@ impl Point {
     /// partials).
     fn along(&self, dy: &[f64], du: &[f64], dt: f64) -> Evaluation {
         let seed: [f64; PARTIALS] = std::array::from_fn(|j| match j {
-            j if j < MAX_STATES => dy[j],
+            j if j < COMPANION_STATES => dy[j],
             TIME => dt,
-            j => du[j - MAX_STATES],
+            j => du[j - COMPANION_STATES],
         });
         let dot = |d: &D| d.partials.iter().zip(seed).map(|(p, s)| p * s).sum();
         Evaluation { derivatives: CState::from_fn(|i, _| dot(&self.0 .0[i])), outputs: self.0 .1.map(|o| dot(&o)) }
@@ -330,14 +330,14 @@ struct Held<'a> {
     values: Values,
 }
 
-impl OdeSystem<MAX_STATES> for Held<'_> {
-    type Factorisation = FullLu<MAX_STATES>;
+impl OdeSystem<COMPANION_STATES> for Held<'_> {
+    type Factorisation = FullLu<COMPANION_STATES>;
 
     fn rhs(&self, t: f64, y: &CState) -> CState {
         self.model.values(t, &self.values, y).0
     }
 
-    fn jacobian(&self, t: f64, y: &CState, _f: &CState) -> (SMatrix<f64, MAX_STATES, MAX_STATES>, CState) {
+    fn jacobian(&self, t: f64, y: &CState, _f: &CState) -> (SMatrix<f64, COMPANION_STATES, COMPANION_STATES>, CState) {
         self.model.at(t, &self.values, y).jacobian()
     }
 }
@@ -348,7 +348,7 @@ impl OdeSystem<MAX_STATES> for Held<'_> {
 pub struct Companion {
     pub kind: Kind,
     pub values: Values,
-    pub integrator: Rosenbrock<MAX_STATES>,
+    pub integrator: Rosenbrock<COMPANION_STATES>,
 }
 
 /// What a companion computes at a point: its state derivatives and its outputs.
@@ -435,7 +435,7 @@ impl Model for Companion {
     }
     fn derivatives(&self, dx: &mut [f64; crate::contract::MAX_STATES]) {
         *dx = [0.0; crate::contract::MAX_STATES];
-        dx[..MAX_STATES].copy_from_slice(self.evaluate().derivatives.as_slice());
+        dx[..COMPANION_STATES].copy_from_slice(self.evaluate().derivatives.as_slice());
     }
 
     fn evaluate(&self) -> Evaluation {
@@ -453,7 +453,7 @@ impl Model for Companion {
     fn stored(&self, binding: Binding) -> Option<f64> {
         match binding {
             Binding::ComponentInput(k) => Some(self.values.u[k]),
-            Binding::ComponentParam(k) => Some(self.values.p[k]),
+            Binding::CompanionParam(k) => Some(self.values.p[k]),
             _ => None,
         }
     }
@@ -466,7 +466,7 @@ impl Model for Companion {
                 self.values.u[k] = value;
                 Ok(changed)
             }
-            Binding::ComponentParam(k) => {
+            Binding::CompanionParam(k) => {
                 check_range(&model.interface().parameters[k], value)?;
                 self.values.p[k] = value;
                 Ok(false)
@@ -518,7 +518,7 @@ impl Model for Companion {
 
     fn with_parameter(&self, binding: Binding, value: f64) -> Self {
         let mut c = *self;
-        if let Binding::ComponentParam(k) = binding {
+        if let Binding::CompanionParam(k) = binding {
             c.values.p[k] = value;
         }
         c
@@ -539,7 +539,7 @@ mod tests {
     fn every_model_fits_the_room_and_starts_at_an_operating_point() {
         for kind in KINDS {
             let model = kind.model();
-            assert!(model.interface().states.len() <= MAX_STATES);
+            assert!(model.interface().states.len() <= COMPANION_STATES);
             assert!(model.interface().parameters.len() <= MAX_PARAMS);
             assert!(model.interface().inputs.len() <= MAX_INPUTS);
             assert!(model.interface().outputs.len() <= MAX_OUTPUTS);
@@ -557,8 +557,8 @@ mod tests {
         let tol = tolerances(model, 1e-6);
         let n = model.interface().states.len() as f64;
         let per_state = 1e-6 * model.interface().states[0].nominal;
-        let norm: f64 = (0..2).map(|i| (per_state / tol.atol[i]).powi(2)).sum::<f64>() / MAX_STATES as f64;
+        let norm: f64 = (0..2).map(|i| (per_state / tol.atol[i]).powi(2)).sum::<f64>() / COMPANION_STATES as f64;
         assert!((norm.sqrt() - 1.0).abs() < 1e-12, "{}", norm.sqrt());
-        assert!((tol.atol[0] / per_state - (n / MAX_STATES as f64).sqrt()).abs() < 1e-15);
+        assert!((tol.atol[0] / per_state - (n / COMPANION_STATES as f64).sqrt()).abs() < 1e-15);
     }
 }

@@ -100,7 +100,7 @@ pub enum Binding {
     Time,
     /// A companion's parameter, input, computed output or state derivative, by its position in
     /// the model's list (`companions::Dynamics`).
-    ComponentParam(usize),
+    CompanionParam(usize),
     ComponentInput(usize),
     ComponentOutput(usize),
     ComponentDerivative(usize),

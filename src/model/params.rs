@@ -20,9 +20,26 @@ impl Range {
             && if self.lower_open { value > self.lower } else { value >= self.lower }
     }
 
-    pub fn describe(&self) -> String {
+    /// Why `name = value` is refused, in words a user reads: "must be positive" where the
+    /// range has no upper bound (f64::MAX as a bound says nothing, printed it is 309 digits).
+    pub fn refusal(&self, name: &str, value: f64) -> String {
+        if !value.is_finite() {
+            return format!("{name} = {value} is not a finite number");
+        }
         let lower = if self.lower_open { "(" } else { "[" };
-        format!("{lower}{}, {}]", self.lower, self.upper)
+        match (self.upper == f64::MAX, self.lower == 0.0, self.lower_open) {
+            (true, true, true) => format!("{name} = {value} is outside its admissible range: it must be positive"),
+            (true, true, false) => format!("{name} = {value} is outside its admissible range: it must not be negative"),
+            (true, _, true) => {
+                format!("{name} = {value} is outside its admissible range: it must exceed {}", self.lower)
+            }
+            (true, _, false) => {
+                format!("{name} = {value} is outside its admissible range: it must be at least {}", self.lower)
+            }
+            (false, ..) => {
+                format!("{name} = {value} is outside its admissible range {lower}{}, {}]", self.lower, self.upper)
+            }
+        }
     }
 }
 
@@ -119,11 +136,7 @@ impl Params {
         for info in PARAMETERS {
             let value = (info.get)(self);
             if !info.range.contains(value) {
-                return Err(format!(
-                    "parameter {} = {value} is outside its admissible range {}",
-                    info.name,
-                    info.range.describe()
-                ));
+                return Err(format!("parameter {}", info.range.refusal(info.name, value)));
             }
         }
         Ok(())

@@ -347,3 +347,23 @@ fn block_elimination_matches_the_general_cholesky_path() {
     }
     assert_eq!(count, 4 * 40);
 }
+
+#[test]
+fn a_refused_parameter_says_what_its_range_means() {
+    // Issue 41: "m1 = -5 is outside its admissible range (0, 179769313486231570000...)" printed
+    // f64::MAX as its 309 digits where "must be positive" is meant.
+    let refusal = |p: Params| p.validate().unwrap_err();
+    assert_eq!(
+        refusal(Params { m1: -5.0, ..Params::default() }),
+        "parameter m1 = -5 is outside its admissible range: it must be positive"
+    );
+    assert_eq!(
+        refusal(Params { m_load: -1.0, ..Params::default() }),
+        "parameter m_load = -1 is outside its admissible range: it must not be negative"
+    );
+    assert_eq!(
+        refusal(Params { k_load: 2.0, ..Params::default() }),
+        "parameter k_load = 2 is outside its admissible range [0, 1]"
+    );
+    assert_eq!(refusal(Params { m1: f64::NAN, ..Params::default() }), "parameter m1 = NaN is not a finite number");
+}

@@ -133,11 +133,7 @@ impl Model for Table {
         match var.binding {
             Binding::Param(info) => {
                 if !info.range.contains(value) {
-                    return Err(format!(
-                        "{} = {value} is outside its admissible range {}",
-                        var.name,
-                        info.range.describe()
-                    ));
+                    return Err(info.range.refusal(var.name, value));
                 }
                 // A tunable parameter changed during the run is a jump like an input's.
                 let changed = (info.get)(self.sim.model.params()) != value;
@@ -248,7 +244,7 @@ impl Model for Table {
                 )));
             }
         }
-        sim.advance_to(target).map_err(|e| StepFailure::Failed(e.to_string()))
+        sim.run_to(target).map_err(|e| StepFailure::Failed(e.to_string()))
     }
 
     fn stepper_work(&self) -> StepperWork {

@@ -208,21 +208,21 @@ pub fn derivative_of_state(i: usize) -> Binding {
     }
 }
 
-struct Table {
+struct VariableTable {
     /// In value-reference order: the variable with value reference k sits at k - 1.
     vars: Vec<Variable>,
     guid: String,
 }
 
 /// The table, built once; it never changes afterwards.
-fn table() -> &'static Table {
-    static TABLE: OnceLock<Table> = OnceLock::new();
+fn table() -> &'static VariableTable {
+    static TABLE: OnceLock<VariableTable> = OnceLock::new();
     TABLE.get_or_init(|| {
         // The builder numbers the variables 1, 2, ... in order (tests/value_references-0.2.0.csv pins them).
         let vars = build();
         assert_eq!(vars.len() + 1, FMI3_TIME_VR as usize, "time takes the number after the last variable");
         let guid = guid_of(&vars);
-        Table { vars, guid }
+        VariableTable { vars, guid }
     })
 }
 

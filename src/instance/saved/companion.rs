@@ -22,7 +22,7 @@ impl Saves for Companion {
     fn read(r: &mut Reader, like: &Self, head: &Snapshot<()>) -> Parse<Companion> {
         let kind = like.kind;
         let mut c = read_values(r, kind, head)?;
-        let (integrator, switch) = r.integrator::<{ crate::companions::MAX_STATES }>()?;
+        let (integrator, switch) = r.integrator::<{ crate::companions::COMPANION_STATES }>()?;
         let n = kind.model().interface().states.len();
         first_failed(&[
             (switch.is_none(), "a companion's stepper has no stiffness switch"),

@@ -186,7 +186,7 @@ mod tests {
         );
         // Interpolating, so that the state carries a dense-output segment too.
         sim.interpolate = true;
-        sim.advance_to(0.05).unwrap();
+        sim.run_to(0.05).unwrap();
         Snapshot {
             state: states::STEP_COMPLETE,
             tolerance_param: 1e-6,
@@ -203,8 +203,8 @@ mod tests {
         let back = deserialize(&serialize(&s)).unwrap();
         assert_eq!(back, s);
         let (mut a, mut b) = (s.model.sim, back.model.sim);
-        a.advance_to(0.1).unwrap();
-        b.advance_to(0.1).unwrap();
+        a.run_to(0.1).unwrap();
+        b.run_to(0.1).unwrap();
         assert_eq!(a, b);
     }
 
