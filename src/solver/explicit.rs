@@ -10,14 +10,17 @@
 //! Stages, 0-based: 0..=11 the method's twelve, 12 = f(t + h, y1) (first same as last: the next
 //! step's stage 0), 13..=15 the three extra stages of the continuous extension.
 //!
-//! [`Dop853`] is the stepper: dop853.f's step-size control on a [`Stepping`]; [`super::Auto`]
-//! takes the same steps while the problem is not stiff.
+//! `accepted_step` is the stepper: dop853.f's step-size control on a [`Stepping`];
+//! [`super::Auto`] takes its steps while the problem is not stiff (and `Dop853`, built for the
+//! solver's tests only, on a stepping of its own).
 
 // The coefficients are written as dop853.f prints them (30 digits), so that they can be checked
 // against it digit for digit; the compiler rounds each to the nearest double.
 #![allow(clippy::excessive_precision)]
 
-use super::{add_scaled, DenseSegment, Fsal, Goal, OdeSystem, StepError, Stepper, Stepping, Tolerances, SAFETY};
+#[cfg(test)]
+use super::Stepper;
+use super::{add_scaled, DenseSegment, Fsal, Goal, OdeSystem, StepError, Stepping, Tolerances, SAFETY};
 use nalgebra::SVector;
 
 pub const STAGES: usize = 16;
@@ -417,12 +420,15 @@ pub fn step<const N: usize, S: OdeSystem<N>>(
     ExplicitStep { y1, f1: k[12], err, h_lambda, dense, evaluations }
 }
 
-/// The explicit stepper DOP853 on a [`Stepping`] of its own.
+/// The explicit stepper DOP853 on a [`Stepping`] of its own: the pair alone, for the solver's
+/// tests (the FMU takes DOP853's steps inside [`super::Auto`]).
+#[cfg(test)]
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Dop853<const N: usize> {
     pub stepping: Stepping<N>,
 }
 
+#[cfg(test)]
 impl<const N: usize> Dop853<N> {
     pub fn new(tol: Tolerances<N>, t0: f64, y0: SVector<f64, N>) -> Self {
         Dop853 { stepping: Stepping::new(tol, t0, y0) }
@@ -468,6 +474,7 @@ pub(super) fn accepted_step<const N: usize, S: OdeSystem<N>>(
     }
 }
 
+#[cfg(test)]
 impl<const N: usize> Stepper<N> for Dop853<N> {
     fn stepping(&self) -> &Stepping<N> {
         &self.stepping

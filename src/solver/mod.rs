@@ -1,8 +1,9 @@
 //! Adaptive steppers for small dense systems, each a type behind one stepping trait,
 //! [`Stepper`]: [`Rosenbrock`] (the ROW methods of [`tableau`], Rodas5P, Rodas4, Rodas4P: the
 //! coefficients are data, read by one step, error estimate, controller and dense output),
-//! [`Dop853`] (the explicit pair of [`explicit`]), and [`Auto`], which holds a Rosenbrock stepper
-//! and the stiffness switch and takes DOP853's steps where the problem is not stiff. What every
+//! and [`Auto`], which holds a Rosenbrock stepper and the stiffness switch and takes the steps
+//! of DOP853 (the explicit pair of [`explicit`]) where the problem is not stiff (the tests also
+//! run DOP853 alone, as `Dop853`). What every
 //! stepper keeps between steps (the point reached, tolerances, the step size to try, counters,
 //! the dense output) is one [`Stepping`]. They know nothing of vibration tables: a system
 //! supplies `f(t, y)` and its Jacobian through [`OdeSystem`].
@@ -30,6 +31,7 @@ mod rosenbrock;
 pub mod tableau;
 
 pub use auto::{spectral_radius, trace_bound, Auto, Switch, NONSTIFF_RUN, STIFF_TESTS};
+#[cfg(test)]
 pub use explicit::Dop853;
 pub use linalg::{Factorisation, FullLu, SecondOrder};
 use nalgebra::{SMatrix, SVector};
@@ -226,12 +228,7 @@ pub trait Stepper<const N: usize> {
     /// Forget the step-size controller's error history (it describes the old solution).
     fn forget_history(&mut self);
 
-    /// Integrate to exactly `t_end`. On error the stepper stays at the last accepted point.
-    fn advance_to<S: OdeSystem<N>>(&mut self, sys: &S, t_end: f64) -> Result<(), StepError> {
-        self.advance(sys, Goal { t_end, land_at: t_end, dense_output: true })
-    }
-
-    /// Take steps to the goal.
+    /// Take steps to the goal. On error the stepper stays at the last accepted point.
     fn advance<S: OdeSystem<N>>(&mut self, sys: &S, goal: Goal) -> Result<(), StepError> {
         let mut steps = 0u64;
         // Not kept across calls: the caller may change the state or the inputs between them.

@@ -7,6 +7,16 @@
 use super::*;
 use nalgebra::{Matrix2, Vector1, Vector2};
 
+/// Integrate to exactly `t_end` with dense output: a stepper on its own, as these tests drive
+/// it (the library's callers advance to a `Goal` of their own).
+fn advance_to<const N: usize, S: OdeSystem<N>, T: Stepper<N>>(
+    stepper: &mut T,
+    sys: &S,
+    t_end: f64,
+) -> Result<(), StepError> {
+    stepper.advance(sys, Goal { t_end, land_at: t_end, dense_output: true })
+}
+
 impl<const N: usize> Tolerances<N> {
     fn uniform(rtol: f64, atol: f64) -> Self {
         Tolerances { rtol: SVector::from_element(rtol), atol: SVector::from_element(atol) }
@@ -111,7 +121,7 @@ fn adaptive_error_follows_the_tolerance() {
         let mut errors = vec![];
         for tol in [1e-4, 1e-6, 1e-8] {
             let mut integ = Rosenbrock::new(tab, Tolerances::uniform(tol, tol), 0.0, Vector2::new(1.0, 0.0));
-            integ.advance_to(&NonlinearRotation, 10.0).unwrap();
+            advance_to(&mut integ, &NonlinearRotation, 10.0).unwrap();
             assert_eq!(integ.stepping().t, 10.0, "lands exactly on the end time");
             let err = (integ.stepping().y - Vector2::new(10.0f64.cos(), 10.0f64.sin())).amax();
             errors.push(err);
@@ -126,7 +136,7 @@ fn adaptive_error_follows_the_tolerance() {
 fn stiff_adaptive_run_needs_few_steps() {
     let sys = ProtheroRobinson { lambda: -1e6 };
     let mut integ = Rosenbrock::new(&tableau::RODAS5P, Tolerances::uniform(1e-6, 1e-8), 0.0, Vector1::new(0.0));
-    integ.advance_to(&sys, 10.0).unwrap();
+    advance_to(&mut integ, &sys, 10.0).unwrap();
     assert!((integ.stepping().y[0] - 10.0f64.sin()).abs() < 1e-5);
     // Stability does not limit the step: the count is that of the smooth solution.
     assert!(integ.stepping().stats.accepted_steps < 200, "{:?}", integ.stepping().stats);
@@ -164,10 +174,10 @@ fn dense_output_is_accurate_inside_the_step() {
 #[test]
 fn step_size_carries_over_between_calls() {
     let mut one = Rosenbrock::new(&tableau::RODAS5P, Tolerances::uniform(1e-8, 1e-8), 0.0, Vector2::new(1.0, 0.0));
-    one.advance_to(&NonlinearRotation, 2.0).unwrap();
+    advance_to(&mut one, &NonlinearRotation, 2.0).unwrap();
     let mut many = Rosenbrock::new(&tableau::RODAS5P, Tolerances::uniform(1e-8, 1e-8), 0.0, Vector2::new(1.0, 0.0));
     for k in 1..=20 {
-        many.advance_to(&NonlinearRotation, 0.1 * k as f64).unwrap();
+        advance_to(&mut many, &NonlinearRotation, 0.1 * k as f64).unwrap();
     }
     // Landing on 20 intermediate points costs at most those 20 extra steps, not a restart each.
     let extra = many.stepping().stats.accepted_steps as i64 - one.stepping().stats.accepted_steps as i64;
@@ -188,7 +198,7 @@ fn a_blow_up_ends_in_an_error_not_a_hang() {
         }
     }
     let mut integ = Rosenbrock::new(&tableau::RODAS5P, Tolerances::uniform(1e-6, 1e-6), 0.0, Vector1::new(1.0));
-    let err = integ.advance_to(&BlowUp, 2.0).unwrap_err();
+    let err = advance_to(&mut integ, &BlowUp, 2.0).unwrap_err();
     // The numerical solution runs into its own singularity within a hair of t = 1.
     assert!((integ.stepping().t - 1.0).abs() < 1e-2, "stopped at {}: {err}", integ.stepping().t);
     assert!(matches!(err, StepError::StepSizeUnderflow { .. } | StepError::NonFinite { .. }), "{err}");
@@ -198,7 +208,7 @@ fn a_blow_up_ends_in_an_error_not_a_hang() {
 fn the_step_limit_per_call_is_enforced() {
     let mut integ = Rosenbrock::new(&tableau::RODAS5P, Tolerances::uniform(1e-8, 1e-8), 0.0, Vector2::new(1.0, 0.0));
     integ.stepping.max_steps_per_call = 10;
-    let err = integ.advance_to(&NonlinearRotation, 100.0).unwrap_err();
+    let err = advance_to(&mut integ, &NonlinearRotation, 100.0).unwrap_err();
     assert!(matches!(err, StepError::TooManySteps { steps: 10, .. }), "{err}");
     assert_eq!(integ.stepping().stats.accepted_steps, 10);
 }
@@ -312,7 +322,7 @@ fn auto_run(sys: &TwoModes, t_end: f64, tol: f64) -> (Auto<2>, Vector2<f64>) {
     let y0 = Vector2::new(1.0, 0.5);
     let mut integ = Auto::new(Rosenbrock::new(&tableau::RODAS5P, Tolerances::uniform(tol, tol), 0.0, y0));
     for k in 1..=20 {
-        integ.advance_to(sys, t_end * k as f64 / 20.0).unwrap();
+        advance_to(&mut integ, sys, t_end * k as f64 / 20.0).unwrap();
     }
     let exact = sys.exact(t_end, &y0);
     (integ, exact)
@@ -348,7 +358,7 @@ fn auto_hands_a_stiff_problem_to_rodas5p_and_matches_it() {
     // Rodas5P alone on the same problem: the same solution to the tolerance, about as many steps.
     let mut rodas = Rosenbrock::new(&tableau::RODAS5P, Tolerances::uniform(1e-6, 1e-6), 0.0, Vector2::new(1.0, 0.5));
     for k in 1..=20 {
-        rodas.advance_to(&sys, 5.0 * k as f64 / 20.0).unwrap();
+        advance_to(&mut rodas, &sys, 5.0 * k as f64 / 20.0).unwrap();
     }
     assert!((integ.stepping().y - rodas.stepping().y).amax() < 1e-5 * exact.amax().max(1e-3));
     assert!(
@@ -365,13 +375,13 @@ fn auto_goes_back_to_dop853_when_the_stiffness_is_gone() {
     // modelled by switching the system between calls, as a master's input jump would.
     let y0 = Vector2::new(1.0, 0.5);
     let mut integ = Auto::new(Rosenbrock::new(&tableau::RODAS5P, Tolerances::uniform(1e-6, 1e-6), 0.0, y0));
-    integ.advance_to(&TwoModes { fast: -1e5 }, 1.0).unwrap();
+    advance_to(&mut integ, &TwoModes { fast: -1e5 }, 1.0).unwrap();
     assert!(!integ.switch.explicit);
     let (t, y) = (integ.stepping().t, integ.stepping().y);
     integ.restart_after_jump(t, y);
     let mild = TwoModes { fast: -2.0 };
     for k in 1..=40 {
-        integ.advance_to(&mild, 1.0 + k as f64 * 0.25).unwrap();
+        advance_to(&mut integ, &mild, 1.0 + k as f64 * 0.25).unwrap();
     }
     assert!(
         integ.switch.explicit && integ.switch.switches == 2,
@@ -479,7 +489,7 @@ fn dop853_alone_follows_the_closed_form() {
     let mut integ = Dop853::new(Tolerances::uniform(1e-10, 1e-10), 0.0, Vector2::new(1.0, 0.0));
     for k in 1..=40 {
         let t = 0.25 * k as f64;
-        integ.advance_to(&NonlinearRotation, t).unwrap();
+        advance_to(&mut integ, &NonlinearRotation, t).unwrap();
         assert_eq!(integ.stepping().t, t);
         let exact = Vector2::new(t.cos(), t.sin());
         assert!((integ.stepping().y - exact).amax() < 1e-8, "t = {t}: {:?} vs {exact:?}", integ.stepping().y);
