@@ -2,7 +2,7 @@
 //! references, get/set dispatch, the modelDescription.xml and the variables page.
 
 pub use crate::contract::variables::*;
-use crate::model::{idx, PARAMETERS};
+use crate::model::{idx, PARAMETERS, STATE_NAMES};
 use std::sync::OnceLock;
 
 pub const TUNABLE: [&str; 2] = ["m_load", "k_load"];
@@ -31,21 +31,22 @@ fn build() -> Vec<Variable> {
     use Causality::*;
     use Variability::{Fixed, Tunable};
     let mut b = Builder::default();
-    // Coordinates and velocities: outputs; their start values are the initial conditions.
+    // Coordinates and velocities: outputs; their start values are the initial conditions. Their
+    // names are the model's STATE_NAMES, in its layout (x1 .. phi3_dot), declared once there.
     let states = [
-        ("x1", "m", "Horizontal displacement of the working body"),
-        ("y1", "m", "Vertical displacement of the working body"),
-        ("phi1", "rad", "Rocking angle of the working body"),
-        ("phi2", "rad", "Absolute angle of the eccentric shaft (grows without bound)"),
-        ("phi3", "rad", "Swing angle of the pendulum"),
-        ("x1_dot", "m/s", "Horizontal velocity of the working body"),
-        ("y1_dot", "m/s", "Vertical velocity of the working body"),
-        ("phi1_dot", "rad/s", "Rocking rate of the working body"),
-        ("phi2_dot", "rad/s", "Shaft speed"),
-        ("phi3_dot", "rad/s", "Swing rate of the pendulum"),
+        ("m", "Horizontal displacement of the working body"),
+        ("m", "Vertical displacement of the working body"),
+        ("rad", "Rocking angle of the working body"),
+        ("rad", "Absolute angle of the eccentric shaft (grows without bound)"),
+        ("rad", "Swing angle of the pendulum"),
+        ("m/s", "Horizontal velocity of the working body"),
+        ("m/s", "Vertical velocity of the working body"),
+        ("rad/s", "Rocking rate of the working body"),
+        ("rad/s", "Shaft speed"),
+        ("rad/s", "Swing rate of the pendulum"),
     ];
-    for (i, (name, unit, description)) in states.into_iter().enumerate() {
-        b.state(named(name, unit, description), idx::X1 + i, Output);
+    for (i, (unit, description)) in states.into_iter().enumerate() {
+        b.state(named(STATE_NAMES[idx::X1 + i], unit, description), idx::X1 + i, Output);
     }
     let derived = [
         ("M", Derived::Torque, Output, "N.m", "Torque on the shaft (motor's, or M_ext)"),
@@ -70,10 +71,10 @@ fn build() -> Vec<Variable> {
     for (name, d, causality, unit, description) in derived {
         b.computed(named(name, unit, description), Binding::Derived(d), causality);
     }
-    b.state(named("flux_X", "1", "Motor rotor flux, real part (normalised)"), idx::FLUX_X, Local);
+    b.state(named(STATE_NAMES[idx::FLUX_X], "1", "Motor rotor flux, real part (normalised)"), idx::FLUX_X, Local);
     let flux_y = "Motor rotor flux, imaginary part (normalised); M = -2 Mmax psi flux_Y with psi = \
                   u_supply*omega_nom/omega0";
-    b.state(named("flux_Y", "1", flux_y), idx::FLUX_Y, Local);
+    b.state(named(STATE_NAMES[idx::FLUX_Y], "1", flux_y), idx::FLUX_Y, Local);
     b.computed(named("der_flux_X", "1/s", "Time derivative of flux_X"), Binding::Derived(Derived::FluxRate(0)), Local);
     b.computed(named("der_flux_Y", "1/s", "Time derivative of flux_Y"), Binding::Derived(Derived::FluxRate(1)), Local);
     let inputs = [
