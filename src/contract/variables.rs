@@ -51,20 +51,6 @@ impl Variable {
     }
 }
 
-/// Inputs of the FMU, in the order of `Plant::rates` and `model::INPUT_NAMES`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum InputId {
-    Omega0 = 0,
-    USupply = 1,
-    MExt = 2,
-    XFound = 3,
-    YFound = 4,
-    PhiFound = 5,
-    XFoundDot = 6,
-    YFoundDot = 7,
-    PhiFoundDot = 8,
-}
-
 /// Quantities computed from the state and the inputs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Derived {
@@ -94,7 +80,8 @@ pub enum Binding {
     InterpolateCommunicationPoints,
     /// Work counter k of the stepper: steps, rejected, f evaluations, Jacobians, LU.
     SolverStat(usize),
-    Input(InputId),
+    /// The table's input k, in the order of its `INPUT_NAMES` (and of `Inputs::get`, the rates).
+    Input(usize),
     Derived(Derived),
     /// The independent variable of FMI 3.0 (`time`): read only.
     Time,
@@ -280,7 +267,7 @@ impl Binding {
     /// The position of an input in its model's list of inputs (the table's or a companion's).
     pub fn input_index(self) -> Option<usize> {
         match self {
-            Binding::Input(id) => Some(id as usize),
+            Binding::Input(k) => Some(k),
             Binding::ComponentInput(k) => Some(k),
             _ => None,
         }

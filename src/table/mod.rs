@@ -125,7 +125,7 @@ impl Model for Table {
     fn stored(&self, binding: Binding) -> Option<f64> {
         match binding {
             Binding::Param(info) => Some((info.get)(self.sim.model.params())),
-            Binding::Input(id) => Some(self.sim.inputs.get(id as usize)),
+            Binding::Input(k) => Some(self.sim.inputs.get(k)),
             _ => None,
         }
     }
@@ -140,9 +140,9 @@ impl Model for Table {
                 self.sim.model.update_params(|p| (info.set)(p, value));
                 Ok(changed)
             }
-            Binding::Input(id) => {
-                let old = self.sim.inputs.get(id as usize);
-                self.sim.inputs.set(id as usize, value);
+            Binding::Input(k) => {
+                let old = self.sim.inputs.get(k);
+                self.sim.inputs.set(k, value);
                 self.sim.inputs.validate()?;
                 Ok(old != value)
             }
@@ -207,10 +207,10 @@ impl Model for Table {
         Ok(())
     }
     fn set_input_rate(&mut self, var: &Variable, rate: f64) -> Result<(), String> {
-        let Binding::Input(id) = var.binding else {
+        let Binding::Input(k) = var.binding else {
             return Err(format!("{} is not an input", var.name));
         };
-        self.sim.rates[id as usize] = rate;
+        self.sim.rates[k] = rate;
         Ok(())
     }
     fn clear_input_rates(&mut self) {

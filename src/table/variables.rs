@@ -2,7 +2,7 @@
 //! references, get/set dispatch, the modelDescription.xml and the variables page.
 
 pub use crate::contract::variables::*;
-use crate::model::{idx, PARAMETERS, STATE_NAMES};
+use crate::model::{idx, INPUT_NAMES, PARAMETERS, STATE_NAMES};
 use std::sync::OnceLock;
 
 pub const TUNABLE: [&str; 2] = ["m_load", "k_load"];
@@ -77,54 +77,45 @@ fn build() -> Vec<Variable> {
     b.state(named(STATE_NAMES[idx::FLUX_Y], "1", flux_y), idx::FLUX_Y, Local);
     b.computed(named("der_flux_X", "1/s", "Time derivative of flux_X"), Binding::Derived(Derived::FluxRate(0)), Local);
     b.computed(named("der_flux_Y", "1/s", "Time derivative of flux_Y"), Binding::Derived(Derived::FluxRate(1)), Local);
+    // In the model's order, named by its INPUT_NAMES (declared once there): unit, meaning, start.
     let inputs = [
         (
-            "omega0",
-            InputId::Omega0,
             "rad/s",
             "Synchronous speed of the supply (2 pi f for the 2-pole motor); a frequency \
              converter sets it",
             314.0,
         ),
         (
-            "u_supply",
-            InputId::USupply,
             "1",
             "Supply voltage ratio: 1 rated, 0 switched off; the stator flux ratio is \
              u_supply*omega_nom/omega0 (V/f drive: u_supply = omega0/omega_nom)",
             1.0,
         ),
-        ("M_ext", InputId::MExt, "N.m", "External drive torque on the shaft, used when external_torque is true", 0.0),
-        ("x_found", InputId::XFound, "m", "Horizontal displacement of the foundation under the isolators", 0.0),
-        ("y_found", InputId::YFound, "m", "Vertical displacement of the foundation under the isolators", 0.0),
-        ("phi_found", InputId::PhiFound, "rad", "Rocking angle of the foundation under the isolators", 0.0),
+        ("N.m", "External drive torque on the shaft, used when external_torque is true", 0.0),
+        ("m", "Horizontal displacement of the foundation under the isolators", 0.0),
+        ("m", "Vertical displacement of the foundation under the isolators", 0.0),
+        ("rad", "Rocking angle of the foundation under the isolators", 0.0),
         (
-            "x_found_dot",
-            InputId::XFoundDot,
             "m/s",
             "Horizontal velocity of the foundation (its model's output; not derived \
              from x_found)",
             0.0,
         ),
         (
-            "y_found_dot",
-            InputId::YFoundDot,
             "m/s",
             "Vertical velocity of the foundation (its model's output; not derived \
              from y_found)",
             0.0,
         ),
         (
-            "phi_found_dot",
-            InputId::PhiFoundDot,
             "rad/s",
             "Rocking rate of the foundation (its model's output; not derived \
              from phi_found)",
             0.0,
         ),
     ];
-    for (name, id, unit, description, start) in inputs {
-        b.input(quantity(name, unit, description, start, None), Binding::Input(id));
+    for (k, (unit, description, start)) in inputs.into_iter().enumerate() {
+        b.input(quantity(INPUT_NAMES[k], unit, description, start, None), Binding::Input(k));
     }
 
     let real = VarType::Real;
