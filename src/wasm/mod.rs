@@ -160,6 +160,19 @@ macro_rules! set_values {
     }};
 }
 
+/// fmi3Get{Type} and fmi3Set{Type} of the numeric types, whose C and WIT types are the same:
+/// (WIT getter, WIT setter, C getter, C setter, type).
+macro_rules! numeric_accessors {
+    ($(($get:ident, $set:ident, $c_get:ident, $c_set:ident, $ty:ty)),* $(,)?) => {$(
+        fn $get(&self, vrs: Vec<ValueReference>) -> Result<Vec<$ty>, Status> {
+            get_values!(self, $c_get, vrs, <$ty>::default(), |v| v)
+        }
+        fn $set(&self, vrs: Vec<ValueReference>, values: Vec<$ty>) -> Status {
+            set_values!(self, $c_set, vrs, values)
+        }
+    )*};
+}
+
 /// The clock functions: every call has the value references, and out-arrays as many.
 macro_rules! clock_out {
     ($self:ident, $function:ident, $vrs:ident, $($buffer:ident: $zero:expr),*) => {{
@@ -288,35 +301,17 @@ macro_rules! common_methods {
             status(c::fmi3ExitConfigurationMode(self.handle))
         }
 
-        fn get_float32(&self, vrs: Vec<ValueReference>) -> Result<Vec<f32>, Status> {
-            get_values!(self, fmi3GetFloat32, vrs, 0f32, |v| v)
-        }
-        fn get_float64(&self, vrs: Vec<ValueReference>) -> Result<Vec<f64>, Status> {
-            get_values!(self, fmi3GetFloat64, vrs, 0f64, |v| v)
-        }
-        fn get_int8(&self, vrs: Vec<ValueReference>) -> Result<Vec<i8>, Status> {
-            get_values!(self, fmi3GetInt8, vrs, 0i8, |v| v)
-        }
-        fn get_int16(&self, vrs: Vec<ValueReference>) -> Result<Vec<i16>, Status> {
-            get_values!(self, fmi3GetInt16, vrs, 0i16, |v| v)
-        }
-        fn get_int32(&self, vrs: Vec<ValueReference>) -> Result<Vec<i32>, Status> {
-            get_values!(self, fmi3GetInt32, vrs, 0i32, |v| v)
-        }
-        fn get_int64(&self, vrs: Vec<ValueReference>) -> Result<Vec<i64>, Status> {
-            get_values!(self, fmi3GetInt64, vrs, 0i64, |v| v)
-        }
-        fn get_uint8(&self, vrs: Vec<ValueReference>) -> Result<Vec<u8>, Status> {
-            get_values!(self, fmi3GetUInt8, vrs, 0u8, |v| v)
-        }
-        fn get_uint16(&self, vrs: Vec<ValueReference>) -> Result<Vec<u16>, Status> {
-            get_values!(self, fmi3GetUInt16, vrs, 0u16, |v| v)
-        }
-        fn get_uint32(&self, vrs: Vec<ValueReference>) -> Result<Vec<u32>, Status> {
-            get_values!(self, fmi3GetUInt32, vrs, 0u32, |v| v)
-        }
-        fn get_uint64(&self, vrs: Vec<ValueReference>) -> Result<Vec<u64>, Status> {
-            get_values!(self, fmi3GetUInt64, vrs, 0u64, |v| v)
+        numeric_accessors! {
+            (get_float32, set_float32, fmi3GetFloat32, fmi3SetFloat32, f32),
+            (get_float64, set_float64, fmi3GetFloat64, fmi3SetFloat64, f64),
+            (get_int8, set_int8, fmi3GetInt8, fmi3SetInt8, i8),
+            (get_int16, set_int16, fmi3GetInt16, fmi3SetInt16, i16),
+            (get_int32, set_int32, fmi3GetInt32, fmi3SetInt32, i32),
+            (get_int64, set_int64, fmi3GetInt64, fmi3SetInt64, i64),
+            (get_uint8, set_uint8, fmi3GetUInt8, fmi3SetUInt8, u8),
+            (get_uint16, set_uint16, fmi3GetUInt16, fmi3SetUInt16, u16),
+            (get_uint32, set_uint32, fmi3GetUInt32, fmi3SetUInt32, u32),
+            (get_uint64, set_uint64, fmi3GetUInt64, fmi3SetUInt64, u64),
         }
         fn get_boolean(&self, vrs: Vec<ValueReference>) -> Result<Vec<bool>, Status> {
             get_values!(self, fmi3GetBoolean, vrs, FMI3_FALSE, |v| v != FMI3_FALSE)
@@ -344,36 +339,6 @@ macro_rules! common_methods {
             answer(s, values.into_iter().map(|v| v != FMI3_FALSE).collect())
         }
 
-        fn set_float32(&self, vrs: Vec<ValueReference>, values: Vec<f32>) -> Status {
-            set_values!(self, fmi3SetFloat32, vrs, values)
-        }
-        fn set_float64(&self, vrs: Vec<ValueReference>, values: Vec<f64>) -> Status {
-            set_values!(self, fmi3SetFloat64, vrs, values)
-        }
-        fn set_int8(&self, vrs: Vec<ValueReference>, values: Vec<i8>) -> Status {
-            set_values!(self, fmi3SetInt8, vrs, values)
-        }
-        fn set_int16(&self, vrs: Vec<ValueReference>, values: Vec<i16>) -> Status {
-            set_values!(self, fmi3SetInt16, vrs, values)
-        }
-        fn set_int32(&self, vrs: Vec<ValueReference>, values: Vec<i32>) -> Status {
-            set_values!(self, fmi3SetInt32, vrs, values)
-        }
-        fn set_int64(&self, vrs: Vec<ValueReference>, values: Vec<i64>) -> Status {
-            set_values!(self, fmi3SetInt64, vrs, values)
-        }
-        fn set_uint8(&self, vrs: Vec<ValueReference>, values: Vec<u8>) -> Status {
-            set_values!(self, fmi3SetUInt8, vrs, values)
-        }
-        fn set_uint16(&self, vrs: Vec<ValueReference>, values: Vec<u16>) -> Status {
-            set_values!(self, fmi3SetUInt16, vrs, values)
-        }
-        fn set_uint32(&self, vrs: Vec<ValueReference>, values: Vec<u32>) -> Status {
-            set_values!(self, fmi3SetUInt32, vrs, values)
-        }
-        fn set_uint64(&self, vrs: Vec<ValueReference>, values: Vec<u64>) -> Status {
-            set_values!(self, fmi3SetUInt64, vrs, values)
-        }
         fn set_boolean(&self, vrs: Vec<ValueReference>, values: Vec<bool>) -> Status {
             set_values!(self, fmi3SetBoolean, vrs, values.into_iter().map(flag).collect::<Vec<u8>>())
         }
