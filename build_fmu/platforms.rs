@@ -141,7 +141,8 @@ fn output(cmd: &mut Command) -> Option<String> {
 }
 
 impl CrossTools {
-    /// Find the tools. `VIBTABLE_CROSS_RUSTC` / `VIBTABLE_CROSS_CARGO` override Debian's paths.
+    /// Find the tools. `VIBTABLE_CROSS_RUSTC` / `VIBTABLE_CROSS_CARGO` override Debian's paths,
+    /// `VIBTABLE_WASM_TOOLS` the wasm-tools of `.venv`.
     pub fn find(root: &Path) -> CrossTools {
         let rustc = std::env::var_os("VIBTABLE_CROSS_RUSTC").map(PathBuf::from).unwrap_or("/usr/bin/rustc".into());
         let cargo = std::env::var_os("VIBTABLE_CROSS_CARGO").map(PathBuf::from).unwrap_or("/usr/bin/cargo".into());
@@ -166,9 +167,13 @@ impl CrossTools {
             lipo: llvm_tool("llvm-lipo"),
             install_name_tool: llvm_tool("llvm-install-name-tool"),
             strip: llvm_tool("llvm-strip"),
-            wasm_tools: Some(root.join(".venv/bin/wasm-tools"))
-                .filter(|p| p.is_file())
-                .or_else(|| on_path(&["wasm-tools"])),
+            // VIBTABLE_WASM_TOOLS names another (or, for the tests, a missing) wasm-tools.
+            wasm_tools: match std::env::var_os("VIBTABLE_WASM_TOOLS") {
+                Some(path) => Some(PathBuf::from(path)).filter(|p| p.is_file()),
+                None => {
+                    Some(root.join(".venv/bin/wasm-tools")).filter(|p| p.is_file()).or_else(|| on_path(&["wasm-tools"]))
+                }
+            },
         }
     }
 
