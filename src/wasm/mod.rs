@@ -183,6 +183,29 @@ macro_rules! clock_out {
     }};
 }
 
+/// The clock setters: C takes one count, the value references', for every array; WIT's lists
+/// carry their own lengths, so `what` (the values' list, `n` long) must be as long, else the call
+/// is refused with that reason. The arrays are passed after the value references.
+macro_rules! clock_in {
+    ($self:ident, $function:ident, $vrs:ident, $what:literal, $n:expr, $($array:expr),*) => {{
+        if $n != $vrs.len() {
+            return $self.absent(stringify!($function), concat!("the ", $what, " are not as many as the value references"));
+        }
+        // SAFETY: every array as long as the value references.
+        status(unsafe { c::$function($self.handle, $vrs.as_ptr(), $vrs.len(), $($array.as_ptr()),*) })
+    }};
+}
+
+/// Clock fractions as C passes them: two arrays, counters and resolutions.
+fn split(fractions: &[IntervalFraction]) -> (Vec<u64>, Vec<u64>) {
+    fractions.iter().map(|f| (f.counter, f.resolution)).unzip()
+}
+
+/// ... and back.
+fn joined(counters: Vec<u64>, resolutions: Vec<u64>) -> impl Iterator<Item = IntervalFraction> {
+    counters.into_iter().zip(resolutions).map(|(counter, resolution)| IntervalFraction { counter, resolution })
+}
+
 fn qualifier(q: c_int) -> IntervalQualifier {
     match q {
         1 => IntervalQualifier::IntervalUnchanged,
@@ -355,12 +378,8 @@ macro_rules! common_methods {
             })
         }
         fn set_clock(&self, vrs: Vec<ValueReference>, values: Vec<bool>) -> Status {
-            if values.len() != vrs.len() {
-                return self.absent("fmi3SetClock", "the values are not as many as the value references");
-            }
-            let values: Vec<u8> = values.into_iter().map(flag).collect();
-            // SAFETY: both arrays as long as the value references.
-            status(unsafe { c::fmi3SetClock(self.handle, vrs.as_ptr(), vrs.len(), values.as_ptr()) })
+            let ticks: Vec<u8> = values.iter().copied().map(flag).collect();
+            clock_in!(self, fmi3SetClock, vrs, "values", values.len(), ticks)
         }
 
         fn get_number_of_variable_dependencies(&self, vr: ValueReference) -> Result<u64, Status> {
@@ -438,8 +457,7 @@ macro_rules! common_methods {
         ) -> Result<Vec<(IntervalFraction, IntervalQualifier)>, Status> {
             let (s, counters, resolutions, qualifiers) =
                 clock_out!(self, fmi3GetIntervalFraction, vrs, counters: 0, resolutions: 0, qualifiers: 0);
-            let fractions = counters.into_iter().zip(resolutions).map(|(counter, resolution)| IntervalFraction { counter, resolution });
-            answer(s, fractions.zip(qualifiers.into_iter().map(qualifier)).collect())
+            answer(s, joined(counters, resolutions).zip(qualifiers.into_iter().map(qualifier)).collect())
         }
         fn get_shift_decimal(&self, vrs: Vec<ValueReference>) -> Result<Vec<f64>, Status> {
             let (s, shifts) = clock_out!(self, fmi3GetShiftDecimal, vrs, shifts: 0.0);
@@ -447,41 +465,21 @@ macro_rules! common_methods {
         }
         fn get_shift_fraction(&self, vrs: Vec<ValueReference>) -> Result<Vec<IntervalFraction>, Status> {
             let (s, counters, resolutions) = clock_out!(self, fmi3GetShiftFraction, vrs, counters: 0, resolutions: 0);
-            answer(s, counters.into_iter().zip(resolutions).map(|(counter, resolution)| IntervalFraction { counter, resolution }).collect())
+            answer(s, joined(counters, resolutions).collect())
         }
         fn set_interval_decimal(&self, vrs: Vec<ValueReference>, intervals: Vec<f64>) -> Status {
-            if intervals.len() != vrs.len() {
-                return self.absent("fmi3SetIntervalDecimal", "the intervals are not as many as the value references");
-            }
-            // SAFETY: both arrays as long as the value references.
-            status(unsafe { c::fmi3SetIntervalDecimal(self.handle, vrs.as_ptr(), vrs.len(), intervals.as_ptr()) })
+            clock_in!(self, fmi3SetIntervalDecimal, vrs, "intervals", intervals.len(), intervals)
         }
         fn set_interval_fraction(&self, vrs: Vec<ValueReference>, intervals: Vec<IntervalFraction>) -> Status {
-            if intervals.len() != vrs.len() {
-                return self.absent("fmi3SetIntervalFraction", "the intervals are not as many as the value references");
-            }
-            let (counters, resolutions): (Vec<u64>, Vec<u64>) = intervals.iter().map(|f| (f.counter, f.resolution)).unzip();
-            // SAFETY: every array as long as the value references.
-            status(unsafe {
-                c::fmi3SetIntervalFraction(self.handle, vrs.as_ptr(), vrs.len(), counters.as_ptr(), resolutions.as_ptr())
-            })
+            let (counters, resolutions) = split(&intervals);
+            clock_in!(self, fmi3SetIntervalFraction, vrs, "intervals", intervals.len(), counters, resolutions)
         }
         fn set_shift_decimal(&self, vrs: Vec<ValueReference>, shifts: Vec<f64>) -> Status {
-            if shifts.len() != vrs.len() {
-                return self.absent("fmi3SetShiftDecimal", "the shifts are not as many as the value references");
-            }
-            // SAFETY: both arrays as long as the value references.
-            status(unsafe { c::fmi3SetShiftDecimal(self.handle, vrs.as_ptr(), vrs.len(), shifts.as_ptr()) })
+            clock_in!(self, fmi3SetShiftDecimal, vrs, "shifts", shifts.len(), shifts)
         }
         fn set_shift_fraction(&self, vrs: Vec<ValueReference>, shifts: Vec<IntervalFraction>) -> Status {
-            if shifts.len() != vrs.len() {
-                return self.absent("fmi3SetShiftFraction", "the shifts are not as many as the value references");
-            }
-            let (counters, resolutions): (Vec<u64>, Vec<u64>) = shifts.iter().map(|f| (f.counter, f.resolution)).unzip();
-            // SAFETY: every array as long as the value references.
-            status(unsafe {
-                c::fmi3SetShiftFraction(self.handle, vrs.as_ptr(), vrs.len(), counters.as_ptr(), resolutions.as_ptr())
-            })
+            let (counters, resolutions) = split(&shifts);
+            clock_in!(self, fmi3SetShiftFraction, vrs, "shifts", shifts.len(), counters, resolutions)
         }
 
         fn evaluate_discrete_states(&self) -> Status {
