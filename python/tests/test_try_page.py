@@ -46,7 +46,7 @@ def served():
 class Page:
     """A page in headless Chromium, reached over the DevTools protocol (Runtime.evaluate)."""
 
-    def __init__(self, chromium, url, tmp_path):
+    def __init__(self, chromium, url):
         import websocket
         self.process = subprocess.Popen([*chromium, "--remote-debugging-port=0", "--window-size=1000,1400", url],
                                         stderr=subprocess.PIPE, text=True)
@@ -94,8 +94,8 @@ class Page:
 
 
 @pytest.fixture
-def page(chromium, served, tmp_path):
-    p = Page(chromium, f"{served}/try.html", tmp_path)
+def page(chromium, served):
+    p = Page(chromium, f"{served}/try.html")
     yield p, served
     p.close()
 

@@ -26,12 +26,15 @@ function ok(status, what) {
 /**
  * One Co-Simulation run from rest, as the main job runs it (build_fmu/main_job.rs): start values
  * (Float64 `startValues`, Int32 `startIntegers`, as [value reference, value]) set in Instantiated, Initialization Mode with stop time `stop`, then `stop / step`
- * communication steps, `record` (value references) read at every `every`-th point.
+ * communication steps, `record` (value references) read at every `every`-th point and `atEnd`
+ * (value references) once, after the last step.
  * `state` (bytes) is set after initialization, the run then starting at `start`; the run's final
- * FMU state comes back as `finalState`. Returns { t, values (Float64Array per point), finalState }.
+ * FMU state comes back as `finalState`. Returns { t, values (Float64Array per point), end (the
+ * values of `atEnd`), finalState }.
  */
 export function run(component, token, options) {
-  const { startValues = [], startIntegers = [], stop, step, record = [], every = 1, state = null, start = 0 } = options;
+  const { startValues = [], startIntegers = [], stop, step, record = [], atEnd = [], every = 1, state = null, start = 0 } =
+    options;
   const Instance = component.coSimulation.CoSimulationInstance;
   const fmu = Instance.instantiateCoSimulation("run", token, "", false, false, false, false, new Uint32Array());
   if (fmu === undefined) {
@@ -65,9 +68,10 @@ export function run(component, token, options) {
         values.push(fmu.getFloat64(refs));
       }
     }
+    const end = fmu.getFloat64(new Uint32Array(atEnd));
     const finalState = fmu.getFmuState();
     ok(fmu.terminate(), "terminate");
-    return { t, values, finalState };
+    return { t, values, end, finalState };
   } finally {
     fmu[Symbol.dispose]();
   }

@@ -8,6 +8,7 @@ const STOP = 2.0;
 const STEP = 1e-4; // the main job's communication step: the same run as out/startup.csv
 const WINDOW = 0.2; // the steady window of the figures (build_fmu/analysis.rs, model-notes 5)
 const FIELDS = ["m_load", "omega0", "eps", "cy"];
+const PARAMETERS = ["m1", "m2", "m3", "cy", "k_load", "m_load"]; // those of the resonance
 
 const page = document.getElementById("vibtable-try");
 const say = (text) => (page.querySelector("#try-status").textContent = text);
@@ -162,7 +163,8 @@ async function start() {
         startValues: FIELDS.map((n) => [vr(n), values[n]]),
         stop: STOP,
         step: STEP,
-        record: [vr("y1"), vr("phi2_dot"), vr("m1"), vr("m2"), vr("m3"), vr("cy"), vr("k_load"), vr("m_load")],
+        record: [vr("y1"), vr("phi2_dot")],
+        atEnd: PARAMETERS.map(vr),
       });
     } catch (e) {
       // The FMU refused (a value outside its range, say): its own reason, and no run.
@@ -170,8 +172,8 @@ async function start() {
       page.dataset.state = "refused";
       return;
     }
-    const last = result.values[result.values.length - 1];
-    const params = { m1: last[2], m2: last[3], m3: last[4], cy: last[5], k_load: last[6], m_load: last[7] };
+    // The parameters as the FMU holds them, for the resonance.
+    const params = Object.fromEntries(PARAMETERS.map((name, i) => [name, result.end[i]]));
     const r = { t: result.t, y1: result.values.map((v) => v[0]), speed: result.values.map((v) => v[1]), inputs: values };
     r.figures = figures(r, params);
     runs.push(r);
